@@ -1,0 +1,35 @@
+"""Force-and-step kernels, one framework per module, behind one small interface.
+
+``load_backend(name)`` imports only the chosen framework.  Each backend is a class constructed as
+``Backend(model, device="cpu", precision="f64", threads=None)`` (``model``: :class:`morphsim.model.Model`;
+``device``: "cpu" or "cuda"; ``precision``: "f64" or "f32"; ``threads``: CPU threads, None = all) with:
+
+* ``set_state(x, v)``: positions and velocities, (n, 3) float64 arrays.
+* ``get_state() -> (x, v)``: copies as (n, 3) float64 arrays.
+* ``forces(s) -> (n, 3)``: total force ``-dE/dx`` at actuation ``s`` for the current positions.
+* ``energies(s) -> (stretch, bend)``: the energy terms of ``morphsim/model.py`` at the current positions.
+* ``step(s, dt, gamma) -> stats``: one damped symplectic-Euler step
+  ``v <- (v + dt f(x, s) / m) / (1 + gamma dt)``, ``x <- x + dt v``; returns a float64 numpy array
+  ``[kinetic, power, fnorm2, vnorm2, fmax]`` after the step: ``kinetic = sum m |v|^2 / 2``,
+  ``power = sum f . v`` (f the force used in this step), ``fnorm2 = sum |f|^2``,
+  ``vnorm2 = sum |v|^2`` and ``fmax = max_i |f_i|``.
+* ``mix(alpha, beta)``: ``v <- (1 - alpha) v + beta f`` with the force of the last step (FIRE mixing).
+* ``zero_velocity()``.
+* ``name``, ``device``, ``precision`` attributes.
+
+Forces are gathered: each element writes its per-corner contributions to its own buffer, then one
+pass per vertex sums its corners through the model's CSR maps (no float atomics).
+"""
+
+BACKENDS = ("taichi", "warp")
+
+
+def load_backend(name: str):
+    """Return the backend class for ``name`` ("taichi" or "warp"), importing only that framework."""
+    if name == "taichi":
+        from .taichi_backend import TaichiBackend
+        return TaichiBackend
+    if name == "warp":
+        from .warp_backend import WarpBackend
+        return WarpBackend
+    raise ValueError(f"solver.backend = {name!r}: allowed {', '.join(BACKENDS)}")
