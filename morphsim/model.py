@@ -58,6 +58,8 @@ class Model:
     hinge_w0: np.ndarray     # (H,) bending weight at s = 0
     hinge_w1: np.ndarray     # (H,) bending weight at s = 1
     spring_c: np.ndarray     # (m,) spring coefficient per triangle
+    hinge_tris: np.ndarray   # (H, 2) the triangles (v0, v1, v2) and (v1, v0, v3) of each hinge
+    hinge_k0: np.ndarray     # (H,) local index of the hinge edge in its first triangle
     mass: np.ndarray         # (n,) lumped masses
     tri_ptr: np.ndarray      # (n + 1,) int32
     tri_idx: np.ndarray      # (3 m,) int32
@@ -142,12 +144,13 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
     hinges, htris, edges = _hinges(T)
     h = float(thickness)
 
+    t0 = htris[:, 0]
+    # the hinge edge is local edge k0 of its first triangle
+    k0 = np.argmax((T[t0] == hinges[:, 0:1]) & (np.roll(T[t0], -1, axis=1) == hinges[:, 1:2]), axis=1)
+
     def weights(L):
         A = triangle_areas_from_lengths(L)
         hA = h * area_ref / np.maximum(A, 1e-300)
-        # the hinge edge is local edge k of its first triangle: find its length
-        t0 = htris[:, 0]
-        k0 = np.argmax((T[t0] == hinges[:, 0:1]) & (np.roll(T[t0], -1, axis=1) == hinges[:, 1:2]), axis=1)
         elen = L[t0, k0]
         hAe = 0.5 * (hA[htris[:, 0]] + hA[htris[:, 1]])
         return HINGE_C * mu * hAe ** 3 * elen ** 2 / (A[htris[:, 0]] + A[htris[:, 1]])
@@ -158,6 +161,7 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
     return Model(X=X, T=T, rest0=rest0, rest1=rest1, area_ref=area_ref, Dinv=Dinv,
                  len2metric=metric_from_lengths_map(X, T), hinges=hinges,
                  hinge_w0=weights(rest0), hinge_w1=weights(rest1),
-                 spring_c=SPRING_C * mu * h * area_ref, mass=mass,
+                 spring_c=SPRING_C * mu * h * area_ref, hinge_tris=htris.astype(np.int32),
+                 hinge_k0=k0.astype(np.int32), mass=mass,
                  tri_ptr=tri_ptr, tri_idx=tri_idx, hinge_ptr=hinge_ptr, hinge_idx=hinge_idx,
                  thickness=h, mu=mu, density=density, stretch=stretch, edges=edges)

@@ -1,0 +1,445 @@
+"""NVIDIA Warp backend of the shell forces and the damped step (interface: ``kernels/__init__.py``).
+
+The energy is the one of ``morphsim/model.py``; ``kernels/reference.py`` is its NumPy twin and the
+test oracle.  One step is four launches and one 5-float copy:
+
+1. ``tri_forces_springs`` *or* ``tri_forces_nh`` (only the model's stretch mode): one thread per
+   triangle writes its three corner forces to ``tri_f[3 t + k]``;
+2. ``hinge_forces``: one thread per hinge writes its four corner forces to ``hinge_f[4 e + j]``;
+3. ``step_update``: one thread per vertex gathers its corners through the model's CSR maps (no float
+   atomics on forces), does ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and adds its
+   share of ``[kinetic, power, fnorm2, vnorm2, fmax]`` to a small float64 array (atomic add / max);
+4. on CUDA only, ``stats_finalize`` folds the partial rows of that array (threads add into row
+   ``i % P`` to spread the atomic contention over ``P`` addresses) into the 5 returned numbers.
+
+Precision: :func:`build_kernels` is a factory that defines every ``wp.func`` / ``wp.kernel`` for one
+scalar type (``wp.float64`` or ``wp.float32``) as closures over that type and its vector / matrix types,
+in its own Warp module (``morphsim_warp_f64`` / ``morphsim_warp_f32``, backward pass disabled), so each
+precision is one compile unit and the physics is written once.  Literals are written ``scalar(0.5)``
+(float64 kernels need typed literals).  The step statistics are accumulated in float64 in both
+precisions.
+
+Warp's CPU backend runs each kernel on one thread: ``threads`` is accepted for the common interface and
+ignored.  The same kernels run on ``device="cuda"`` / ``"cuda:0"``.
+
+``python -m kernels.warp_backend`` prints compile times and throughput for the 20k-triangle disc.
+"""
+# no ``from __future__ import annotations``: Warp evaluates the closure-typed annotations
+import numpy as np
+import warp as wp
+
+__all__ = ["WarpBackend", "build_kernels"]
+
+_PRECISIONS = {"f64": (wp.float64, np.float64), "f32": (wp.float32, np.float32)}
+_KERNELS: dict = {}
+
+
+class _Kernels:
+    """The Warp functions and kernels of one precision (attributes set by :func:`build_kernels`)."""
+
+
+def build_kernels(precision: str = "f64") -> _Kernels:
+    """All kernels for ``precision`` ("f64" or "f32"), defined once per process (compiled lazily by Warp
+    on first launch, then loaded from Warp's kernel cache)."""
+    if precision in _KERNELS:
+        return _KERNELS[precision]
+    if precision not in _PRECISIONS:
+        raise ValueError(f"precision = {precision!r}: allowed 'f64' or 'f32'")
+    scalar = _PRECISIONS[precision][0]
+    module = f"morphsim_warp_{precision}"
+    wp.set_module_options({"enable_backward": False}, module)
+    vec3 = wp.types.vector(3, scalar)
+    mat22 = wp.types.matrix((2, 2), scalar)
+    mat33 = wp.types.matrix((3, 3), scalar)
+    func = wp.func(module=module)
+    kernel = wp.kernel(module=module)
+
+    # ------------------------------------------------------------------ element physics (wp.func)
+    @func
+    def lerp3(a: vec3, b: vec3, s: scalar) -> vec3:
+        # L(s) = (1 - s) rest0 + s rest1
+        return (scalar(1.0) - s) * a + s * b
+
+    @func
+    def spring_energy(xa: vec3, xb: vec3, L: scalar, c: scalar) -> scalar:
+        # E = c / 2 (l / L - 1)^2
+        r = wp.length(xb - xa) / L - scalar(1.0)
+        return scalar(0.5) * c * r * r
+
+    @func
+    def spring_grad_b(xa: vec3, xb: vec3, L: scalar, c: scalar) -> vec3:
+        # dE/dxb = c (l / L - 1) / L * (xb - xa) / l   (= -dE/dxa)
+        d = xb - xa
+        l = wp.length(d)
+        return (c * (l / L - scalar(1.0)) / (L * l)) * d
+
+    @func
+    def abar_of(l2m: mat33, L: vec3) -> mat22:
+        # (abar11, abar12, abar22) = len2metric @ L(s)^2
+        a = l2m * wp.cw_mul(L, L)
+        return mat22(a[0], a[1], a[1], a[2])
+
+    @func
+    def nh_energy(x0: vec3, x1: vec3, x2: vec3, Dinv: mat22, abar: mat22, k: scalar) -> scalar:
+        # E = mu h A / 2 (tr(g abar^-1) + det(abar) / det(g) - 3),  g = F^T F,  F = [x1 - x0, x2 - x0] Dinv
+        F = wp.matrix_from_cols(x1 - x0, x2 - x0) * Dinv
+        g = wp.transpose(F) * F
+        return scalar(0.5) * k * (wp.trace(g * wp.inverse(abar))
+                                  + wp.determinant(abar) / wp.determinant(g) - scalar(3.0))
+
+    @func
+    def nh_grad_ds(x0: vec3, x1: vec3, x2: vec3, Dinv: mat22, abar: mat22, k: scalar):
+        # dE/dF = mu h A F S with S = abar^-1 - det(abar)/det(g) g^-1;  dE/dDs = dE/dF Dinv^T  (3 x 2)
+        F = wp.matrix_from_cols(x1 - x0, x2 - x0) * Dinv
+        g = wp.transpose(F) * F
+        S = wp.inverse(abar) - (wp.determinant(abar) / wp.determinant(g)) * wp.inverse(g)
+        G = k * (F * S) * wp.transpose(Dinv)
+        return vec3(G[0, 0], G[1, 0], G[2, 0]), vec3(G[0, 1], G[1, 1], G[2, 1])
+
+    @func
+    def hinge_theta(x0: vec3, x1: vec3, x2: vec3, x3: vec3) -> scalar:
+        # theta = atan2((n1 x n2) . e_hat, n1 . n2), n1 of (v0, v1, v2), n2 of (v1, v0, v3)
+        e = x1 - x0
+        n1 = wp.cross(e, x2 - x0)
+        n2 = wp.cross(x0 - x1, x3 - x1)
+        return wp.atan2(wp.dot(wp.cross(n1, n2), e) / wp.length(e), wp.dot(n1, n2))
+
+    # ------------------------------------------------------------------ per-element kernels
+    @kernel
+    def tri_forces_springs(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
+                           rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
+                           spring_c: wp.array(dtype=scalar), s: scalar, tri_f: wp.array(dtype=vec3)):
+        t = wp.tid()
+        tri = T[t]
+        L = lerp3(rest0[t], rest1[t], s)
+        c = spring_c[t]
+        x0 = x[tri[0]]
+        x1 = x[tri[1]]
+        x2 = x[tri[2]]
+        # edge k: T[k] -> T[k+1]; force = -grad
+        g0 = spring_grad_b(x0, x1, L[0], c)
+        g1 = spring_grad_b(x1, x2, L[1], c)
+        g2 = spring_grad_b(x2, x0, L[2], c)
+        tri_f[3 * t + 0] = g0 - g2
+        tri_f[3 * t + 1] = g1 - g0
+        tri_f[3 * t + 2] = g2 - g1
+
+    @kernel
+    def tri_forces_nh(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
+                      rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
+                      Dinv: wp.array(dtype=mat22), l2m: wp.array(dtype=mat33),
+                      nh_c: wp.array(dtype=scalar), s: scalar, tri_f: wp.array(dtype=vec3)):
+        t = wp.tid()
+        tri = T[t]
+        abar = abar_of(l2m[t], lerp3(rest0[t], rest1[t], s))
+        g1, g2 = nh_grad_ds(x[tri[0]], x[tri[1]], x[tri[2]], Dinv[t], abar, nh_c[t])
+        tri_f[3 * t + 0] = g1 + g2
+        tri_f[3 * t + 1] = -g1
+        tri_f[3 * t + 2] = -g2
+
+    @kernel
+    def hinge_forces(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
+                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
+                     hinge_f: wp.array(dtype=vec3)):
+        # E = w theta^2, force_j = -2 w theta dtheta/dx_j (gradient as in kernels/reference.py)
+        e = wp.tid()
+        h = hinges[e]
+        x0 = x[h[0]]
+        x1 = x[h[1]]
+        x2 = x[h[2]]
+        x3 = x[h[3]]
+        ev = x1 - x0
+        le2 = wp.dot(ev, ev)
+        le = wp.sqrt(le2)
+        n1 = wp.cross(ev, x2 - x0)
+        n2 = wp.cross(x0 - x1, x3 - x1)
+        theta = wp.atan2(wp.dot(wp.cross(n1, n2), ev) / le, wp.dot(n1, n2))
+        d2 = -(le / wp.dot(n1, n1)) * n1
+        d3 = -(le / wp.dot(n2, n2)) * n2
+        a2 = wp.dot(x2 - x0, ev) / le2
+        a3 = wp.dot(x3 - x0, ev) / le2
+        d0 = -(scalar(1.0) - a2) * d2 - (scalar(1.0) - a3) * d3
+        d1 = -a2 * d2 - a3 * d3
+        c = scalar(-2.0) * ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta
+        hinge_f[4 * e + 0] = c * d0
+        hinge_f[4 * e + 1] = c * d1
+        hinge_f[4 * e + 2] = c * d2
+        hinge_f[4 * e + 3] = c * d3
+
+    # ------------------------------------------------------------------ energies (per element)
+    @kernel
+    def tri_energy_springs(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
+                           rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
+                           spring_c: wp.array(dtype=scalar), s: scalar, out: wp.array(dtype=scalar)):
+        t = wp.tid()
+        tri = T[t]
+        L = lerp3(rest0[t], rest1[t], s)
+        c = spring_c[t]
+        out[t] = (spring_energy(x[tri[0]], x[tri[1]], L[0], c) + spring_energy(x[tri[1]], x[tri[2]], L[1], c)
+                  + spring_energy(x[tri[2]], x[tri[0]], L[2], c))
+
+    @kernel
+    def tri_energy_nh(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
+                      rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
+                      Dinv: wp.array(dtype=mat22), l2m: wp.array(dtype=mat33),
+                      nh_c: wp.array(dtype=scalar), s: scalar, out: wp.array(dtype=scalar)):
+        t = wp.tid()
+        tri = T[t]
+        abar = abar_of(l2m[t], lerp3(rest0[t], rest1[t], s))
+        out[t] = nh_energy(x[tri[0]], x[tri[1]], x[tri[2]], Dinv[t], abar, nh_c[t])
+
+    @kernel
+    def hinge_energy(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
+                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
+                     out: wp.array(dtype=scalar)):
+        # E_b = w(s) theta^2
+        e = wp.tid()
+        h = hinges[e]
+        theta = hinge_theta(x[h[0]], x[h[1]], x[h[2]], x[h[3]])
+        out[e] = ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta * theta
+
+    # ------------------------------------------------------------------ per-vertex gather and update
+    @func
+    def gather(i: int, tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+               tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+               hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3)) -> vec3:
+        f = vec3()
+        for j in range(tri_ptr[i], tri_ptr[i + 1]):
+            f += tri_f[tri_idx[j]]
+        for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
+            f += hinge_f[hinge_idx[j]]
+        return f
+
+    @kernel
+    def gather_forces(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+                      tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+                      hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                      f: wp.array(dtype=vec3)):
+        i = wp.tid()
+        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f)
+
+    @kernel
+    def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+                    tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+                    hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                    mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
+                    x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
+                    partial: wp.array2d(dtype=wp.float64)):
+        i = wp.tid()
+        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f)
+        m = mass[i]
+        # damped symplectic Euler: v <- (v + dt f / m) / (1 + gamma dt), x <- x + dt v
+        vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
+        f[i] = fi
+        v[i] = vi
+        x[i] = x[i] + dt * vi
+        # reductions [kinetic, power, fnorm2, vnorm2, fmax] in float64, row i % P
+        r = i % partial.shape[0]
+        v2 = wp.float64(wp.dot(vi, vi))
+        f2 = wp.float64(wp.dot(fi, fi))
+        wp.atomic_add(partial, r, 0, wp.float64(0.5) * wp.float64(m) * v2)
+        wp.atomic_add(partial, r, 1, wp.float64(wp.dot(fi, vi)))
+        wp.atomic_add(partial, r, 2, f2)
+        wp.atomic_add(partial, r, 3, v2)
+        wp.atomic_max(partial, r, 4, f2)
+
+    @kernel
+    def mix(v: wp.array(dtype=vec3), f: wp.array(dtype=vec3), alpha: scalar, beta: scalar):
+        # FIRE: v <- (1 - alpha) v + beta f
+        i = wp.tid()
+        v[i] = (scalar(1.0) - alpha) * v[i] + beta * f[i]
+
+    K = _Kernels()
+    K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
+    K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
+    for k in (tri_forces_springs, tri_forces_nh, hinge_forces, tri_energy_springs, tri_energy_nh,
+              hinge_energy, gather_forces, step_update, mix):
+        setattr(K, k.func.__name__, k)
+    _KERNELS[precision] = K
+    return K
+
+
+@wp.kernel(enable_backward=False)
+def _stats_finalize(partial: wp.array2d(dtype=wp.float64), stats: wp.array(dtype=wp.float64)):
+    # one thread: fold the P partial rows into [kinetic, power, fnorm2, vnorm2, max |f|]
+    acc = wp.vec4d()
+    fmax2 = wp.float64(0.0)
+    for r in range(partial.shape[0]):
+        acc += wp.vec4d(partial[r, 0], partial[r, 1], partial[r, 2], partial[r, 3])
+        fmax2 = wp.max(fmax2, partial[r, 4])
+    for k in range(4):
+        stats[k] = acc[k]
+    stats[4] = wp.sqrt(fmax2)
+
+
+class WarpBackend:
+    """The shell of ``model`` on one Warp device; see ``kernels/__init__.py`` for the interface."""
+
+    name = "warp"
+
+    def __init__(self, model, device: str = "cpu", precision: str = "f64", threads=None):
+        if model.stretch not in ("springs", "neo_hookean"):
+            raise ValueError(f"stretch = {model.stretch!r}: allowed 'springs' or 'neo_hookean'")
+        self.model = model
+        self.K = K = build_kernels(precision)
+        self.precision = precision
+        dev = wp.get_device("cuda" if device == "cuda" else device)
+        self._dev = dev
+        self.device = str(dev.alias)
+        self.threads = threads          # Warp's CPU backend is single-threaded per kernel: ignored
+        self.n, self.m, self.nh = model.n_vertices, model.n_triangles, len(model.hinges)
+        sd = K.np_dtype
+
+        def arr(a, dtype, np_dtype=sd):
+            return wp.array(np.ascontiguousarray(a, dtype=np_dtype), dtype=dtype, device=dev)
+
+        def i32(a):
+            return wp.array(np.ascontiguousarray(a, dtype=np.int32), dtype=wp.int32, device=dev)
+
+        self.T = wp.array(np.ascontiguousarray(model.T, dtype=np.int32), dtype=wp.vec3i, device=dev)
+        self.rest0 = arr(model.rest0, K.vec3)
+        self.rest1 = arr(model.rest1, K.vec3)
+        self.springs = model.stretch == "springs"
+        if self.springs:
+            self.spring_c = arr(model.spring_c, K.scalar)
+        else:
+            self.Dinv = arr(model.Dinv, K.mat22)
+            self.l2m = arr(model.len2metric, K.mat33)
+            self.nh_c = arr(model.mu * model.thickness * model.area_ref, K.scalar)
+        hinges = np.asarray(model.hinges, dtype=np.int32).reshape(-1, 4)
+        self.hinges = wp.array(hinges, dtype=wp.vec4i, device=dev)
+        self.w0 = arr(model.hinge_w0, K.scalar)
+        self.w1 = arr(model.hinge_w1, K.scalar)
+        self.mass = arr(model.mass, K.scalar)
+        self.tri_ptr, self.tri_idx = i32(model.tri_ptr), i32(model.tri_idx)
+        self.hinge_ptr, self.hinge_idx = i32(model.hinge_ptr), i32(model.hinge_idx)
+
+        self.x = wp.zeros(self.n, dtype=K.vec3, device=dev)
+        self.v = wp.zeros(self.n, dtype=K.vec3, device=dev)
+        self.x.assign(np.concatenate([model.X, np.zeros((self.n, 1))], axis=1).astype(sd))
+        self.f = wp.zeros(self.n, dtype=K.vec3, device=dev)          # force of the last step (mix)
+        self.f_eval = wp.zeros(self.n, dtype=K.vec3, device=dev)     # forces() output
+        self.tri_f = wp.zeros(3 * self.m, dtype=K.vec3, device=dev)
+        self.hinge_f = wp.zeros(4 * self.nh, dtype=K.vec3, device=dev)
+        self.tri_e = wp.zeros(self.m, dtype=K.scalar, device=dev)
+        self.hinge_e = wp.zeros(self.nh, dtype=K.scalar, device=dev)
+        # partial rows of the step reductions: spread atomics on CUDA, one row on CPU
+        self._rows = 64 if dev.is_cuda else 1
+        self.partial = wp.zeros((self._rows, 5), dtype=wp.float64, device=dev)
+        self.stats = wp.zeros(5, dtype=wp.float64, device=dev)
+
+    # ------------------------------------------------------------------ state
+    def set_state(self, x, v):
+        sd = self.K.np_dtype
+        self.x.assign(np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(self.n, 3), dtype=sd))
+        self.v.assign(np.ascontiguousarray(np.asarray(v, dtype=np.float64).reshape(self.n, 3), dtype=sd))
+
+    def get_state(self):
+        return self.x.numpy().astype(np.float64), self.v.numpy().astype(np.float64)
+
+    # ------------------------------------------------------------------ launches
+    def _corner_forces(self, s):
+        K, dev = self.K, self._dev
+        if self.springs:
+            wp.launch(K.tri_forces_springs, self.m, device=dev,
+                      inputs=[self.x, self.T, self.rest0, self.rest1, self.spring_c, s, self.tri_f])
+        else:
+            wp.launch(K.tri_forces_nh, self.m, device=dev,
+                      inputs=[self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, s,
+                              self.tri_f])
+        if self.nh:
+            wp.launch(K.hinge_forces, self.nh, device=dev,
+                      inputs=[self.x, self.hinges, self.w0, self.w1, s, self.hinge_f])
+
+    def forces(self, s):
+        s = float(s)
+        self._corner_forces(s)
+        wp.launch(self.K.gather_forces, self.n, device=self._dev,
+                  inputs=[self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx,
+                          self.hinge_f, self.f_eval])
+        return self.f_eval.numpy().astype(np.float64)
+
+    def energies(self, s):
+        s, K, dev = float(s), self.K, self._dev
+        if self.springs:
+            wp.launch(K.tri_energy_springs, self.m, device=dev,
+                      inputs=[self.x, self.T, self.rest0, self.rest1, self.spring_c, s, self.tri_e])
+        else:
+            wp.launch(K.tri_energy_nh, self.m, device=dev,
+                      inputs=[self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, s,
+                              self.tri_e])
+        eb = 0.0
+        if self.nh:
+            wp.launch(K.hinge_energy, self.nh, device=dev,
+                      inputs=[self.x, self.hinges, self.w0, self.w1, s, self.hinge_e])
+            eb = float(np.sum(self.hinge_e.numpy(), dtype=np.float64))
+        return float(np.sum(self.tri_e.numpy(), dtype=np.float64)), eb
+
+    def step(self, s, dt, gamma):
+        dev = self._dev
+        self._corner_forces(float(s))
+        self.partial.zero_()
+        wp.launch(self.K.step_update, self.n, device=dev,
+                  inputs=[self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx,
+                          self.hinge_f, self.mass, float(dt), float(gamma), self.x, self.v, self.f,
+                          self.partial])
+        if self._rows == 1:
+            out = self.partial.numpy()[0].astype(np.float64)
+            out[4] = np.sqrt(out[4])
+            return out
+        wp.launch(_stats_finalize, 1, device=dev, inputs=[self.partial, self.stats])
+        return self.stats.numpy()
+
+    def mix(self, alpha, beta):
+        wp.launch(self.K.mix, self.n, device=self._dev, inputs=[self.v, self.f, float(alpha), float(beta)])
+
+    def zero_velocity(self):
+        self.v.zero_()
+
+
+# ---------------------------------------------------------------------- benchmark (python -m ...)
+def _disc_model(spacing=0.02, opts="pq30a0.00017", stretch="springs"):
+    import triangle
+    from morphsim.domain import Disc
+    from morphsim.model import build_model
+    b = Disc(1.0).boundary(spacing)
+    k = len(b)
+    seg = np.stack([np.arange(k), (np.arange(k) + 1) % k], 1)
+    mesh = triangle.triangulate({"vertices": b, "segments": seg}, opts)
+    X, T = mesh["vertices"], mesh["triangles"]
+    # counterclockwise
+    a = X[T[:, 1]] - X[T[:, 0]]
+    c = X[T[:, 2]] - X[T[:, 0]]
+    flip = a[:, 0] * c[:, 1] - a[:, 1] * c[:, 0] < 0
+    T[flip] = T[flip][:, [0, 2, 1]]
+    rest0 = np.linalg.norm(X[np.roll(T, -1, 1)] - X[T], axis=-1)
+    return build_model(X, T, 1.1 * rest0, thickness=0.02, stretch=stretch)
+
+
+def _benchmark(device="cpu", steps=200):
+    import os
+    import tempfile
+    import time
+    for stretch in ("springs", "neo_hookean"):
+        model = _disc_model(stretch=stretch)
+        for precision in ("f64", "f32"):
+            B = WarpBackend(model, device=device, precision=precision)
+            rng = np.random.default_rng(0)
+            x = np.concatenate([model.X, 1e-3 * rng.standard_normal((model.n_vertices, 1))], 1)
+            B.set_state(x, np.zeros_like(x))
+            t0 = time.perf_counter()
+            B.step(0.5, 1e-4, 1.0)
+            wp.synchronize_device(B._dev)
+            first = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                B.step(0.5, 1e-4, 1.0)
+            wp.synchronize_device(B._dev)
+            dt = (time.perf_counter() - t0) / steps
+            print(f"{stretch:12s} {precision}  m={model.n_triangles}  first step {first:7.3f} s  "
+                  f"step {dt * 1e3:8.3f} ms  {model.n_triangles / dt:.3e} triangle-steps/s")
+
+
+if __name__ == "__main__":
+    import sys
+    _benchmark(sys.argv[1] if len(sys.argv) > 1 else "cpu")

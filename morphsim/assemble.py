@@ -1,0 +1,129 @@
+"""Scene -> interface curves -> conforming mesh -> programmed metric -> model, plus the initial shape.
+
+Each stage is a plain function of the previous stage's data; nothing is compiled here.  Interface
+tracing (SciPy's ODE integrator) is only imported when the scene has interfaces.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from .scene import Scene, SceneError, make_domain, make_material, make_pattern
+
+__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "initial_shape"]
+
+
+@dataclass
+class Assembly:
+    scene: Scene
+    domain: object
+    material: object
+    patterns: Dict[str, object]
+    names: List[str]                      # region index -> pattern name
+    interfaces: List[object]              # traced Interface objects (reference plane)
+    mesh: object
+    programmed: object
+    model: object
+    centers: List[np.ndarray]             # pattern centres inside the domain
+    timings: Dict[str, float] = field(default_factory=dict)
+
+    def region_pattern(self, region: int):
+        return self.patterns[self.names[region]]
+
+
+def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
+    """Trace every interface of the scene through its ``through`` point, both ways to its ends."""
+    if not scene.interfaces:
+        return []
+    from .interface import trace_interface
+
+    out = []
+    for i, spec in enumerate(scene.interfaces):
+        a, b = spec.between
+        try:
+            itf = trace_interface(patterns[a], patterns[b], material, spec.through, spec.family, domain=domain)
+        except ValueError as exc:
+            raise SceneError(f"interfaces[{i}] ({a}-{b}, {spec.family} through {list(spec.through)}): {exc}") from None
+        if len(itf.points) < 2:
+            raise SceneError(f"interfaces[{i}]: the traced curve is empty; move interfaces[{i}].through")
+        out.append(itf)
+    return out
+
+
+def initial_shape(X: np.ndarray, centers_signs, size: float, amplitude: float, width: float) -> np.ndarray:
+    """Flat positions lifted by a Gaussian bump at each pattern centre: height ``sign * amplitude * size``,
+    width ``width * size``.  Without centres in the domain, one upward bump at the domain's centroid."""
+    x = np.zeros((len(X), 3))
+    x[:, :2] = X
+    if not centers_signs:
+        centers_signs = [(X.mean(axis=0), 1.0)]
+    w = width * size
+    for c, sign in centers_signs:
+        d2 = np.sum((X - np.asarray(c)) ** 2, axis=1)
+        x[:, 2] += sign * amplitude * size * np.exp(-d2 / (w * w))
+    return x
+
+
+def assemble(scene: Scene) -> Assembly:
+    """Build everything the solver needs from a validated scene."""
+    import time
+
+    from .mesh import conforming_mesh
+    from .metric import programmed_lengths
+    from .model import build_model
+    from .patterns import metric
+
+    timings = {}
+    t = time.perf_counter()
+    domain = make_domain(scene.domain)
+    material = make_material(scene.material)
+    patterns = {name: make_pattern(spec) for name, spec in scene.patterns.items()}
+    names = list(patterns)
+    interfaces = trace_scene_interfaces(scene, domain, material, patterns)
+    timings["trace_s"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    seeds = [scene.regions[n] for n in names]
+    try:
+        mesh = conforming_mesh(domain, scene.edge, curves=[itf.points for itf in interfaces], seeds=seeds,
+                               min_angle=scene.min_angle)
+    except ValueError as exc:
+        raise SceneError(f"mesh: {exc}") from None
+    if np.any(mesh.region < 0):
+        bad = mesh.V[mesh.T[mesh.region < 0]].mean(axis=1)[0]
+        raise SceneError(f"regions: {int(np.sum(mesh.region < 0))} triangles (e.g. near {np.round(bad, 3).tolist()}) "
+                         "are reached by no region seed; add a seed under regions: for the pattern that fills them")
+    timings["mesh_s"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    region_metric = [(lambda p, pat=patterns[n]: metric(pat, material, p)) for n in names]
+    programmed = programmed_lengths(mesh, region_metric, mode=scene.model["metric"],
+                                    n_gauss=scene.model["gauss_points"])
+    model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
+                        density=scene.material.density, stretch=scene.model["stretch"])
+    timings["model_s"] = time.perf_counter() - t
+
+    centers = []
+    for n in names:
+        for c in getattr(patterns[n], "centers", []):
+            if domain.contains(np.asarray(c)[None])[0]:
+                centers.append(np.asarray(c, dtype=float))
+    return Assembly(scene=scene, domain=domain, material=material, patterns=patterns, names=names,
+                    interfaces=interfaces, mesh=mesh, programmed=programmed, model=model, centers=centers,
+                    timings=timings)
+
+
+def scene_initial_shape(asm: Assembly) -> np.ndarray:
+    """The scene's symmetry-breaking start: a bump per pattern centre inside the domain, signed by
+    ``buckle`` (up = +z)."""
+    cs = []
+    for n in asm.names:
+        sign = 1.0 if asm.scene.patterns[n].buckle == "up" else -1.0
+        for c in getattr(asm.patterns[n], "centers", []):
+            if asm.domain.contains(np.asarray(c)[None])[0]:
+                cs.append((np.asarray(c), sign))
+    size = float(np.max(np.ptp(asm.mesh.V, axis=0)))
+    sv = asm.scene.solver
+    return initial_shape(asm.mesh.V, cs, size, sv["initial_amplitude"], sv["initial_width"])

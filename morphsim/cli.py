@@ -1,0 +1,99 @@
+"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--no-record]``.
+
+Exit status: 0 converged, 1 ran but did not converge (step limit, blow-up, interrupt), 2 bad input.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+__all__ = ["main"]
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="morphsim", description="Simulate stitched patterns of shape change in active sheets.")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("scene", help="run a YAML scene: flat sheet -> actuated surface")
+    s.add_argument("file", help="scene file (YAML), e.g. scenes/spirals.yaml")
+    s.add_argument("--out", help="output folder (default: output.dir, or out/<scene name>)")
+    s.add_argument("--backend", choices=("taichi", "warp"), help="kernel backend (default: solver.backend)")
+    s.add_argument("--device", choices=("cpu", "cuda"), help="device (default: solver.device)")
+    s.add_argument("--precision", choices=("f64", "f32"), help="floating point precision (default: solver.precision)")
+    s.add_argument("--threads", type=int, help="CPU threads (Taichi; default: all)")
+    s.add_argument("--steps", type=int, help="step limit (default: solver.max_steps)")
+    s.add_argument("--no-record", action="store_true", help="do not write the Rerun recording")
+    s.add_argument("--quiet", action="store_true", help="no progress display")
+    v = sub.add_parser("validate", help="check a scene file without running it")
+    v.add_argument("file")
+    return p
+
+
+def _progress_line(fr):
+    ramp = f"ramp {100 * fr.s:5.1f}%"
+    return f"\r  {ramp}  step {fr.step:8d}  residual {fr.residual:9.3e}  kinetic {fr.kinetic:9.3e}  dt {fr.dt:8.2e}"
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    from .scene import SceneError, load_scene
+
+    try:
+        scene = load_scene(args.file)
+        if args.command == "validate":
+            print(f"{args.file}: valid scene {scene.name!r}")
+            return 0
+        over = {k: getattr(args, k) for k in ("backend", "device", "precision", "threads") if getattr(args, k) is not None}
+        if args.steps is not None:
+            if args.steps < 1:
+                raise SceneError(f"--steps = {args.steps}: must be >= 1")
+            over["max_steps"] = args.steps
+        scene = scene.with_overrides(solver=over)
+    except SceneError as exc:
+        print(f"morphsim: error: {exc}", file=sys.stderr)
+        return 2
+
+    from .run import run_scene
+
+    quiet = args.quiet or not sys.stderr.isatty()
+    last = [0.0]
+
+    def progress(fr):
+        if quiet:
+            now = time.perf_counter()
+            if now - last[0] < 10.0:
+                return
+            last[0] = now
+            print(_progress_line(fr).strip(), file=sys.stderr, flush=True)
+        else:
+            print(_progress_line(fr), end="", file=sys.stderr, flush=True)
+
+    def log(msg):
+        print(f"morphsim: {msg}", file=sys.stderr, flush=True)
+
+    log(f"scene {scene.name!r} from {args.file}")
+    try:
+        res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log)
+    except SceneError as exc:
+        print(f"\nmorphsim: error: {exc}", file=sys.stderr)
+        return 2
+    if not quiet:
+        print(file=sys.stderr)
+    s = res.summary
+    st = s["strain"]
+    print(f"{s['scene']}: {'converged' if s['converged'] else 'NOT converged (' + s['reason'] + ')'} after "
+          f"{s['steps']} steps, {s['wall_s']:.1f} s wall ({s['backend']}, {s['device']}, {s['precision']}); "
+          f"{s['vertices']} vertices, {s['triangles']} triangles")
+    print(f"  residual {s['residual']:.3e}; energy stretch {s['stretch_energy']:.4e}, bend {s['bend_energy']:.4e}")
+    print(f"  strain outside blunted zones: rms {st['outside']['rms']:.2e}, p95 {st['outside']['p95']:.2e}, "
+          f"max {st['outside']['max']:.2e}  (all triangles: rms {st['all']['rms']:.2e}, max {st['all']['max']:.2e})")
+    print(f"  outputs in {res.out_dir}/: " + ", ".join(
+        f for f, on in (("recording.rrd", s.get("recorded", True) and not args.no_record and scene.output['record']),
+                        ("final.vtu", scene.output["vtu"]), ("summary.json", True)) if on))
+    if s["message"]:
+        print(f"  {s['message']}")
+    return 0 if s["converged"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

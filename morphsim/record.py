@@ -1,0 +1,89 @@
+"""Rerun recording of a run: the sheet mesh (triangles static, positions per frame, coloured by strain),
+the interface curves, and scalar series, streamed to an ``.rrd`` file with a default blueprint
+(3D view beside the plots).  rerun is imported only when a recording is asked for.
+
+Timelines: ``step`` (sequence) and ``time`` (simulated time, as a duration in the scene's time unit
+sqrt(density / mu) * length).
+"""
+from __future__ import annotations
+
+import os
+from typing import Optional, Sequence
+
+import numpy as np
+
+__all__ = ["Recorder", "strain_colors"]
+
+SCALARS = ("residual", "kinetic", "stretch_energy", "bend_energy", "strain_rms", "strain_p95", "s")
+
+
+def strain_colors(strain_per_vertex: np.ndarray, vmax: float = 0.01) -> np.ndarray:
+    """RGBA uint8 colours, viridis from 0 to ``vmax`` (strain)."""
+    from matplotlib import colormaps
+
+    q = np.clip(np.nan_to_num(strain_per_vertex) / vmax, 0.0, 1.0)
+    return (colormaps["viridis"](q) * 255).astype(np.uint8)
+
+
+class Recorder:
+    """Streams frames into ``path`` (an .rrd file).  Use as an observer: ``rec.log_frame(...)``."""
+
+    def __init__(self, path: str, name: str, triangles: np.ndarray, interfaces_3d: Sequence[np.ndarray] = (),
+                 reference: Optional[np.ndarray] = None):
+        import rerun as rr
+        import rerun.blueprint as rrb
+
+        self.rr = rr
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        self.path = path
+        self.rec = rr.RecordingStream(f"morphsim/{name}")
+        blueprint = rrb.Blueprint(
+            rrb.Horizontal(
+                rrb.Spatial3DView(origin="/world", name="sheet"),
+                rrb.Vertical(
+                    rrb.TimeSeriesView(origin="/plots/convergence", name="residual and kinetic energy"),
+                    rrb.TimeSeriesView(origin="/plots/energy", name="energies"),
+                    rrb.TimeSeriesView(origin="/plots/strain", name="strain"),
+                ),
+                column_shares=[3, 2],
+            ),
+            collapse_panels=True,
+        )
+        self.rec.save(path, default_blueprint=blueprint)
+        self.rec.log("world/sheet", rr.Mesh3D.from_fields(triangle_indices=np.asarray(triangles, np.uint32)),
+                     static=True)
+        if reference is not None:
+            self.rec.log("reference/plane", rr.Points2D(np.asarray(reference)[:, :2], radii=0.002), static=True)
+        self.T = np.asarray(triangles)
+        self.n_interfaces = len(interfaces_3d)
+
+    def log_frame(self, step: int, time: float, x: np.ndarray, strain_tri: Optional[np.ndarray],
+                  scalars: dict, interfaces_3d: Sequence[np.ndarray] = ()):
+        rr = self.rr
+        self.rec.set_time("step", sequence=int(step))
+        self.rec.set_time("time", duration=float(time))
+        colors = None
+        if strain_tri is not None:
+            n = len(x)
+            acc = np.bincount(self.T.reshape(-1), weights=np.repeat(strain_tri, 3), minlength=n)
+            cnt = np.maximum(np.bincount(self.T.reshape(-1), minlength=n), 1)
+            colors = strain_colors(acc / cnt)
+        self.rec.log("world/sheet", rr.Mesh3D.from_fields(vertex_positions=np.asarray(x, np.float32),
+                                                          vertex_colors=colors))
+        if interfaces_3d:
+            self.rec.log("world/interfaces", rr.LineStrips3D([np.asarray(c, np.float32) for c in interfaces_3d],
+                                                             radii=0.004, colors=[255, 60, 60]))
+        groups = {"residual": "convergence", "kinetic": "convergence", "stretch_energy": "energy",
+                  "bend_energy": "energy", "strain_rms": "strain", "strain_p95": "strain", "s": "convergence"}
+        for k, v in scalars.items():
+            if v is None or not np.isfinite(v):
+                continue
+            val = float(v)
+            if k in ("residual", "kinetic"):
+                val = float(np.log10(max(val, 1e-300)))
+                k = f"log10_{k}"
+            self.rec.log(f"plots/{groups.get(k.replace('log10_', ''), 'other')}/{k}", rr.Scalars(val))
+
+    def close(self):
+        self.rec.flush()
+        self.rec.disconnect()

@@ -1,0 +1,162 @@
+"""Run a scene end to end: assemble, relax on the chosen backend, observe, write the outputs.
+
+Used by the command line and by the tests; everything a script needs is here, the CLI only parses
+arguments.  Outputs are written even when the run stops early (blow-up, Ctrl-C, step limit).
+"""
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from .assemble import Assembly, assemble, scene_initial_shape
+from .scene import Scene
+
+__all__ = ["run_scene", "RunResult", "programmed_metric", "evaluate", "make_backend"]
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    assembly: Assembly
+    x: np.ndarray
+    solve: object
+    out_dir: str
+
+
+def programmed_metric(model, s: float = 1.0) -> np.ndarray:
+    """Each triangle's programmed metric at actuation ``s`` (m, 2, 2), from its rest lengths."""
+    L2 = model.rest_lengths(s) ** 2
+    c = np.einsum("mij,mj->mi", model.len2metric, L2)
+    return np.stack([np.stack([c[:, 0], c[:, 1]], -1), np.stack([c[:, 1], c[:, 2]], -1)], -2)
+
+
+def _interface_polylines_3d(asm: Assembly, x: np.ndarray):
+    """The traced interfaces on the deformed sheet: nearest mesh vertex on each inserted curve."""
+    from scipy.spatial import cKDTree
+
+    out = []
+    mesh = asm.mesh
+    for i, itf in enumerate(asm.interfaces):
+        ids = np.unique(mesh.interface_edges[np.asarray(mesh.curve_id) == i].reshape(-1))
+        if len(ids) < 2:
+            continue
+        tree = cKDTree(mesh.V[ids])
+        _, j = tree.query(itf.points)
+        seq = ids[j]
+        seq = seq[np.concatenate([[True], seq[1:] != seq[:-1]])]
+        out.append(x[seq])
+    return out
+
+
+def evaluate(asm: Assembly, x: np.ndarray, s: float = 1.0) -> dict:
+    """Strain per triangle and its summary inside/outside the blunted zones (10 thicknesses)."""
+    from .analysis import blunted_mask, strain, strain_summary, triangle_metric
+
+    model = asm.model
+    g = triangle_metric(x, model.T, model.Dinv)
+    eps = strain(g, programmed_metric(model, s))
+    cents = model.X[model.T].mean(axis=1)
+    mask = blunted_mask(cents, asm.centers, [itf.points for itf in asm.interfaces], model.thickness)
+    return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
+
+
+def make_backend(model, solver: dict):
+    from kernels import load_backend
+
+    cls = load_backend(solver["backend"])
+    t = time.perf_counter()
+    be = cls(model, device=solver["device"], precision=solver["precision"], threads=solver["threads"])
+    return be, time.perf_counter() - t
+
+
+def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
+              progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
+              asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
+    """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``."""
+    from kernels.reference import element_energies
+
+    from .output import write_summary, write_vtu
+    from .solver import solve
+
+    out_dir = out_dir or scene.output["dir"]
+    record = scene.output["record"] if record is None else record
+    t_all = time.perf_counter()
+    if asm is None:
+        asm = assemble(scene)
+    model = asm.model
+    log(f"mesh: {model.n_vertices} vertices, {model.n_triangles} triangles, {len(asm.interfaces)} interfaces"
+        f" (trace {asm.timings['trace_s']:.2f} s, mesh {asm.timings['mesh_s']:.2f} s, "
+        f"model {asm.timings['model_s']:.2f} s)")
+    backend, compile_s = make_backend(model, scene.solver)
+    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
+
+    os.makedirs(out_dir, exist_ok=True)
+    observers = []
+    recorder = None
+    if record:
+        from .record import Recorder
+
+        recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T)
+        every = scene.output["every"]
+
+        def observe(fr):
+            ev = evaluate(asm, fr.x, fr.s)
+            se, be = backend.energies(fr.s)
+            summ = ev["summary"]
+            recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
+                               {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
+                                "bend_energy": be, "strain_rms": summ["outside"]["rms"],
+                                "strain_p95": summ["outside"]["p95"], "s": fr.s},
+                               _interface_polylines_3d(asm, fr.x))
+        observers.append(observe)
+    x_start = scene_initial_shape(asm) if x0 is None else x0
+
+    result = None
+    try:
+        result = solve(backend, model, scene.solver, x_start, every=scene.output["every"], observers=observers,
+                       progress=progress)
+    finally:
+        x = result.x if result is not None else backend.get_state()[0]
+        ev = evaluate(asm, x, 1.0)
+        es, eb = element_energies(model, x, 1.0)
+        from kernels.reference import bend_energy_per_triangle
+
+        eb_tri = bend_energy_per_triangle(model, x, 1.0)
+        pats = [asm.region_pattern(r) for r in range(len(asm.names))]
+        angle = np.full(model.n_triangles, np.nan)
+        cents = model.X[model.T].mean(axis=1)
+        for r, pat in enumerate(pats):
+            sel = asm.mesh.region == r
+            if np.any(sel):
+                angle[sel] = pat.angle(cents[sel])
+        abar = programmed_metric(model, 1.0)
+        if scene.output["vtu"]:
+            write_vtu(os.path.join(out_dir, "final.vtu"), x, model.X, model.T, {
+                "region": asm.mesh.region.astype(np.int32), "director": angle,
+                "metric": np.stack([abar[:, 0, 0], abar[:, 0, 1], abar[:, 1, 1]], -1),
+                "strain": ev["strain"], "stretch_energy": es, "bend_energy": eb_tri,
+                "blunted": (~ev["mask"]).astype(np.int32)})
+        summary = {
+            "scene": scene.name, "backend": backend.name, "device": backend.device,
+            "precision": backend.precision, "vertices": model.n_vertices, "triangles": model.n_triangles,
+            "steps": result.steps if result else None, "wall_s": time.perf_counter() - t_all,
+            "solve_s": result.wall_s if result else None, "setup_s": compile_s,
+            "converged": bool(result.converged) if result else False,
+            "reason": result.reason if result else "error", "message": result.message if result else "",
+            "residual": result.residual if result else None, "kinetic": result.kinetic if result else None,
+            "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
+            "dt_stable": result.dt_stable if result else None, "simulated_time": result.time if result else None,
+            "strain": ev["summary"], "thickness": model.thickness, "edge": scene.edge,
+            "metric": scene.model["metric"], "stretch": scene.model["stretch"],
+            "damping": scene.solver["damping"],
+            "interface_mismatch": getattr(asm.programmed, "mismatch_max", None),
+            "timings": asm.timings,
+        }
+        write_summary(os.path.join(out_dir, "summary.json"), summary)
+        if recorder is not None:
+            recorder.close()
+    return RunResult(summary=summary, assembly=asm, x=x, solve=result, out_dir=out_dir)

@@ -1,0 +1,400 @@
+"""Scene files: schema, defaults (the one place they live) and validation.
+
+A scene is a YAML mapping (see ``scenes/*.yaml`` and the README).  ``load_scene(path)`` parses and
+validates it *before* anything is meshed or compiled; any problem raises :class:`SceneError` with one
+message naming the key path, the value and what is allowed.  The result is a tree of plain
+dataclasses; nothing here does numerics beyond checking values.
+
+Units: lengths in the scene's unit (the domain's); thickness in the same unit; angles in radians
+(alpha from the radial direction to the director); ``mu`` and ``density`` default to 1.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field, replace
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+__all__ = ["SceneError", "Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "FAMILIES"]
+
+
+class SceneError(ValueError):
+    """A user error in a scene file: the message names the key path, the value and what is allowed."""
+
+
+# ----------------------------------------------------------------------------------------------
+# defaults: the one place
+# ----------------------------------------------------------------------------------------------
+DEFAULTS: Dict[str, Dict[str, Any]] = {
+    "material": {"lambda_perp": None, "mu": 1.0, "density": 1.0},
+    "mesh": {"min_angle": 30.0},
+    "model": {"metric": "edge", "stretch": "springs", "gauss_points": 3},
+    "solver": {
+        "backend": "taichi", "device": "cpu", "precision": "f64", "threads": None,
+        "damping": "fire",          # fire | viscous | kinetic
+        "ramp_steps": 2000,         # steps of the actuation ramp s: 0 -> 1
+        "max_steps": 200000,
+        "dt_safety": 0.9,           # fraction of the estimated stable time step
+        "tol_force": 1e-5,          # max vertex force / (mu h edge)
+        "tol_kinetic": 1e-10,       # kinetic energy / (mu h area)
+        "viscous": None,            # damping rate gamma for 'viscous' (None: from the slowest bending mode)
+        "initial_amplitude": 0.1,   # symmetry-breaking bump height / domain size
+        "initial_width": 0.5,       # bump width / domain size
+    },
+    "output": {"dir": None, "every": 100, "record": True, "vtu": True},
+}
+
+PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "passive")
+FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus")
+DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
+
+_TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
+             "regions", "solver", "output")
+
+
+# ----------------------------------------------------------------------------------------------
+# dataclasses
+# ----------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class MaterialSpec:
+    lambda_par: float
+    thickness: float
+    lambda_perp: Optional[float] = None
+    mu: float = 1.0
+    density: float = 1.0
+
+
+@dataclass(frozen=True)
+class PatternSpec:
+    name: str
+    kind: str
+    center: Tuple[float, float] = (0.0, 0.0)
+    alpha: Optional[float] = None           # log_spiral
+    alpha_of_r: Optional[str] = None        # axisymmetric: an expression in r
+    angle: Optional[float] = None           # uniform: absolute director angle
+    buckle: str = "up"                      # up | down: sign of the initial bump at the centre
+
+
+@dataclass(frozen=True)
+class InterfaceSpec:
+    between: Tuple[str, str]
+    family: str
+    through: Tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Scene:
+    name: str
+    material: MaterialSpec
+    domain: Tuple[str, Any]                 # ("disc", {"radius": 1.0, "center": (0, 0)}) ...
+    edge: float
+    min_angle: float
+    patterns: Dict[str, PatternSpec]
+    interfaces: List[InterfaceSpec]
+    regions: Dict[str, Tuple[float, float]]
+    model: Dict[str, Any]
+    solver: Dict[str, Any]
+    output: Dict[str, Any]
+    description: str = ""
+    path: Optional[str] = None
+
+    def with_overrides(self, solver: Optional[dict] = None, output: Optional[dict] = None) -> "Scene":
+        s = dict(self.solver, **(solver or {}))
+        o = dict(self.output, **(output or {}))
+        _check_solver(s, "solver")
+        return replace(self, solver=s, output=o)
+
+
+# ----------------------------------------------------------------------------------------------
+# validation helpers
+# ----------------------------------------------------------------------------------------------
+def _fail(path: str, value, allowed: str):
+    raise SceneError(f"{path} = {value!r}: {allowed}")
+
+
+def _mapping(v, path):
+    if not isinstance(v, dict):
+        _fail(path, v, "expected a mapping (key: value)")
+    return v
+
+
+def _keys(d, path, allowed, required=()):
+    for k in d:
+        if k not in allowed:
+            raise SceneError(f"{path}.{k}: unknown key; allowed keys: {', '.join(allowed)}")
+    for k in required:
+        if k not in d:
+            raise SceneError(f"{path}.{k}: missing (required); allowed keys: {', '.join(allowed)}")
+
+
+def _number(v, path, lo=None, hi=None, lo_open=False, integer=False, allow_none=False):
+    if v is None and allow_none:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        _fail(path, v, "expected an integer" if integer else "expected a number")
+    if integer and not float(v).is_integer():
+        _fail(path, v, "expected an integer")
+    x = int(v) if integer else float(v)
+    if not math.isfinite(x):
+        _fail(path, v, "expected a finite number")
+    if lo is not None and (x <= lo if lo_open else x < lo):
+        _fail(path, v, f"must be {'>' if lo_open else '>='} {lo}" + (f" and <= {hi}" if hi is not None else ""))
+    if hi is not None and x > hi:
+        _fail(path, v, f"must be <= {hi}")
+    return x
+
+
+def _point(v, path):
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        _fail(path, v, "expected a point [x, y]")
+    return (_number(v[0], path + "[0]"), _number(v[1], path + "[1]"))
+
+
+def _choice(v, path, choices):
+    if v not in choices:
+        _fail(path, v, f"allowed: {', '.join(map(str, choices))}")
+    return v
+
+
+def _bool(v, path):
+    if not isinstance(v, bool):
+        _fail(path, v, "expected true or false")
+    return v
+
+
+_EXPR_NAMES = {k: getattr(np, k) for k in ("sin", "cos", "tan", "exp", "log", "sqrt", "arctan", "tanh",
+                                           "cosh", "sinh", "abs", "minimum", "maximum")}
+_EXPR_NAMES.update(pi=math.pi, e=math.e)
+
+
+def alpha_function(expr: str, path: str = "alpha_of_r"):
+    """Compile an expression in ``r`` (numpy functions sin, cos, exp, sqrt, log, ... and pi) into a
+    vectorised function of the radius.  Raises SceneError when it does not evaluate to finite angles."""
+    if not isinstance(expr, str) or not expr.strip():
+        _fail(path, expr, "expected an expression in r, e.g. 'r**1.5' or '-r**2'")
+    try:
+        code = compile(expr, path, "eval")
+    except SyntaxError as exc:
+        _fail(path, expr, f"not a valid expression ({exc.msg})")
+    for name in code.co_names:
+        if name != "r" and name not in _EXPR_NAMES:
+            _fail(path, expr, f"unknown name {name!r}; allowed: r, {', '.join(sorted(_EXPR_NAMES))}")
+
+    def f(r, _code=code):
+        r = np.asarray(r, dtype=np.float64)
+        with np.errstate(all="ignore"):
+            return np.broadcast_to(eval(_code, {"__builtins__": {}}, dict(_EXPR_NAMES, r=r)), r.shape) * 1.0
+
+    test = f(np.linspace(0.0, 10.0, 101))
+    if not np.all(np.isfinite(test)):
+        _fail(path, expr, "must give a finite angle for every radius r >= 0")
+    return f
+
+
+def _check_solver(s, path):
+    _choice(s["backend"], f"{path}.backend", ("taichi", "warp"))
+    _choice(s["device"], f"{path}.device", ("cpu", "cuda"))
+    _choice(s["precision"], f"{path}.precision", ("f64", "f32"))
+    _choice(s["damping"], f"{path}.damping", ("fire", "viscous", "kinetic"))
+    _number(s["threads"], f"{path}.threads", lo=1, integer=True, allow_none=True)
+    _number(s["ramp_steps"], f"{path}.ramp_steps", lo=0, integer=True)
+    _number(s["max_steps"], f"{path}.max_steps", lo=1, integer=True)
+    _number(s["dt_safety"], f"{path}.dt_safety", lo=0, lo_open=True, hi=2.0)
+    _number(s["tol_force"], f"{path}.tol_force", lo=0, lo_open=True)
+    _number(s["tol_kinetic"], f"{path}.tol_kinetic", lo=0, lo_open=True)
+    _number(s["viscous"], f"{path}.viscous", lo=0, allow_none=True)
+    _number(s["initial_amplitude"], f"{path}.initial_amplitude", lo=0)
+    _number(s["initial_width"], f"{path}.initial_width", lo=0, lo_open=True)
+
+
+def _section(raw, key, path=None):
+    path = path or key
+    given = raw.get(key, {}) or {}
+    _mapping(given, path)
+    _keys(given, path, tuple(DEFAULTS[key]))
+    return dict(DEFAULTS[key], **given)
+
+
+# ----------------------------------------------------------------------------------------------
+# the parser
+# ----------------------------------------------------------------------------------------------
+def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
+    """Validate a parsed YAML mapping and return a :class:`Scene`."""
+    _mapping(raw, "scene")
+    _keys(raw, "scene", _TOP_KEYS, required=("name", "material", "domain", "mesh", "patterns"))
+    name = raw["name"]
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\ \t"):
+        _fail("name", name, "expected a non-empty name without spaces or slashes")
+
+    m = _mapping(raw["material"], "material")
+    _keys(m, "material", ("lambda_par", "lambda_perp", "thickness", "mu", "density"),
+          required=("lambda_par", "thickness"))
+    material = MaterialSpec(
+        lambda_par=_number(m["lambda_par"], "material.lambda_par", lo=0, lo_open=True),
+        lambda_perp=_number(m.get("lambda_perp"), "material.lambda_perp", lo=0, lo_open=True, allow_none=True),
+        thickness=_number(m["thickness"], "material.thickness", lo=0, lo_open=True),
+        mu=_number(m.get("mu", 1.0), "material.mu", lo=0, lo_open=True),
+        density=_number(m.get("density", 1.0), "material.density", lo=0, lo_open=True))
+
+    d = _mapping(raw["domain"], "domain")
+    if len(d) != 1 or next(iter(d)) not in DOMAINS:
+        _fail("domain", d, f"expected exactly one of: {', '.join(DOMAINS)}")
+    kind, spec = next(iter(d.items()))
+    if kind == "polygon":
+        if not isinstance(spec, list) or len(spec) < 3:
+            _fail("domain.polygon", spec, "expected a list of at least three [x, y] vertices")
+        domain = ("polygon", {"vertices": tuple(_point(p, f"domain.polygon[{i}]") for i, p in enumerate(spec))})
+    else:
+        _mapping(spec, f"domain.{kind}")
+        fields = {"disc": ("radius",), "rectangle": ("width", "height"), "ellipse": ("a", "b")}[kind]
+        _keys(spec, f"domain.{kind}", fields + ("center",), required=fields)
+        vals = {k: _number(spec[k], f"domain.{kind}.{k}", lo=0, lo_open=True) for k in fields}
+        vals["center"] = _point(spec.get("center", [0.0, 0.0]), f"domain.{kind}.center")
+        domain = (kind, vals)
+    dom = make_domain(domain)
+    size = dom.bbox_diag()
+
+    mesh = _mapping(raw["mesh"], "mesh")
+    _keys(mesh, "mesh", ("edge", "min_angle"), required=("edge",))
+    edge = _number(mesh["edge"], "mesh.edge", lo=0, lo_open=True)
+    if edge > size / 4:
+        _fail("mesh.edge", mesh["edge"], f"must be well below the domain size ({size:.3g}): at most {size / 4:.3g}")
+    min_angle = _number(mesh.get("min_angle", DEFAULTS["mesh"]["min_angle"]), "mesh.min_angle", lo=0, hi=34.0)
+
+    pats = _mapping(raw["patterns"], "patterns")
+    if not pats:
+        _fail("patterns", pats, "expected at least one pattern")
+    patterns = {}
+    for pname, p in pats.items():
+        pp = f"patterns.{pname}"
+        _mapping(p, pp)
+        _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle"), required=("kind",))
+        k = _choice(p["kind"], f"{pp}.kind", PATTERN_KINDS)
+        need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle"}.get(k)
+        for extra in ("alpha", "alpha_of_r", "angle"):
+            if extra in p and extra != need:
+                raise SceneError(f"{pp}.{extra}: not used by kind {k!r}" +
+                                 (f" (it takes {need})" if need else ""))
+        if need and need not in p:
+            raise SceneError(f"{pp}.{need}: missing (required for kind {k!r})")
+        spec = PatternSpec(
+            name=str(pname), kind=k, center=_point(p.get("center", [0.0, 0.0]), f"{pp}.center"),
+            alpha=_number(p["alpha"], f"{pp}.alpha") if k == "log_spiral" else None,
+            alpha_of_r=p.get("alpha_of_r") if k == "axisymmetric" else None,
+            angle=_number(p["angle"], f"{pp}.angle") if k == "uniform" else None,
+            buckle=_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")))
+        if k == "axisymmetric":
+            alpha_function(spec.alpha_of_r, f"{pp}.alpha_of_r")
+        patterns[str(pname)] = spec
+
+    interfaces = []
+    for i, itf in enumerate(raw.get("interfaces") or []):
+        ip = f"interfaces[{i}]"
+        _mapping(itf, ip)
+        _keys(itf, ip, ("between", "family", "through"), required=("between", "family", "through"))
+        b = itf["between"]
+        if not isinstance(b, list) or len(b) != 2 or b[0] == b[1]:
+            _fail(f"{ip}.between", b, "expected two different pattern names [A, B]")
+        for j, nm in enumerate(b):
+            if str(nm) not in patterns:
+                _fail(f"{ip}.between[{j}]", nm, f"unknown pattern; defined: {', '.join(patterns)}")
+        through = _point(itf["through"], f"{ip}.through")
+        if not dom.contains(np.array([through]))[0]:
+            _fail(f"{ip}.through", list(through), "must lie inside the domain")
+        interfaces.append(InterfaceSpec((str(b[0]), str(b[1])), _choice(itf["family"], f"{ip}.family", FAMILIES),
+                                        through))
+    if len(patterns) > 1 and not interfaces:
+        raise SceneError(f"interfaces: missing; {len(patterns)} patterns need at least one interface between them")
+
+    regions = {}
+    reg = raw.get("regions") or {}
+    _mapping(reg, "regions")
+    for rname, pt in reg.items():
+        if str(rname) not in patterns:
+            _fail(f"regions.{rname}", pt, f"unknown pattern; defined: {', '.join(patterns)}")
+        regions[str(rname)] = _point(pt, f"regions.{rname}")
+    for pname, spec in patterns.items():
+        seed = regions.setdefault(pname, spec.center)
+        if not dom.contains(np.array([seed]))[0]:
+            path_ = f"regions.{pname}" if pname in reg else f"patterns.{pname}.center"
+            _fail(path_, list(seed), "the region seed must lie inside the domain (give regions: "
+                  f"{{{pname}: [x, y]}} when the centre is outside)")
+
+    model = _section(raw, "model")
+    _choice(model["metric"], "model.metric", ("edge", "centroid"))
+    _choice(model["stretch"], "model.stretch", ("springs", "neo_hookean"))
+    _number(model["gauss_points"], "model.gauss_points", lo=1, hi=10, integer=True)
+
+    solver = _section(raw, "solver")
+    _check_solver(solver, "solver")
+
+    output = _section(raw, "output")
+    _number(output["every"], "output.every", lo=1, integer=True)
+    _bool(output["record"], "output.record")
+    _bool(output["vtu"], "output.vtu")
+    if output["dir"] is not None and not isinstance(output["dir"], str):
+        _fail("output.dir", output["dir"], "expected a folder path")
+    if output["dir"] is None:
+        output["dir"] = os.path.join("out", name)
+
+    desc = raw.get("description", "")
+    if not isinstance(desc, str):
+        _fail("description", desc, "expected text")
+    return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
+                 patterns=patterns, interfaces=interfaces, regions=regions, model=model,
+                 solver=solver, output=output, description=desc, path=path)
+
+
+def load_scene(path: str) -> Scene:
+    """Read and validate a YAML scene file."""
+    import yaml
+
+    if not os.path.isfile(path):
+        raise SceneError(f"scene file {path!r}: not found")
+    with open(path, "r", encoding="utf-8") as fh:
+        try:
+            raw = yaml.safe_load(fh)
+        except yaml.YAMLError as exc:
+            raise SceneError(f"scene file {path!r}: not valid YAML ({exc})") from None
+    return parse_scene(raw, path)
+
+
+# ----------------------------------------------------------------------------------------------
+# scene -> physics objects (no meshing, no tracing here)
+# ----------------------------------------------------------------------------------------------
+def make_domain(domain):
+    from . import domain as dm
+
+    kind, v = domain
+    if kind == "disc":
+        return dm.Disc(v["radius"], tuple(v["center"]))
+    if kind == "rectangle":
+        return dm.Rectangle(v["width"], v["height"], tuple(v["center"]))
+    if kind == "ellipse":
+        return dm.Ellipse(v["a"], v["b"], tuple(v["center"]))
+    return dm.Polygon(v["vertices"])
+
+
+def make_material(spec: MaterialSpec):
+    from .patterns import LCE
+
+    return LCE(spec.lambda_par, spec.lambda_perp)
+
+
+def make_pattern(spec: PatternSpec):
+    from . import patterns as pt
+
+    c = tuple(spec.center)
+    if spec.kind == "circle":
+        return pt.Circle(c)
+    if spec.kind == "radial":
+        return pt.Radial(c)
+    if spec.kind == "log_spiral":
+        return pt.LogSpiral(spec.alpha, c)
+    if spec.kind == "axisymmetric":
+        return pt.Axisymmetric(alpha_function(spec.alpha_of_r, f"patterns.{spec.name}.alpha_of_r"), c)
+    if spec.kind == "uniform":
+        return pt.Uniform(spec.angle)
+    return pt.Passive()

@@ -1,0 +1,224 @@
+"""Dynamic relaxation driver: actuation ramp, stable time step, damping, convergence and blow-up guard.
+
+The driver is backend-free: it calls a backend's ``step``/``mix``/``zero_velocity`` (``kernels/``) and
+decides everything else from the five scalars each step returns.
+
+* **Ramp.**  ``s = min(1, step / ramp_steps)``: the programmed rest lengths go linearly from the flat
+  reference (s = 0) to the programmed state (s = 1), then hold.
+* **Time step.**  ``stable_dt(model)`` bounds the largest eigenvalue of ``M^-1 K`` per vertex by
+  Gershgorin's theorem (spring axial stiffness ``spring_c / L^2``; hinge stiffness ``2 w grad(theta)
+  grad(theta)^T`` with ``|grad theta|`` from the triangle heights) and returns ``2 / omega_max``;
+  the run uses ``dt_safety`` times that.
+* **Damping.**  ``fire`` (default): FIRE (Bitzek et al., PRL 97, 170201, 2006) -- velocities are mixed
+  towards the force direction while the power ``F . v`` stays positive, the step grows up to the stable
+  step, and velocities are zeroed when the power turns negative.  ``kinetic``: kinetic damping (zero the
+  velocities at every peak of kinetic energy).  ``viscous``: fixed rate ``gamma`` (default: twice the
+  lowest bending frequency estimate of a free plate of the domain's size).
+* **Convergence** (only at s = 1): ``max_i |f_i| / (mu h edge) < tol_force`` and
+  ``kinetic / (mu h area) < tol_kinetic``, with ``edge`` the mean reference edge length and ``area`` the
+  reference area: the residual is a force per element in units of the force a unit strain gives.
+* **Guard.**  A non-finite scalar, a kinetic energy above ``10 mu h area`` (velocities of the order of
+  the sound speed) or a force above 1e6 of the scale stops the run with ``reason = "blowup"`` and the
+  last good state (checked every ``every`` steps).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional, Sequence
+
+import numpy as np
+
+from .model import Model, triangle_areas_from_lengths
+
+__all__ = ["stable_dt", "SolveResult", "Frame", "solve", "scales"]
+
+# FIRE parameters (Bitzek et al. 2006)
+FIRE_NMIN = 5
+FIRE_FINC = 1.1
+FIRE_FDEC = 0.5
+FIRE_ALPHA0 = 0.1
+FIRE_FALPHA = 0.99
+
+
+def _vertex_stiffness(model: Model, L: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Gershgorin row sums of the stiffness per vertex for rest lengths ``L`` and hinge weights ``w``."""
+    n = model.n_vertices
+    k = model.spring_c[:, None] / L ** 2                    # axial stiffness of each triangle-edge spring
+    if model.stretch == "neo_hookean":
+        k = 1.5 * k                                         # NH membrane is somewhat stiffer in shear
+    T = model.T
+    row = np.zeros(n)
+    np.add.at(row, T.reshape(-1), (2 * k).reshape(-1))              # edge k starts at T[:, k]
+    np.add.at(row, np.roll(T, -1, axis=1).reshape(-1), (2 * k).reshape(-1))
+    if len(model.hinges):
+        H = model.hinges
+        A = triangle_areas_from_lengths(L)
+        t0, t1 = model.hinge_tris[:, 0], model.hinge_tris[:, 1]
+        elen = L[t0, model.hinge_k0]
+        h2 = 2 * A[t0] / elen          # rest heights of the opposite vertices above the hinge edge
+        h3 = 2 * A[t1] / elen
+        g = 1.0 / h2 + 1.0 / h3        # |grad theta| scale (Gershgorin row of 2 w grad grad^T)
+        np.add.at(row, H[:, 0], 4 * w * g * g)
+        np.add.at(row, H[:, 1], 4 * w * g * g)
+        np.add.at(row, H[:, 2], 4 * w * g / h2)
+        np.add.at(row, H[:, 3], 4 * w * g / h3)
+    return row
+
+
+def stable_dt(model: Model) -> float:
+    """Estimated critical time step ``2 / omega_max`` of the undamped explicit scheme (Gershgorin bound),
+    the smaller of the values at s = 0 and s = 1."""
+    best = math.inf
+    for s in (0.0, 1.0):
+        row = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s))
+        lam = float(np.max(row / model.mass))
+        best = min(best, 2.0 / math.sqrt(lam))
+    return best
+
+
+def scales(model: Model) -> dict:
+    """Force and energy scales used by the convergence test."""
+    edge = float(np.mean(model.rest0))
+    area = float(np.sum(model.area_ref))
+    f0 = model.mu * model.thickness * edge
+    e0 = model.mu * model.thickness * area
+    return {"edge": edge, "area": area, "force": f0, "energy": e0}
+
+
+@dataclass
+class Frame:
+    """What observers see every ``every`` steps and at the end."""
+
+    step: int
+    time: float
+    s: float
+    dt: float
+    x: np.ndarray
+    residual: float
+    kinetic: float
+    final: bool = False
+
+
+@dataclass
+class SolveResult:
+    x: np.ndarray
+    v: np.ndarray
+    steps: int
+    time: float
+    converged: bool
+    reason: str            # converged | max_steps | blowup | interrupted
+    residual: float
+    kinetic: float
+    dt_stable: float
+    wall_s: float
+    message: str = ""
+    history: List[dict] = field(default_factory=list)
+
+
+def _bending_gamma(model: Model) -> float:
+    size = float(np.sqrt(np.sum(model.area_ref)))
+    c = math.sqrt(model.mu * model.thickness ** 2 / (3 * model.density))   # sqrt(D / (rho h))
+    return 2.0 * c * (2 * math.pi / size) ** 2
+
+
+def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 100,
+          observers: Sequence[Callable[[Frame], None]] = (), progress: Optional[Callable[[Frame], None]] = None,
+          v0: Optional[np.ndarray] = None) -> SolveResult:
+    """Relax ``x0`` under the ramped actuation.  ``settings``: the scene's ``solver`` mapping."""
+    sc = scales(model)
+    dt_stable = stable_dt(model)
+    dt_max = settings["dt_safety"] * dt_stable
+    damping = settings["damping"]
+    ramp = int(settings["ramp_steps"])
+    max_steps = int(settings["max_steps"])
+    tol_f = settings["tol_force"]
+    tol_k = settings["tol_kinetic"]
+    gamma = 0.0
+    if damping == "viscous":
+        gamma = settings["viscous"] if settings["viscous"] is not None else _bending_gamma(model)
+    dt = 0.5 * dt_max if damping == "fire" else dt_max
+    alpha = FIRE_ALPHA0
+    npos = 0
+    ke_prev = 0.0
+
+    x = np.asarray(x0, dtype=np.float64)
+    backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
+    good_x = x.copy()
+    t_sim = 0.0
+    t0 = time.perf_counter()
+    last_progress = 0.0
+    reason, message = "max_steps", ""
+    residual = kinetic = math.inf
+    history: List[dict] = []
+    step = 0
+    s = 0.0
+
+    def frame(final=False):
+        xs, _ = backend.get_state()
+        return Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=final)
+
+    try:
+        for step in range(1, max_steps + 1):
+            s = 1.0 if ramp <= 0 else min(1.0, step / ramp)
+            stats = backend.step(s, dt, gamma)
+            t_sim += dt
+            ke, power, f2, v2, fmax = (float(q) for q in stats)
+            residual = fmax / sc["force"]
+            kinetic = ke / sc["energy"]
+            if not all(math.isfinite(q) for q in (ke, power, f2, v2, fmax)) or kinetic > 10.0 or residual > 1e6:
+                reason = "blowup"
+                message = (f"the run became unstable at step {step} (kinetic {kinetic:.3g}, residual "
+                           f"{residual:.3g}); the last good state is kept. Lower solver.dt_safety (now "
+                           f"{settings['dt_safety']}), lengthen solver.ramp_steps (now {ramp}) or refine mesh.edge")
+                break
+            if damping == "fire":
+                if power > 0.0:
+                    npos += 1
+                    if npos > FIRE_NMIN:
+                        dt = min(dt * FIRE_FINC, dt_max)
+                        alpha *= FIRE_FALPHA
+                    if f2 > 0.0:
+                        backend.mix(alpha, alpha * math.sqrt(v2 / f2))
+                else:
+                    npos = 0
+                    dt = max(dt * FIRE_FDEC, 0.02 * dt_max)
+                    alpha = FIRE_ALPHA0
+                    backend.zero_velocity()
+            elif damping == "kinetic":
+                if ke < ke_prev:
+                    backend.zero_velocity()
+                    ke = 0.0
+                ke_prev = ke
+            if s >= 1.0 and residual < tol_f and kinetic < tol_k:
+                reason = "converged"
+                break
+            if step % every == 0:
+                fr = frame()
+                good_x = fr.x
+                history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
+                for ob in observers:
+                    ob(fr)
+            if progress is not None:
+                now = time.perf_counter()
+                if now - last_progress > 0.5:
+                    last_progress = now
+                    progress(Frame(step, t_sim, s, dt, None, residual, kinetic))
+    except KeyboardInterrupt:
+        reason = "interrupted"
+        message = f"interrupted at step {step}; the state reached so far is written"
+
+    xs, vs = backend.get_state()
+    if reason == "blowup":
+        xs, vs = good_x, np.zeros_like(good_x)
+    elif reason == "max_steps":
+        message = (f"not converged after {max_steps} steps (residual {residual:.3g} > {tol_f:g} or kinetic "
+                   f"{kinetic:.3g} > {tol_k:g}); raise solver.max_steps or --steps")
+    result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
+                         residual=residual, kinetic=kinetic, dt_stable=dt_stable,
+                         wall_s=time.perf_counter() - t0, message=message, history=history)
+    fr = Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True)
+    for ob in observers:
+        ob(fr)
+    return result

@@ -1,0 +1,104 @@
+"""Calibration of the hinge weight (``HINGE_C`` in morphsim/model.py) against the plate energy.
+
+A flat rectangle 1 x 0.5 is wrapped isometrically onto a cylinder of radius R; with ``rest1 = rest0``
+the sheet at s = 1 is the reference, so the bending energy should be the plate energy
+``mu h^3 kappa^2 / 6`` per unit area (D = mu h^3 / 3, incompressible) and the stretching energy ~0.
+
+Measured with ``HINGE_C = 1/3`` (all hinges, nothing excluded): E_b / plate = 2.3006 (curving x,
+cylinder axis along y, R = 0.5 and 1) and 2.2813 (curving y, R = 0.25 and 0.5) on the Delaunay mesh
+below (4530 triangles); 1.96-1.99 on
+an equilateral mesh (theory: exactly 2 for equilateral triangles, the missing ~1.5 % are the
+boundary triangles with fewer hinges).  The discrete-shells sum ``sum_e theta_e^2 |e|^2 / (A1 + A2)``
+is ``kappa^2 * area`` on an equilateral mesh (only the edge family across the curvature bends, with
+``theta = kappa * height``), so the continuum-matched constant is 1/6 there and ~1/3 / 2.29 = 0.1455
+on isotropic Delaunay meshes (mesh irregularity raises the sum by ~15 %).
+"""
+import math
+
+import numpy as np
+import pytest
+import triangle
+
+from kernels import reference as R
+from morphsim.model import HINGE_C, build_model
+
+H = 0.01
+
+
+def rectangle_mesh(a=1.0, b=0.5, ell=0.02):
+    """Quality Delaunay mesh (min angle 30, max area of the equilateral triangle of edge ell)."""
+    nx, ny = int(round(a / ell)), int(round(b / ell))
+    xs, ys = np.linspace(-a / 2, a / 2, nx + 1), np.linspace(-b / 2, b / 2, ny + 1)
+    bd = np.concatenate([np.c_[xs[:-1], np.full(nx, -b / 2)], np.c_[np.full(ny, a / 2), ys[:-1]],
+                         np.c_[xs[::-1][:-1], np.full(nx, b / 2)], np.c_[np.full(ny, -a / 2), ys[::-1][:-1]]])
+    k = len(bd)
+    seg = np.stack([np.arange(k), (np.arange(k) + 1) % k], 1)
+    tri = triangle.triangulate({"vertices": bd, "segments": seg}, f"pq30a{math.sqrt(3) / 4 * ell ** 2:.10f}")
+    return tri["vertices"], tri["triangles"]
+
+
+def equilateral_mesh(a=1.0, b=0.5, ell=0.02):
+    hh = ell * math.sqrt(3) / 2
+    nx, ny = int(round(a / ell)), int(round(b / hh))
+    j, i = np.meshgrid(np.arange(ny + 1), np.arange(nx + 1), indexing="ij")
+    X = np.stack([(i + 0.5 * (j % 2)) * ell, j * hh], -1).reshape(-1, 2)
+    X = X - X.mean(0)
+    T = triangle.triangulate({"vertices": X}, "")["triangles"]
+    e1, e2 = X[T[:, 1]] - X[T[:, 0]], X[T[:, 2]] - X[T[:, 0]]
+    T = T[0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) > 1e-3 * ell ** 2]     # drop hull slivers
+    return X, T
+
+
+def wrap(X, radius, axis):
+    """Isometric map onto a cylinder curving the reference coordinate ``axis`` (0: x, 1: y)."""
+    u, w = X[:, axis], X[:, 1 - axis]
+    x = np.zeros((len(X), 3))
+    x[:, axis] = radius * np.sin(u / radius)
+    x[:, 1 - axis] = w
+    x[:, 2] = radius * (1.0 - np.cos(u / radius))
+    return x
+
+
+def cylinder_ratio(X, T, radius, axis, stretch="springs"):
+    rest0 = np.linalg.norm(X[np.roll(T, -1, 1)] - X[T], axis=-1)
+    model = build_model(X, T, rest0.copy(), thickness=H, stretch=stretch)
+    x = wrap(X, radius, axis)
+    eb = R.bend_energy(model, x, 1.0)
+    es = R.stretch_energy(model, x, 1.0)
+    plate = model.mu * H ** 3 / radius ** 2 / 6.0 * model.area_ref.sum()
+    return eb / plate, es / eb
+
+
+@pytest.fixture(scope="module")
+def delaunay():
+    X, T = rectangle_mesh()
+    assert 4000 < len(T) < 5000
+    return X, T
+
+
+@pytest.mark.parametrize("axis,radius", [(0, 0.5), (0, 1.0), (1, 0.25), (1, 0.5)])
+def test_cylinder_bending_matches_plate_energy(delaunay, axis, radius):
+    X, T = delaunay
+    ratio, _ = cylinder_ratio(X, T, radius, axis)
+    measured_c = HINGE_C / ratio
+    assert abs(ratio - 1.0) < 0.05, (
+        f"bend / plate energy = {ratio:.4f} with HINGE_C = {HINGE_C:.4f}; "
+        f"the calibrated constant is {measured_c:.4f}")
+
+
+@pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
+@pytest.mark.parametrize("axis,radius", [(0, 0.5), (1, 0.25)])
+def test_cylinder_is_not_stretched(delaunay, axis, radius, stretch):
+    X, T = delaunay
+    _, stretch_over_bend = cylinder_ratio(X, T, radius, axis, stretch)
+    # only the chord-vs-arc strain (kappa ell)^2 / 24 remains
+    assert 0 <= stretch_over_bend < 1e-3
+
+
+@pytest.mark.parametrize("axis,radius", [(0, 0.5), (1, 0.25)])
+def test_equilateral_mesh_hinge_sum(axis, radius):
+    """On equilateral triangles sum theta^2 |e|^2 / (A1 + A2) = kappa^2 area (less the boundary
+    triangles' missing hinges), i.e. E_b / plate = 6 HINGE_C, whatever HINGE_C is."""
+    X, T = equilateral_mesh()
+    ratio, _ = cylinder_ratio(X, T, radius, axis)
+    assert 0.97 < ratio / (6.0 * HINGE_C) < 1.0

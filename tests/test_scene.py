@@ -1,0 +1,105 @@
+"""Scene validation: every user error names the key path, the value and what is allowed; the CLI
+exits with status 2 and no traceback."""
+import copy
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from morphsim.scene import SceneError, load_scene, parse_scene
+
+BASE = yaml.safe_load(open("scenes/spirals.yaml"))
+
+
+def _with(path, value):
+    raw = copy.deepcopy(BASE)
+    d = raw
+    keys = path.split(".")
+    for k in keys[:-1]:
+        d = d[int(k)] if isinstance(d, list) else d.setdefault(k, {})
+    if value is KeyError:
+        del d[keys[-1]]
+    elif isinstance(d, list):
+        d[int(keys[-1])] = value
+    else:
+        d[keys[-1]] = value
+    return raw
+
+
+def test_shipped_scenes_are_valid():
+    s = load_scene("scenes/spirals.yaml")
+    assert s.name == "spirals" and set(s.patterns) == {"A", "B"}
+    assert s.solver["backend"] == "taichi" and s.model["metric"] == "edge"
+    assert s.output["dir"].endswith("spirals")
+    assert s.regions["A"] == (-0.8, 0.0)
+    c = load_scene("scenes/cone.yaml")
+    assert c.regions["A"] == (0.0, 0.0) and not c.interfaces
+
+
+@pytest.mark.parametrize("path, value, expect", [
+    ("material.lambda_par", -0.9, r"material.lambda_par = -0.9: must be > 0"),
+    ("material.thickness", "thin", r"material.thickness = 'thin': expected a number"),
+    ("material.colour", 3, r"material.colour: unknown key; allowed keys: lambda_par"),
+    ("domain", {"square": {"side": 1}}, r"domain = .*expected exactly one of: disc, rectangle"),
+    ("domain.disc.radius", 0, r"domain.disc.radius = 0: must be > 0"),
+    ("mesh.edge", 5.0, r"mesh.edge = 5.0: must be well below the domain size"),
+    ("patterns.A.kind", "hexagon", r"patterns.A.kind = 'hexagon': allowed: circle, radial, log_spiral"),
+    ("patterns.A.alpha", KeyError, r"patterns.A.alpha: missing \(required for kind 'log_spiral'\)"),
+    ("patterns.B.alpha", 1.0, r"patterns.B.alpha: not used by kind 'circle'"),
+    ("patterns.A.buckle", "sideways", r"patterns.A.buckle = 'sideways': allowed: up, down"),
+    ("interfaces.0.family", "diagonal", r"interfaces\[0\].family = 'diagonal': allowed: bisector"),
+    ("interfaces.0.between", ["A", "C"], r"interfaces\[0\].between\[1\] = 'C': unknown pattern; defined: A, B"),
+    ("interfaces.0.through", [3.0, 0.0], r"interfaces\[0\].through = \[3.0, 0.0\]: must lie inside the domain"),
+    ("regions.A", [2.0, 2.0], r"regions.A = \[2.0, 2.0\]: the region seed must lie inside the domain"),
+    ("solver.backend", "cuda", r"solver.backend = 'cuda': allowed: taichi, warp"),
+    ("solver.precision", "f16", r"solver.precision = 'f16': allowed: f64, f32"),
+    ("solver.max_steps", 1.5, r"solver.max_steps = 1.5: expected an integer"),
+    ("output.every", 0, r"output.every = 0: must be >= 1"),
+    ("output.record", "yes", r"output.record = 'yes': expected true or false"),
+    ("model.metric", "vertex", r"model.metric = 'vertex': allowed: edge, centroid"),
+])
+def test_bad_values_name_key_value_and_allowed(path, value, expect):
+    with pytest.raises(SceneError, match=expect):
+        parse_scene(_with(path, value))
+
+
+def test_axisymmetric_expression_checked():
+    raw = _with("patterns.A", {"kind": "axisymmetric", "alpha_of_r": "r**1.5 + foo"})
+    with pytest.raises(SceneError, match=r"patterns.A.alpha_of_r = 'r\*\*1.5 \+ foo': unknown name 'foo'"):
+        parse_scene(raw)
+    raw = _with("patterns.A", {"kind": "axisymmetric", "alpha_of_r": "1/r"})
+    with pytest.raises(SceneError, match="finite angle"):
+        parse_scene(raw)
+    ok = parse_scene(_with("patterns.A", {"kind": "axisymmetric", "alpha_of_r": "r**1.5", "center": [-0.4, 0]}))
+    assert ok.patterns["A"].alpha_of_r == "r**1.5"
+
+
+def test_missing_interfaces_for_two_patterns():
+    with pytest.raises(SceneError, match="interfaces: missing; 2 patterns need"):
+        parse_scene(_with("interfaces", KeyError))
+
+
+def test_cli_bad_scene_exit_2_without_traceback(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(_with("material.lambda_par", 0)))
+    r = subprocess.run([sys.executable, "-m", "morphsim.cli", "scene", str(bad)], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "material.lambda_par = 0: must be > 0" in r.stderr
+    assert "Traceback" not in r.stderr
+    r = subprocess.run([sys.executable, "-m", "morphsim.cli", "scene", str(tmp_path / "nope.yaml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "not found" in r.stderr
+    bad.write_text("name: [unclosed\n")
+    r = subprocess.run([sys.executable, "-m", "morphsim.cli", "validate", str(bad)], capture_output=True, text=True)
+    assert r.returncode == 2 and "not valid YAML" in r.stderr
+
+
+def test_cli_validate_is_lean():
+    """Validating a scene imports neither a kernel framework nor rerun, scipy or the mesher."""
+    code = ("import sys; from morphsim.cli import main; rc = main(['validate', 'scenes/spirals.yaml']); "
+            "bad = [m for m in ('taichi', 'warp', 'rerun', 'scipy', 'triangle', 'matplotlib') if m in sys.modules]; "
+            "print('LOADED', bad); sys.exit(rc)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "LOADED []" in r.stdout
