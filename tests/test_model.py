@@ -6,12 +6,13 @@ the sheet at s = 1 is the reference, so the bending energy should be the plate e
 
 Measured with ``HINGE_C = 1/3`` (all hinges, nothing excluded): E_b / plate = 2.3006 (curving x,
 cylinder axis along y, R = 0.5 and 1) and 2.2813 (curving y, R = 0.25 and 0.5) on the Delaunay mesh
-below (4530 triangles); 1.96-1.99 on
-an equilateral mesh (theory: exactly 2 for equilateral triangles, the missing ~1.5 % are the
-boundary triangles with fewer hinges).  The discrete-shells sum ``sum_e theta_e^2 |e|^2 / (A1 + A2)``
-is ``kappa^2 * area`` on an equilateral mesh (only the edge family across the curvature bends, with
-``theta = kappa * height``), so the continuum-matched constant is 1/6 there and ~1/3 / 2.29 = 0.1455
-on isotropic Delaunay meshes (mesh irregularity raises the sum by ~15 %).
+below (4530 triangles); 1.96-1.99 on an equilateral mesh (theory: exactly 2 for equilateral
+triangles, the missing ~1.5 % are the boundary triangles with fewer hinges).  On equilateral
+triangles of height ``h_t`` a hinge whose edge normal makes the angle phi with the curving direction
+has ``theta = kappa h_t (cos^2 phi - sin^2 phi / 3)``, whose square averages to ``kappa^2 h_t^2 / 3``
+over the three edge directions, so ``sum_e theta_e^2 |e|^2 / (A1 + A2) = kappa^2 * area``: the
+continuum-matched constant is 1/6 there and 1/3 / 2.29 = 0.1455 on isotropic Delaunay meshes (mesh
+irregularity raises the sum by ~15 %).
 """
 import math
 
