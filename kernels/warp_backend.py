@@ -9,8 +9,13 @@ test oracle.  One step is four launches and one 5-float copy:
 3. ``step_update``: one thread per vertex gathers its corners through the model's CSR maps (no float
    atomics on forces), does ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and adds its
    share of ``[kinetic, power, fnorm2, vnorm2, fmax]`` to a small float64 array (atomic add / max);
-4. on CUDA only, ``stats_finalize`` folds the partial rows of that array (threads add into row
-   ``i % P`` to spread the atomic contention over ``P`` addresses) into the 5 returned numbers.
+4. ``stats_finalize`` (one thread) folds the partial rows of that array (threads add into row
+   ``i % P``, P = 64 on CUDA, to spread the atomic contention; 1 on CPU) into the 5 returned numbers
+   and zeroes them for the next step.
+
+Launches are recorded once (``wp.launch(..., record_cmd=True)``) and replayed with only the scalar
+parameters updated, which cuts the Python launch overhead (~65 us -> ~20 us per launch), what
+dominates a step on a GPU for meshes of this size.
 
 Precision: :func:`build_kernels` is a factory that defines every ``wp.func`` / ``wp.kernel`` for one
 scalar type (``wp.float64`` or ``wp.float32``) as closures over that type and its vector / matrix types,
@@ -22,7 +27,8 @@ precisions.
 Warp's CPU backend runs each kernel on one thread: ``threads`` is accepted for the common interface and
 ignored.  The same kernels run on ``device="cuda"`` / ``"cuda:0"``.
 
-``python -m kernels.warp_backend`` prints compile times and throughput for the 20k-triangle disc.
+``python -m kernels.warp_backend [cpu|cuda]`` prints kernel-load times and step throughput on the
+benchmark disc (``Disc(1).boundary(0.02)``, ``triangle`` options ``'pq30a0.00017'``: 29,135 triangles).
 """
 # no ``from __future__ import annotations``: Warp evaluates the closure-typed annotations
 import numpy as np
@@ -244,6 +250,22 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         wp.atomic_max(partial, r, 4, f2)
 
     @kernel
+    def stats_finalize(partial: wp.array2d(dtype=wp.float64), stats: wp.array(dtype=wp.float64)):
+        # one thread: fold the P partial rows into [kinetic, power, fnorm2, vnorm2, max |f|] and
+        # zero them for the next step
+        for k in range(4):
+            acc = wp.float64(0.0)
+            for r in range(partial.shape[0]):
+                acc += partial[r, k]
+                partial[r, k] = wp.float64(0.0)
+            stats[k] = acc
+        fmax2 = wp.float64(0.0)
+        for r in range(partial.shape[0]):
+            fmax2 = wp.max(fmax2, partial[r, 4])
+            partial[r, 4] = wp.float64(0.0)
+        stats[4] = wp.sqrt(fmax2)
+
+    @kernel
     def mix(v: wp.array(dtype=vec3), f: wp.array(dtype=vec3), alpha: scalar, beta: scalar):
         # FIRE: v <- (1 - alpha) v + beta f
         i = wp.tid()
@@ -253,23 +275,10 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
     K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
     for k in (tri_forces_springs, tri_forces_nh, hinge_forces, tri_energy_springs, tri_energy_nh,
-              hinge_energy, gather_forces, step_update, mix):
+              hinge_energy, gather_forces, step_update, stats_finalize, mix):
         setattr(K, k.func.__name__, k)
     _KERNELS[precision] = K
     return K
-
-
-@wp.kernel(enable_backward=False)
-def _stats_finalize(partial: wp.array2d(dtype=wp.float64), stats: wp.array(dtype=wp.float64)):
-    # one thread: fold the P partial rows into [kinetic, power, fnorm2, vnorm2, max |f|]
-    acc = wp.vec4d()
-    fmax2 = wp.float64(0.0)
-    for r in range(partial.shape[0]):
-        acc += wp.vec4d(partial[r, 0], partial[r, 1], partial[r, 2], partial[r, 3])
-        fmax2 = wp.max(fmax2, partial[r, 4])
-    for k in range(4):
-        stats[k] = acc[k]
-    stats[4] = wp.sqrt(fmax2)
 
 
 class WarpBackend:
@@ -283,7 +292,7 @@ class WarpBackend:
         self.model = model
         self.K = K = build_kernels(precision)
         self.precision = precision
-        dev = wp.get_device("cuda" if device == "cuda" else device)
+        dev = wp.get_device(device)                 # "cpu", "cuda", "cuda:0", ...
         self._dev = dev
         self.device = str(dev.alias)
         self.threads = threads          # Warp's CPU backend is single-threaded per kernel: ignored
@@ -327,6 +336,7 @@ class WarpBackend:
         self._rows = 64 if dev.is_cuda else 1
         self.partial = wp.zeros((self._rows, 5), dtype=wp.float64, device=dev)
         self.stats = wp.zeros(5, dtype=wp.float64, device=dev)
+        self._record_launches()             # loads (compiles or reads from cache) the kernels
 
     # ------------------------------------------------------------------ state
     def set_state(self, x, v):
@@ -338,60 +348,66 @@ class WarpBackend:
         return self.x.numpy().astype(np.float64), self.v.numpy().astype(np.float64)
 
     # ------------------------------------------------------------------ launches
-    def _corner_forces(self, s):
+    def _record_launches(self):
+        """Record every launch once (``record_cmd=True``: replaying costs a fraction of ``wp.launch``'s
+        Python overhead); per call only the scalars ``s``, ``dt``, ``gamma``, ``alpha``, ``beta`` change."""
         K, dev = self.K, self._dev
+
+        def record(kernel, dim, inputs):
+            return wp.launch(kernel, dim, inputs=inputs, device=dev, record_cmd=True)
+
         if self.springs:
-            wp.launch(K.tri_forces_springs, self.m, device=dev,
-                      inputs=[self.x, self.T, self.rest0, self.rest1, self.spring_c, s, self.tri_f])
+            tri_args = [self.x, self.T, self.rest0, self.rest1, self.spring_c, 0.0]
+            tri_f, tri_e = K.tri_forces_springs, K.tri_energy_springs
         else:
-            wp.launch(K.tri_forces_nh, self.m, device=dev,
-                      inputs=[self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, s,
-                              self.tri_f])
+            tri_args = [self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, 0.0]
+            tri_f, tri_e = K.tri_forces_nh, K.tri_energy_nh
+        hinge_args = [self.x, self.hinges, self.w0, self.w1, 0.0]
+        gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f]
+        # corner-force launches, parameter "s"
+        self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
+        self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]
         if self.nh:
-            wp.launch(K.hinge_forces, self.nh, device=dev,
-                      inputs=[self.x, self.hinges, self.w0, self.w1, s, self.hinge_f])
+            self._corner_cmds.append(record(K.hinge_forces, self.nh, hinge_args + [self.hinge_f]))
+            self._energy_cmds.append(record(K.hinge_energy, self.nh, hinge_args + [self.hinge_e]))
+        self._gather_cmd = record(K.gather_forces, self.n, gather_args + [self.f_eval])
+        self._update_cmd = record(K.step_update, self.n,
+                                  gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])
+        self._finalize_cmd = record(K.stats_finalize, 1, [self.partial, self.stats])
+        self._mix_cmd = record(K.mix, self.n, [self.v, self.f, 0.0, 0.0])
+
+    @staticmethod
+    def _run(cmds, s):
+        for c in cmds:
+            c.set_param_by_name("s", s)
+            c.launch()
 
     def forces(self, s):
-        s = float(s)
-        self._corner_forces(s)
-        wp.launch(self.K.gather_forces, self.n, device=self._dev,
-                  inputs=[self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx,
-                          self.hinge_f, self.f_eval])
+        self._run(self._corner_cmds, float(s))
+        self._gather_cmd.launch()
         return self.f_eval.numpy().astype(np.float64)
 
     def energies(self, s):
-        s, K, dev = float(s), self.K, self._dev
-        if self.springs:
-            wp.launch(K.tri_energy_springs, self.m, device=dev,
-                      inputs=[self.x, self.T, self.rest0, self.rest1, self.spring_c, s, self.tri_e])
-        else:
-            wp.launch(K.tri_energy_nh, self.m, device=dev,
-                      inputs=[self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, s,
-                              self.tri_e])
-        eb = 0.0
-        if self.nh:
-            wp.launch(K.hinge_energy, self.nh, device=dev,
-                      inputs=[self.x, self.hinges, self.w0, self.w1, s, self.hinge_e])
-            eb = float(np.sum(self.hinge_e.numpy(), dtype=np.float64))
-        return float(np.sum(self.tri_e.numpy(), dtype=np.float64)), eb
+        self._run(self._energy_cmds, float(s))
+        es = float(np.sum(self.tri_e.numpy(), dtype=np.float64))
+        eb = float(np.sum(self.hinge_e.numpy(), dtype=np.float64)) if self.nh else 0.0
+        return es, eb
 
     def step(self, s, dt, gamma):
-        dev = self._dev
-        self._corner_forces(float(s))
-        self.partial.zero_()
-        wp.launch(self.K.step_update, self.n, device=dev,
-                  inputs=[self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx,
-                          self.hinge_f, self.mass, float(dt), float(gamma), self.x, self.v, self.f,
-                          self.partial])
-        if self._rows == 1:
-            out = self.partial.numpy()[0].astype(np.float64)
-            out[4] = np.sqrt(out[4])
-            return out
-        wp.launch(_stats_finalize, 1, device=dev, inputs=[self.partial, self.stats])
-        return self.stats.numpy()
+        self._run(self._corner_cmds, float(s))
+        u = self._update_cmd
+        u.set_param_by_name("dt", float(dt))
+        u.set_param_by_name("gamma", float(gamma))
+        u.launch()
+        self._finalize_cmd.launch()
+        # the one device -> host copy of a step (5 float64); copied: on CPU .numpy() is a view
+        return self.stats.numpy().copy()
 
     def mix(self, alpha, beta):
-        wp.launch(self.K.mix, self.n, device=self._dev, inputs=[self.v, self.f, float(alpha), float(beta)])
+        c = self._mix_cmd
+        c.set_param_by_name("alpha", float(alpha))
+        c.set_param_by_name("beta", float(beta))
+        c.launch()
 
     def zero_velocity(self):
         self.v.zero_()
@@ -417,27 +433,28 @@ def _disc_model(spacing=0.02, opts="pq30a0.00017", stretch="springs"):
 
 
 def _benchmark(device="cpu", steps=200):
-    import os
-    import tempfile
+    """Construction (= kernel load: compile on a cold Warp cache, else cache read) and step throughput."""
     import time
     for stretch in ("springs", "neo_hookean"):
         model = _disc_model(stretch=stretch)
         for precision in ("f64", "f32"):
+            t0 = time.perf_counter()
             B = WarpBackend(model, device=device, precision=precision)
+            load = time.perf_counter() - t0
             rng = np.random.default_rng(0)
             x = np.concatenate([model.X, 1e-3 * rng.standard_normal((model.n_vertices, 1))], 1)
             B.set_state(x, np.zeros_like(x))
-            t0 = time.perf_counter()
-            B.step(0.5, 1e-4, 1.0)
+            for _ in range(5):
+                B.step(0.5, 1e-4, 1.0)
             wp.synchronize_device(B._dev)
-            first = time.perf_counter() - t0
             t0 = time.perf_counter()
             for _ in range(steps):
                 B.step(0.5, 1e-4, 1.0)
             wp.synchronize_device(B._dev)
             dt = (time.perf_counter() - t0) / steps
-            print(f"{stretch:12s} {precision}  m={model.n_triangles}  first step {first:7.3f} s  "
-                  f"step {dt * 1e3:8.3f} ms  {model.n_triangles / dt:.3e} triangle-steps/s")
+            print(f"{B.device} {stretch:12s} {precision}  n={model.n_vertices} m={model.n_triangles} "
+                  f"H={len(model.hinges)}  construct {load:6.3f} s  step {dt * 1e3:7.3f} ms  "
+                  f"{model.n_triangles / dt:.3e} triangle-steps/s", flush=True)
 
 
 if __name__ == "__main__":

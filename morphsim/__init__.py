@@ -20,7 +20,7 @@ _EXPORTS = {
     # interfaces (interface.py)
     "trace_interface": "interface", "Interface": "interface",
     # cones (cone.py) and crease curvature (curvature.py)
-    "cone": "cone", "flat_spiral_alpha": "cone", "two_cone_isometry": "cone",
+    "cone": "cones", "flat_spiral_alpha": "cones", "two_cone_isometry": "cones",
     "crease_gc": "curvature", "geodesic_curvature": "curvature",
 }
 

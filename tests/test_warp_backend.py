@@ -18,6 +18,7 @@ from morphsim.model import build_model                 # noqa: E402
 
 RTOL = {"f64": 1e-10, "f32": 1e-4}
 S_VALUES = (0.0, 0.5, 1.0)
+DEVICES = ["cpu"] + (["cuda:0"] if wp.is_cuda_available() else [])
 
 
 def _disc_mesh():
@@ -72,11 +73,12 @@ def _close_stats(got, want, rtol):
     assert abs(got[1] - want[1]) <= rtol * np.sqrt(want[2] * want[3]), (got[1], want[1])
 
 
+@pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("precision", ["f64", "f32"])
-def test_forces_and_energies_match_reference(model, state, precision):
+def test_forces_and_energies_match_reference(model, state, precision, device):
     x, v = state
-    B = WarpBackend(model, device="cpu", precision=precision)
-    assert (B.name, B.device, B.precision) == ("warp", "cpu", precision)
+    B = WarpBackend(model, device=device, precision=precision)
+    assert (B.name, B.device, B.precision) == ("warp", device, precision)
     B.set_state(x, v)
     rtol = RTOL[precision]
     assert np.all(R.hinge_angle(x, model.hinges) ** 2 > 0)
@@ -105,13 +107,14 @@ def test_forces_are_minus_gradient_of_own_energy(model, state):
             B.set_state(x - h * d, np.zeros_like(x))
             em = sum(B.energies(s))
             fd = -(ep - em) / (2 * h)
-            assert abs(fd - np.sum(f * d)) <= 1e-6 * np.linalg.norm(f), (fd, np.sum(f * d))
+            assert abs(fd - np.sum(f * d)) <= 1e-8 * np.linalg.norm(f), (fd, np.sum(f * d))
 
 
+@pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("precision", ["f64", "f32"])
-def test_step_matches_reference(model, state, precision):
+def test_step_matches_reference(model, state, precision, device):
     x, v = state
-    B = load_backend("warp")(model, device="cpu", precision=precision)
+    B = load_backend("warp")(model, device=device, precision=precision)
     B.set_state(x, v)
     rtol = RTOL[precision]
     xr, vr = x, v
@@ -156,3 +159,41 @@ def test_bad_precision():
     with pytest.raises(ValueError):
         from kernels.warp_backend import build_kernels
         build_kernels("f16")
+
+
+def test_partial_stat_rows(model, state):
+    """The CUDA layout of the step reductions (64 partial rows folded by stats_finalize), run on CPU."""
+    x, v = state
+    B = WarpBackend(model, device="cpu", precision="f64")
+    B._rows = 64
+    B.partial = wp.zeros((64, 5), dtype=wp.float64, device=B._dev)
+    B._record_launches()
+    B.set_state(x, v)
+    xr, vr = x, v
+    for _ in range(2):                                 # the partial rows are zeroed between steps
+        stats = B.step(0.3, 1e-3, 1.0)
+        xr, vr, fr, sr = R.step(model, xr, vr, None, 0.3, 1e-3, 1.0)
+        _close_stats(stats, sr, 1e-10)
+
+
+def test_stats_are_copies(model, state):
+    x, v = state
+    B = WarpBackend(model, device="cpu", precision="f64")
+    B.set_state(x, v)
+    s1 = B.step(0.5, 1e-3, 0.0)
+    keep = s1.copy()
+    B.step(0.5, 1e-3, 0.0)
+    np.testing.assert_array_equal(s1, keep)
+
+
+@pytest.mark.parametrize("precision", ["f64", "f32"])
+def test_cuda_code_compiles(precision, tmp_path):
+    """CUDA codegen + NVRTC to PTX for sm_90, so the GPU path is compile-checked on CPU-only machines."""
+    from kernels.warp_backend import build_kernels
+    wp.init()
+    runtime = wp._src.context.runtime
+    if not runtime.is_cuda_enabled or 90 not in (runtime.nvrtc_supported_archs or ()):
+        pytest.skip("this Warp build cannot compile CUDA for sm_90")
+    out = wp.compile_aot_module(build_kernels(precision).module, arch=90, module_dir=str(tmp_path),
+                                use_ptx=True)
+    assert out and all(p.exists() for p in out)

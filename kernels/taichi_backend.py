@@ -1,0 +1,423 @@
+"""Taichi backend of the shell forces and the damped step (interface: ``kernels/__init__.py``).
+
+The energy is the one of ``morphsim/model.py``; ``kernels/reference.py`` is its NumPy twin and the
+test oracle (its docstring has the hinge-angle sign and the gradient formulas used here).
+
+One ``step`` is one kernel launch with three parallel loops (Taichi runs them in order):
+
+1. per triangle: the three stretch corner forces into ``tri_f[3 t + k]`` (springs *or* neo-Hookean,
+   chosen with ``ti.static`` at construction, so only the model's mode is compiled);
+2. per hinge: the four bending corner forces ``-2 w(s) theta dtheta/dx`` into ``hinge_f[4 e + j]``;
+3. per vertex: gather the corners through the CSR maps (no float atomics on forces), the damped
+   symplectic Euler update ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and the
+   reductions ``[kinetic, power, fnorm2, vnorm2, fmax]`` (float64 in both precisions; Taichi turns the
+   global ``+=`` / ``atomic_max`` into thread-local accumulators, one atomic per thread).
+
+The statistics come back as the kernel's return value (no extra launch or copy).
+
+``ti.init`` is global to the process: constructing a backend (re)initialises Taichi with its device,
+precision and thread count, which frees the fields of every earlier instance; an earlier instance then
+raises ``RuntimeError`` when used.  Kernels are cached on disk (``offline_cache=True``).
+
+``python -m kernels.taichi_backend [threads]`` prints compile times and throughput for a 20k-triangle
+disc.
+"""
+# no ``from __future__ import annotations``: Taichi evaluates the annotations
+
+import os
+
+import numpy as np
+import taichi as ti
+
+__all__ = ["TaichiBackend"]
+
+_PRECISIONS = {"f64": (ti.f64, np.float64), "f32": (ti.f32, np.float32)}
+_GENERATION = [0]          # bumped at every ti.init: older backends are invalid
+
+vec5 = ti.types.vector(5, ti.f64)
+vec2 = ti.types.vector(2, ti.f64)
+
+
+# Cephes' atan (|error| < 2.3e-16 relative on [0, 1], checked against numpy.arctan2 in the tests): 3x
+# faster than libm's atan2 in Taichi's CPU code, which made a third of the hinge kernel's time
+_ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
+           -1.228866684490136173410e2, -6.485021904942025371773e1)
+_ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
+           4.853903996359136964868e2, 1.945506571482613964425e2)
+_PI = 3.14159265358979323846
+
+
+@ti.func
+def fast_atan2(y, x):
+    """atan2(y, x) in (-pi, pi]: reduce to t = min/max in [0, 1] (and t -> (t - 1) / (t + 1) above 0.66,
+    adding pi/4), a rational minimax approximation there, then the octant fix-ups."""
+    a, b = ti.abs(y), ti.abs(x)
+    swap = a > b
+    lo, hi = ti.min(a, b), ti.max(a, b)
+    big = lo > 0.66 * hi
+    num = ti.select(big, lo - hi, lo)
+    den = ti.select(big, lo + hi, hi)
+    t = num / ti.select(den == 0.0, 1.0, den)
+    z = t * t
+    p = (((_ATAN_P[0] * z + _ATAN_P[1]) * z + _ATAN_P[2]) * z + _ATAN_P[3]) * z + _ATAN_P[4]
+    q = ((((z + _ATAN_Q[0]) * z + _ATAN_Q[1]) * z + _ATAN_Q[2]) * z + _ATAN_Q[3]) * z + _ATAN_Q[4]
+    r = t + t * z * p / q
+    r = ti.select(big, r + 0.25 * _PI, r)
+    r = ti.select(swap, 0.5 * _PI - r, r)
+    r = ti.select(x < 0.0, _PI - r, r)
+    return ti.select(y < 0.0, -r, r)
+
+
+@ti.data_oriented
+class TaichiBackend:
+    name = "taichi"
+
+    def __init__(self, model, device: str = "cpu", precision: str = "f64", threads=None, block_dim: int = 256):
+        if precision not in _PRECISIONS:
+            raise ValueError(f"precision = {precision!r}: allowed 'f64' or 'f32'")
+        if device not in ("cpu", "cuda"):
+            raise ValueError(f"device = {device!r}: allowed 'cpu' or 'cuda'")
+        self.device, self.precision = device, precision
+        self.fp, self.np_fp = _PRECISIONS[precision]
+        self.model = model
+        kw = dict(arch=ti.cpu if device == "cpu" else ti.cuda, default_fp=self.fp, default_ip=ti.i32,
+                  offline_cache=True, log_level=ti.WARN)
+        if device == "cpu":
+            kw["cpu_max_num_threads"] = int(threads) if threads else (os.cpu_count() or 1)
+        ti.init(**kw)
+        _GENERATION[0] += 1
+        self._generation = _GENERATION[0]
+
+        self.neo = model.stretch == "neo_hookean"
+        self.block_dim = int(block_dim)
+        self.vblock = int(block_dim)
+        self.n_vblocks = (model.n_vertices + self.vblock - 1) // self.vblock
+        n, m, H = model.n_vertices, model.n_triangles, len(model.hinges)
+        self.n, self.m, self.H = n, m, max(H, 1)
+        fp, F = self.fp, self.np_fp
+        V3 = ti.types.vector(3, fp)
+
+        def field(shape, dtype=fp):
+            return ti.field(dtype, shape=shape)
+
+        def vfield(k, shape, dtype=fp):
+            return ti.Vector.field(k, dtype, shape=shape)
+
+        # state and buffers
+        self.x, self.v, self.f, self.f_eval = (vfield(3, n) for _ in range(4))
+        self.mass = field(n)
+        self.tri_f = vfield(3, 3 * m)
+        self.hinge_f = vfield(3, 4 * self.H)
+        self.stats = ti.field(ti.f64, shape=5)
+        # topology and gather maps
+        self.T = vfield(3, m, ti.i32)
+        self.hinges = vfield(4, self.H, ti.i32)
+        self.tri_ptr, self.tri_idx = field(n + 1, ti.i32), field(3 * m, ti.i32)
+        self.hinge_ptr, self.hinge_idx = field(n + 1, ti.i32), field(4 * self.H, ti.i32)
+        # material
+        self.rest0, self.rest1 = vfield(3, m), vfield(3, m)
+        self.hinge_w0, self.hinge_w1 = field(self.H), field(self.H)
+
+        self.T.from_numpy(np.ascontiguousarray(model.T, dtype=np.int32))
+        self.rest0.from_numpy(model.rest0.astype(F))
+        self.rest1.from_numpy(model.rest1.astype(F))
+        self.mass.from_numpy(model.mass.astype(F))
+        self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
+        self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
+        hp = model.hinge_ptr.astype(np.int32)
+        self.hinge_ptr.from_numpy(hp)
+        hinges = np.zeros((self.H, 4), np.int32)
+        w0 = np.zeros(self.H, F)
+        w1 = np.zeros(self.H, F)
+        hidx = np.zeros(4 * self.H, np.int32)
+        if H:
+            hinges[:] = model.hinges
+            w0[:], w1[:] = model.hinge_w0, model.hinge_w1
+            hidx[:] = model.hinge_idx
+        self.hinges.from_numpy(hinges)
+        self.hinge_w0.from_numpy(w0)
+        self.hinge_w1.from_numpy(w1)
+        self.hinge_idx.from_numpy(hidx)
+        self.n_hinges = H
+        if self.neo:
+            self.Dinv = ti.Matrix.field(2, 2, fp, shape=m)
+            self.l2m = ti.Matrix.field(3, 3, fp, shape=m)
+            self.nh_k = field(m)                     # mu h area_ref
+            self.Dinv.from_numpy(model.Dinv.astype(F))
+            self.l2m.from_numpy(model.len2metric.astype(F))
+            self.nh_k.from_numpy((model.mu * model.thickness * model.area_ref).astype(F))
+        else:
+            self.spring_c = field(m)
+            self.spring_c.from_numpy(model.spring_c.astype(F))
+        self._V3 = V3
+
+    # ------------------------------------------------------------------------------ element physics
+    @ti.func
+    def _rest(self, t, s):
+        # L(s) = (1 - s) rest0 + s rest1
+        return (1.0 - s) * self.rest0[t] + s * self.rest1[t]
+
+    @ti.func
+    def _springs_corners(self, t, s, want_energy: ti.template()):
+        # E = sum_k c / 2 (l_k / L_k - 1)^2, edge k from T[t, k] to T[t, k+1]
+        L = self._rest(t, s)
+        c = self.spring_c[t]
+        i = self.T[t]
+        xa, xb, xc = self.x[i[0]], self.x[i[1]], self.x[i[2]]
+        e0, e1, e2 = xb - xa, xc - xb, xa - xc
+        l0, l1, l2 = e0.norm(), e1.norm(), e2.norm()
+        r0, r1, r2 = l0 / L[0] - 1.0, l1 / L[1] - 1.0, l2 / L[2] - 1.0
+        energy = 0.0
+        if ti.static(want_energy):
+            energy = 0.5 * c * (r0 * r0 + r1 * r1 + r2 * r2)
+        else:
+            # fe_k = dE/dl_k e_k / l_k is the gradient at the edge's end: corner k gets fe_k - fe_{k-1}
+            g0 = (c * r0 / (L[0] * l0)) * e0
+            g1 = (c * r1 / (L[1] * l1)) * e1
+            g2 = (c * r2 / (L[2] * l2)) * e2
+            self.tri_f[3 * t + 0] = g0 - g2
+            self.tri_f[3 * t + 1] = g1 - g0
+            self.tri_f[3 * t + 2] = g2 - g1
+        return energy
+
+    @ti.func
+    def _neo_corners(self, t, s, want_energy: ti.template()):
+        # E = mu h A / 2 (tr(g abar^-1) + det(abar) / det(g) - 3), g = F^T F, F = [x1-x0, x2-x0] Dinv
+        L = self._rest(t, s)
+        a = self.l2m[t] @ (L * L)                  # (abar11, abar12, abar22)
+        deta = a[0] * a[2] - a[1] * a[1]
+        B = ti.Matrix([[a[2], -a[1]], [-a[1], a[0]]]) / deta          # abar^-1
+        i = self.T[t]
+        x0 = self.x[i[0]]
+        d1, d2 = self.x[i[1]] - x0, self.x[i[2]] - x0
+        Dinv = self.Dinv[t]
+        Fm = ti.Matrix.cols([d1, d2]) @ Dinv                            # 3 x 2
+        g = Fm.transpose() @ Fm
+        detg = g[0, 0] * g[1, 1] - g[0, 1] * g[1, 0]
+        k = self.nh_k[t]
+        energy = 0.0
+        if ti.static(want_energy):
+            tr = B[0, 0] * g[0, 0] + 2.0 * B[0, 1] * g[0, 1] + B[1, 1] * g[1, 1]
+            energy = 0.5 * k * (tr + deta / detg - 3.0)
+        else:
+            ginv = ti.Matrix([[g[1, 1], -g[0, 1]], [-g[1, 0], g[0, 0]]]) / detg
+            S = B - (deta / detg) * ginv                                 # dPsi/dg
+            G = (k * (Fm @ S)) @ Dinv.transpose()                        # dE/d[x1-x0, x2-x0]
+            g1 = ti.Vector([G[0, 0], G[1, 0], G[2, 0]])
+            g2 = ti.Vector([G[0, 1], G[1, 1], G[2, 1]])
+            self.tri_f[3 * t + 0] = g1 + g2
+            self.tri_f[3 * t + 1] = -g1
+            self.tri_f[3 * t + 2] = -g2
+        return energy
+
+    @ti.func
+    def _tri(self, t, s, want_energy: ti.template()):
+        energy = 0.0
+        if ti.static(self.neo):
+            energy = self._neo_corners(t, s, want_energy)
+        else:
+            energy = self._springs_corners(t, s, want_energy)
+        return energy
+
+    @ti.func
+    def _hinge(self, e, s, want_energy: ti.template()):
+        # E_b = w(s) theta^2, theta = atan2((N1 x N2) . e / |e|, N1 . N2)
+        h = self.hinges[e]
+        x0, x1, x2, x3 = self.x[h[0]], self.x[h[1]], self.x[h[2]], self.x[h[3]]
+        ed = x1 - x0
+        le2 = ed.dot(ed)
+        le = ti.sqrt(le2)
+        N1 = ed.cross(x2 - x0)
+        N2 = (x0 - x1).cross(x3 - x1)
+        theta = fast_atan2(N1.cross(N2).dot(ed), N1.dot(N2) * le)
+        w = (1.0 - s) * self.hinge_w0[e] + s * self.hinge_w1[e]
+        energy = 0.0
+        if ti.static(want_energy):
+            energy = w * theta * theta
+        else:
+            c = -2.0 * w * theta                       # force = c dtheta/dx
+            g2 = (-le / N1.dot(N1)) * N1
+            g3 = (-le / N2.dot(N2)) * N2
+            a2 = (x2 - x0).dot(ed) / le2
+            a3 = (x3 - x0).dot(ed) / le2
+            self.hinge_f[4 * e + 0] = c * (-(1.0 - a2) * g2 - (1.0 - a3) * g3)
+            self.hinge_f[4 * e + 1] = c * (-a2 * g2 - a3 * g3)
+            self.hinge_f[4 * e + 2] = c * g2
+            self.hinge_f[4 * e + 3] = c * g3
+        return energy
+
+    @ti.func
+    def _corner_pass(self, s):
+        ti.loop_config(block_dim=self.block_dim)
+        for t in range(self.m):
+            self._tri(t, s, False)
+        ti.loop_config(block_dim=self.block_dim)
+        for e in range(self.n_hinges):
+            self._hinge(e, s, False)
+
+    @ti.func
+    def _gather(self, i):
+        acc = ti.Vector([0.0, 0.0, 0.0], dt=self.fp)
+        for k in range(self.tri_ptr[i], self.tri_ptr[i + 1]):
+            acc += self.tri_f[self.tri_idx[k]]
+        for k in range(self.hinge_ptr[i], self.hinge_ptr[i + 1]):
+            acc += self.hinge_f[self.hinge_idx[k]]
+        return acc
+
+    # ---------------------------------------------------------------------------------- kernels
+    @ti.kernel
+    def _k_step(self, s_: ti.f64, dt_: ti.f64, gamma_: ti.f64) -> vec5:
+        s = ti.cast(s_, self.fp)
+        dt = ti.cast(dt_, self.fp)
+        damp = ti.cast(1.0 / (1.0 + gamma_ * dt_), self.fp)
+        for k in ti.static(range(5)):
+            self.stats[k] = 0.0
+        self._corner_pass(s)
+        # vertices in blocks of VB: serial sums inside a block, one atomic per block and statistic
+        ti.loop_config(block_dim=1)
+        for b in range(self.n_vblocks):
+            acc = ti.Vector([0.0, 0.0, 0.0, 0.0], dt=ti.f64)      # kinetic, power, fnorm2, vnorm2
+            fmax2 = ti.cast(0.0, ti.f64)
+            for i in range(b * self.vblock, ti.min((b + 1) * self.vblock, self.n)):
+                fi = self._gather(i)
+                vi = (self.v[i] + (dt / self.mass[i]) * fi) * damp
+                self.x[i] += dt * vi
+                self.v[i] = vi
+                self.f[i] = fi
+                f64 = ti.cast(fi, ti.f64)
+                v64 = ti.cast(vi, ti.f64)
+                vv = v64.dot(v64)
+                ff = f64.dot(f64)
+                acc += ti.Vector([0.5 * ti.cast(self.mass[i], ti.f64) * vv, f64.dot(v64), ff, vv])
+                fmax2 = ti.max(fmax2, ff)
+            for k in ti.static(range(4)):
+                ti.atomic_add(self.stats[k], acc[k])
+            ti.atomic_max(self.stats[4], fmax2)
+        return vec5(self.stats[0], self.stats[1], self.stats[2], self.stats[3], ti.sqrt(self.stats[4]))
+
+    @ti.kernel
+    def _k_forces(self, s_: ti.f64):
+        s = ti.cast(s_, self.fp)
+        self._corner_pass(s)
+        ti.loop_config(block_dim=self.block_dim)
+        for i in range(self.n):
+            self.f_eval[i] = self._gather(i)
+
+    @ti.kernel
+    def _k_energies(self, s_: ti.f64) -> vec2:
+        s = ti.cast(s_, self.fp)
+        self.stats[0] = 0.0
+        self.stats[1] = 0.0
+        ti.loop_config(block_dim=self.block_dim)
+        for t in range(self.m):
+            self.stats[0] += ti.cast(self._tri(t, s, True), ti.f64)
+        ti.loop_config(block_dim=self.block_dim)
+        for e in range(self.n_hinges):
+            self.stats[1] += ti.cast(self._hinge(e, s, True), ti.f64)
+        return vec2(self.stats[0], self.stats[1])
+
+    @ti.kernel
+    def _k_mix(self, alpha_: ti.f64, beta_: ti.f64):
+        a = ti.cast(1.0 - alpha_, self.fp)
+        b = ti.cast(beta_, self.fp)
+        ti.loop_config(block_dim=self.block_dim)
+        for i in range(self.n):
+            self.v[i] = a * self.v[i] + b * self.f[i]
+
+    @ti.kernel
+    def _k_zero_velocity(self):
+        ti.loop_config(block_dim=self.block_dim)
+        for i in range(self.n):
+            self.v[i] = ti.Vector([0.0, 0.0, 0.0], dt=self.fp)
+
+    # ------------------------------------------------------------------------------- interface
+    def _check(self):
+        if self._generation != _GENERATION[0]:
+            raise RuntimeError("TaichiBackend: Taichi was re-initialised by a newer backend; "
+                               "this instance's fields are gone")
+
+    def set_state(self, x, v):
+        self._check()
+        x = np.asarray(x, dtype=np.float64).reshape(self.n, 3)
+        v = np.asarray(v, dtype=np.float64).reshape(self.n, 3)
+        self.x.from_numpy(x.astype(self.np_fp))
+        self.v.from_numpy(v.astype(self.np_fp))
+        self.f.fill(0.0)
+
+    def get_state(self):
+        self._check()
+        return (self.x.to_numpy().astype(np.float64), self.v.to_numpy().astype(np.float64))
+
+    def forces(self, s):
+        self._check()
+        self._k_forces(float(s))
+        return self.f_eval.to_numpy().astype(np.float64)
+
+    def energies(self, s):
+        self._check()
+        e = self._k_energies(float(s))
+        return float(e[0]), float(e[1])
+
+    def step(self, s, dt, gamma):
+        self._check()
+        return np.asarray(self._k_step(float(s), float(dt), float(gamma)), dtype=np.float64)
+
+    def mix(self, alpha, beta):
+        self._check()
+        self._k_mix(float(alpha), float(beta))
+
+    def zero_velocity(self):
+        self._check()
+        self._k_zero_velocity()
+
+
+# ---------------------------------------------------------------------- benchmark (python -m ...)
+def _disc_model(spacing=0.02, opts="pq30a0.00025", stretch="springs"):
+    import triangle
+
+    from morphsim.domain import Disc
+    from morphsim.model import build_model
+    b = Disc(1.0).boundary(spacing)
+    k = len(b)
+    seg = np.stack([np.arange(k), (np.arange(k) + 1) % k], 1)
+    mesh = triangle.triangulate({"vertices": b, "segments": seg}, opts)
+    X, T = mesh["vertices"], mesh["triangles"]
+    rest0 = np.linalg.norm(X[np.roll(T, -1, 1)] - X[T], axis=-1)
+    return build_model(X, T, 1.1 * rest0, thickness=0.02, stretch=stretch)
+
+
+def _benchmark(device="cpu", threads=None, steps=300):
+    import time
+    for stretch in ("springs", "neo_hookean"):
+        model = _disc_model(stretch=stretch)
+        for precision in ("f64", "f32"):
+            t0 = time.perf_counter()
+            B = TaichiBackend(model, device=device, precision=precision, threads=threads)
+            init = time.perf_counter() - t0
+            rng = np.random.default_rng(0)
+            x = np.concatenate([model.X, 1e-3 * rng.standard_normal((model.n_vertices, 1))], 1)
+            B.set_state(x, np.zeros_like(x))
+            t0 = time.perf_counter()
+            B.step(0.5, 1e-4, 1.0)
+            first = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            B.forces(0.5)
+            B.energies(0.5)
+            B.mix(0.1, 0.0)
+            B.zero_velocity()
+            first_rest = time.perf_counter() - t0
+            for _ in range(20):
+                B.step(0.5, 1e-4, 1.0)
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                B.step(0.5, 1e-4, 1.0)
+            dt = (time.perf_counter() - t0) / steps
+            print(f"{stretch:12s} {precision} threads={threads} m={model.n_triangles} init {init:.2f} s  "
+                  f"first step {first:6.2f} s  other kernels {first_rest:5.2f} s  step {dt * 1e3:7.3f} ms  "
+                  f"{model.n_triangles / dt:.3e} triangle-steps/s", flush=True)
+
+
+if __name__ == "__main__":
+    import sys
+    _benchmark(threads=int(sys.argv[1]) if len(sys.argv) > 1 else None,
+               device=sys.argv[2] if len(sys.argv) > 2 else "cpu")
