@@ -8,12 +8,16 @@ One ``step`` is one kernel launch with three parallel loops (Taichi runs them in
 1. per triangle: the three stretch corner forces into ``tri_f[3 t + k]`` (springs *or* neo-Hookean,
    chosen with ``ti.static`` at construction, so only the model's mode is compiled);
 2. per hinge: the four bending corner forces ``-2 w(s) theta dtheta/dx`` into ``hinge_f[4 e + j]``;
-3. per vertex: gather the corners through the CSR maps (no float atomics on forces), the damped
-   symplectic Euler update ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and the
-   reductions ``[kinetic, power, fnorm2, vnorm2, fmax]`` (float64 in both precisions; Taichi turns the
-   global ``+=`` / ``atomic_max`` into thread-local accumulators, one atomic per thread).
+3. per block of ``block_dim`` vertices: gather the corners through the CSR maps (no float atomics),
+   the damped symplectic Euler update ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and
+   the block's partial ``[kinetic, power, fnorm2, vnorm2, max |f_i|^2]`` (float64 in both precisions);
+   a short serial pass then sums the blocks in a fixed order (deterministic statistics) straight into
+   a NumPy array passed to the kernel.
 
-The statistics come back as the kernel's return value (no extra launch or copy).
+Notes on speed (Taichi 1.7 CPU): every parallel loop sets ``ti.loop_config(block_dim=...)`` -- with the
+default, loops of ~10^4 items ran on one thread; a kernel's return value costs ~20 us per scalar in
+Taichi's Python layer, so the statistics go out through an external array instead; Taichi's CPU code is
+scalar SSE2 (generic x86-64 target), so the hinge loop (~150 flops, 5 divisions, an atan2) dominates.
 
 ``ti.init`` is global to the process: constructing a backend (re)initialises Taichi with its device,
 precision and thread count, which frees the fields of every earlier instance; an earlier instance then
@@ -34,12 +38,11 @@ __all__ = ["TaichiBackend"]
 _PRECISIONS = {"f64": (ti.f64, np.float64), "f32": (ti.f32, np.float32)}
 _GENERATION = [0]          # bumped at every ti.init: older backends are invalid
 
-vec5 = ti.types.vector(5, ti.f64)
 vec2 = ti.types.vector(2, ti.f64)
 
 
-# Cephes' atan (|error| < 2.3e-16 relative on [0, 1], checked against numpy.arctan2 in the tests): 3x
-# faster than libm's atan2 in Taichi's CPU code, which made a third of the hinge kernel's time
+# Cephes' atan (relative error < 2.3e-16, checked against numpy.arctan2 in the tests), branch-free:
+# ~15 % faster than libm's atan2 called from Taichi's CPU code, and the same code on every device
 _ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
            -1.228866684490136173410e2, -6.485021904942025371773e1)
 _ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
@@ -90,12 +93,9 @@ class TaichiBackend:
 
         self.neo = model.stretch == "neo_hookean"
         self.block_dim = int(block_dim)
-        self.vblock = int(block_dim)
-        self.n_vblocks = (model.n_vertices + self.vblock - 1) // self.vblock
         n, m, H = model.n_vertices, model.n_triangles, len(model.hinges)
         self.n, self.m, self.H = n, m, max(H, 1)
         fp, F = self.fp, self.np_fp
-        V3 = ti.types.vector(3, fp)
 
         def field(shape, dtype=fp):
             return ti.field(dtype, shape=shape)
@@ -108,7 +108,10 @@ class TaichiBackend:
         self.mass = field(n)
         self.tri_f = vfield(3, 3 * m)
         self.hinge_f = vfield(3, 4 * self.H)
-        self.stats = ti.field(ti.f64, shape=5)
+        self.stats = ti.field(ti.f64, shape=2)             # energies
+        self.vblock = int(block_dim)
+        self.n_vblocks = (n + self.vblock - 1) // self.vblock
+        self.partial = ti.Vector.field(5, ti.f64, shape=self.n_vblocks)
         # topology and gather maps
         self.T = vfield(3, m, ti.i32)
         self.hinges = vfield(4, self.H, ti.i32)
@@ -149,7 +152,6 @@ class TaichiBackend:
         else:
             self.spring_c = field(m)
             self.spring_c.from_numpy(model.spring_c.astype(F))
-        self._V3 = V3
 
     # ------------------------------------------------------------------------------ element physics
     @ti.func
@@ -235,15 +237,18 @@ class TaichiBackend:
         if ti.static(want_energy):
             energy = w * theta * theta
         else:
-            c = -2.0 * w * theta                       # force = c dtheta/dx
-            g2 = (-le / N1.dot(N1)) * N1
-            g3 = (-le / N2.dot(N2)) * N2
-            a2 = (x2 - x0).dot(ed) / le2
-            a3 = (x3 - x0).dot(ed) / le2
-            self.hinge_f[4 * e + 0] = c * (-(1.0 - a2) * g2 - (1.0 - a3) * g3)
-            self.hinge_f[4 * e + 1] = c * (-a2 * g2 - a3 * g3)
-            self.hinge_f[4 * e + 2] = c * g2
-            self.hinge_f[4 * e + 3] = c * g3
+            # force = c dtheta/dx (gradient formulas: kernels/reference.py)
+            c = -2.0 * w * theta
+            f2 = (-c * le / N1.dot(N1)) * N1
+            f3 = (-c * le / N2.dot(N2)) * N2
+            inv_le2 = 1.0 / le2
+            a2 = (x2 - x0).dot(ed) * inv_le2
+            a3 = (x3 - x0).dot(ed) * inv_le2
+            f1 = -a2 * f2 - a3 * f3
+            self.hinge_f[4 * e + 0] = -(f1 + f2 + f3)        # = -(1 - a2) f2 - (1 - a3) f3
+            self.hinge_f[4 * e + 1] = f1
+            self.hinge_f[4 * e + 2] = f2
+            self.hinge_f[4 * e + 3] = f3
         return energy
 
     @ti.func
@@ -266,18 +271,15 @@ class TaichiBackend:
 
     # ---------------------------------------------------------------------------------- kernels
     @ti.kernel
-    def _k_step(self, s_: ti.f64, dt_: ti.f64, gamma_: ti.f64) -> vec5:
+    def _k_step(self, s_: ti.f64, dt_: ti.f64, gamma_: ti.f64, out: ti.types.ndarray(dtype=ti.f64, ndim=1)):
         s = ti.cast(s_, self.fp)
         dt = ti.cast(dt_, self.fp)
         damp = ti.cast(1.0 / (1.0 + gamma_ * dt_), self.fp)
-        for k in ti.static(range(5)):
-            self.stats[k] = 0.0
         self._corner_pass(s)
-        # vertices in blocks of VB: serial sums inside a block, one atomic per block and statistic
+        # vertices in blocks: serial sums inside a block into its own row of `partial` (no atomics)
         ti.loop_config(block_dim=1)
         for b in range(self.n_vblocks):
-            acc = ti.Vector([0.0, 0.0, 0.0, 0.0], dt=ti.f64)      # kinetic, power, fnorm2, vnorm2
-            fmax2 = ti.cast(0.0, ti.f64)
+            acc = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)   # kinetic, power, |f|^2, |v|^2, max|f_i|^2
             for i in range(b * self.vblock, ti.min((b + 1) * self.vblock, self.n)):
                 fi = self._gather(i)
                 vi = (self.v[i] + (dt / self.mass[i]) * fi) * damp
@@ -288,12 +290,19 @@ class TaichiBackend:
                 v64 = ti.cast(vi, ti.f64)
                 vv = v64.dot(v64)
                 ff = f64.dot(f64)
-                acc += ti.Vector([0.5 * ti.cast(self.mass[i], ti.f64) * vv, f64.dot(v64), ff, vv])
-                fmax2 = ti.max(fmax2, ff)
-            for k in ti.static(range(4)):
-                ti.atomic_add(self.stats[k], acc[k])
-            ti.atomic_max(self.stats[4], fmax2)
-        return vec5(self.stats[0], self.stats[1], self.stats[2], self.stats[3], ti.sqrt(self.stats[4]))
+                acc += ti.Vector([0.5 * ti.cast(self.mass[i], ti.f64) * vv, f64.dot(v64), ff, vv, 0.0])
+                acc[4] = ti.max(acc[4], ff)
+            self.partial[b] = acc
+        # one serial pass over the blocks, in a fixed order: the statistics are deterministic
+        tot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)
+        ti.loop_config(serialize=True)
+        for b in range(self.n_vblocks):
+            p = self.partial[b]
+            tot += ti.Vector([p[0], p[1], p[2], p[3], 0.0])
+            tot[4] = ti.max(tot[4], p[4])
+        for k in ti.static(range(4)):
+            out[k] = tot[k]
+        out[4] = ti.sqrt(tot[4])
 
     @ti.kernel
     def _k_forces(self, s_: ti.f64):
@@ -360,7 +369,9 @@ class TaichiBackend:
 
     def step(self, s, dt, gamma):
         self._check()
-        return np.asarray(self._k_step(float(s), float(dt), float(gamma)), dtype=np.float64)
+        out = np.empty(5)
+        self._k_step(float(s), float(dt), float(gamma), out)
+        return out
 
     def mix(self, alpha, beta):
         self._check()

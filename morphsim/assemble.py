@@ -33,17 +33,62 @@ class Assembly:
         return self.patterns[self.names[region]]
 
 
+def _continue_through_centres(itf, trace, centres, size, max_pieces=4):
+    """An interface that stops ("lost") at a pattern centre is continued on the far side of the centre
+    (same line, heading on), so that e.g. the x axis through two spiral centres is one curve."""
+    pts = itf.points
+    tol = 2e-3 * size
+    for end in (1, 0):                          # forward end, then backward end
+        for _ in range(max_pieces):
+            reason = itf.reason if end == 1 else itf.start_reason
+            if reason != "lost" or itf.closed:
+                break
+            tip = pts[-1] if end == 1 else pts[0]
+            prev = pts[-4] if end == 1 else pts[3]
+            near = [c for c in centres if np.linalg.norm(tip - c) < tol]
+            if not near:
+                break
+            c = near[0]
+            d = c - prev
+            d = d / np.linalg.norm(d)
+            start = c + 2 * tol * d
+            try:
+                more = trace(start, "forward", d)
+            except ValueError:
+                break
+            piece = np.vstack([c[None], more.points])
+            start_index = itf.start_index if end == 1 else itf.start_index + len(piece)
+            pts = np.vstack([pts, piece]) if end == 1 else np.vstack([piece[::-1], pts])
+            arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+            itf = type(itf)(points=pts, reason=more.reason if end == 1 else itf.reason,
+                            start_reason=more.reason if end == 0 else itf.start_reason, family=itf.family,
+                            length=float(arc[-1]), closed=False, s=arc - arc[start_index],
+                            start_index=start_index)
+    return itf
+
+
 def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
-    """Trace every interface of the scene through its ``through`` point, both ways to its ends."""
+    """Trace every interface of the scene through its ``through`` point, both ways to its ends (or, with
+    ``towards``, only on the side heading towards that point), continuing through pattern centres."""
     if not scene.interfaces:
         return []
     from .interface import trace_interface
 
+    centres = [np.asarray(c, float) for p in patterns.values() for c in getattr(p, "centers", [])]
+    size = domain.bbox_diag()
     out = []
     for i, spec in enumerate(scene.interfaces):
         a, b = spec.between
+
+        def trace(start, direction="both", heading=None):
+            return trace_interface(patterns[a], patterns[b], material, start, spec.family, domain=domain,
+                                   direction=direction, heading=heading)
         try:
-            itf = trace_interface(patterns[a], patterns[b], material, spec.through, spec.family, domain=domain)
+            if spec.towards is not None:
+                itf = trace(spec.through, "forward", np.subtract(spec.towards, spec.through))
+            else:
+                itf = trace(spec.through)
+            itf = _continue_through_centres(itf, trace, centres, size)
         except ValueError as exc:
             raise SceneError(f"interfaces[{i}] ({a}-{b}, {spec.family} through {list(spec.through)}): {exc}") from None
         if len(itf.points) < 2:

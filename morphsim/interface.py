@@ -88,13 +88,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, Optional, Tuple
 
 import numpy as np
 
 from .compat import active_passive_angle, compatibility
-from .patterns import (LCE, Gel, LogSpiral, Passive, PassiveMaterial, Pattern, Uniform, as_points, check_positive,
-                       metric)
+from .patterns import (LCE, Gel, LogSpiral, Passive, PassiveMaterial, Pattern, Uniform, as_points,
+                       check_positive)
 
 __all__ = [
     "Interface", "trace_interface", "allowed_families", "interface_net",
@@ -130,7 +130,14 @@ class Interface:
     start point (negative on the backward branch), increasing.  ``start_index``: index of the start point.
     ``reason`` / ``start_reason``: why the forward / backward end stopped (``"boundary"``, ``"closed"``,
     ``"lost"``, ``"max_length"``; ``start_reason`` is ``None`` for ``direction="forward"``).  ``length``: total
-    reference arc length.  ``closed``: the curve is a loop (then ``points[-1] == points[0]``).
+    reference arc length.  ``closed``: the curve is a loop (then ``points[-1] == points[0]``, so that
+    polyline consumers see a closed curve).  With ``direction="backward"`` the points run from the backward
+    end to the start (``start_index = N - 1``) and ``reason`` is the backward end's.
+
+    :meth:`at` evaluates the integrator's dense output at any ``s`` in range.  For ``"continuous"`` lines the
+    returned points are additionally moved onto the level set (two Newton steps; a boundary end solves
+    ``f = 0`` and ``level = 0`` together), so they satisfy ``n1 = +-n2`` (or ``lambda1 = lambda2``) to round-off
+    while :meth:`at` is within the integration tolerance of them.
     """
 
     points: np.ndarray
@@ -289,6 +296,17 @@ class _ActivePassiveField:
         return None
 
 
+def _metric_at(side: _Side, x) -> np.ndarray:
+    """``a = U^T U`` (eq. 2.2) at one point; same values as :func:`morphsim.patterns.metric`, fewer layers."""
+    if side.kind == "passive":
+        return np.eye(2)
+    if side.kind == "gel":
+        return float(side.material.stretch(x[None])[0]) ** 2 * np.eye(2)
+    n = _unit(_angle_at(side.pattern, x))
+    m = np.array([-n[1], n[0]])
+    return side.material.lambda_par ** 2 * np.outer(n, n) + side.material.lambda_perp ** 2 * np.outer(m, m)
+
+
 class _GeneralField:
     """Any pair of metrics (eq. 2.3): ``t.(a1 - a2) t = 0``.  With ``a1 - a2 = w0 v0 v0 + w1 v1 v1``
     (``w0 < 0 < w1``) the two lines are ``v0 +- sqrt(-w0 / w1) v1``; they merge where ``det(a1 - a2) = 0``."""
@@ -301,9 +319,7 @@ class _GeneralField:
         self.ref = ref.pattern if ref is not None else None
 
     def _metrics(self, x):
-        a1 = metric(self.s1.pattern, self.s1.material, x[None])[0]
-        a2 = metric(self.s2.pattern, self.s2.material, x[None])[0]
-        return a1, a2
+        return _metric_at(self.s1, x), _metric_at(self.s2, x)
 
     def lines(self, x):
         a1, a2 = self._metrics(x)
@@ -622,11 +638,12 @@ def trace_interface(pattern1, pattern2, material, start, family, domain=None, ma
     if max_length is None:
         max_length = 20.0 * float(domain.size) if domain is not None else 10.0
     try:
-        max_length = float(max_length)
+        ml = float(max_length)
     except (TypeError, ValueError):
         raise ValueError(f"max_length = {max_length!r}: expected a number > 0") from None
-    if not math.isfinite(max_length) or max_length <= 0:
+    if not math.isfinite(ml) or ml <= 0:
         raise ValueError(f"max_length = {max_length!r}: must be a finite number > 0")
+    max_length = ml
     spacing = SPACING * L if spacing is None else check_positive("spacing", spacing)
     if domain is not None:
         lev = float(domain.level(x0[None])[0])
@@ -826,7 +843,8 @@ def axisymmetric_twinning_ode(alpha1, alpha2, c: float, start, family: str, leng
 
     Derivation: with ``e_u, e_v`` the unit coordinate vectors (``e_v = R(pi/2) e_u``, the map ``c cosh(u + iv)``
     is conformal), ``r1_hat = cos(phi) e_u + sin(phi) e_v`` and ``r2_hat = cos(phi) e_u - sin(phi) e_v`` with
-    ``tan(phi) = sin v / sinh u`` (from ``grad(r1 + r2) = 2 c sinh u grad u`` and ``grad(r2 - r1) = -2 c sin v grad v``).
+    ``tan(phi) = sin v / sinh u`` (from ``grad(r1 + r2) = 2 c sinh u grad u`` and
+    ``grad(r2 - r1) = -2 c sin v grad v``).
     So ``n1`` is at angle ``phi + alpha1`` and ``n2`` at ``-phi + alpha2`` from ``e_u``: the bisector line makes the
     angle ``beta = (alpha1 + alpha2)/2`` with ``e_u`` (the local hyperbola) and the orthogonal line ``beta + pi/2``:
 

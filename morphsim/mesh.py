@@ -197,6 +197,21 @@ def _parse_curves(curves, tol):
     return out
 
 
+def _decimate(p, closed, h):
+    """Keep a subset of the vertices of a dense polyline, about ``h`` apart by arc length (the ends and
+    corners sharper than CORNER_TURN are always kept), so that the kept points stay exact samples."""
+    q = np.vstack([p, p[:1]]) if closed else p
+    cum = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(q, axis=0), axis=1))]
+    if len(q) < 3 or cum[-1] <= 0 or np.min(np.diff(cum)) >= h:
+        return p
+    keep = np.zeros(len(q), bool)
+    keep[np.searchsorted(cum, np.arange(0.0, cum[-1], h))] = True
+    keep[[0, -1]] = True
+    keep[:len(p)] |= _turning(p, closed) > CORNER_TURN
+    out = q[keep]
+    return out[:-1] if closed else out
+
+
 def _densify(p, closed, h):
     """Split the segments of a polyline so that none is longer than ``h`` (geometry unchanged)."""
     q = np.vstack([p, p[:1]]) if closed else p
@@ -271,8 +286,9 @@ def _events(polys, tol):
     L = np.linalg.norm(B - A, axis=1)
     mids = 0.5 * (A + B)
     pairs = cKDTree(mids).query_pairs(float(L.max()) + 2 * tol, output_type="ndarray")
+    none = (np.zeros(0, np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0, np.int64))
     if len(pairs) == 0:
-        return [np.zeros(0, np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0, np.int64)]
+        return none
     pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
     I, J = pairs[:, 0], pairs[:, 1]
     same = poly[I] == poly[J]
@@ -300,8 +316,7 @@ def _events(polys, tol):
     cr = nonpar & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
     if np.any(cr):
         Ic, Jc, tc, uc = I[cr], J[cr], t[cr], u[cr]
-        X = np.where((poly[Jc] == 0)[:, None], A[Jc] + uc[:, None] * (B[Jc] - A[Jc]),
-                     A[Ic] + tc[:, None] * (B[Ic] - A[Ic]))
+        X = A[Ic] + tc[:, None] * (B[Ic] - A[Ic])      # poly[I] <= poly[J]: on the boundary if either is
         add(Ic, tc, X)
         add(Jc, uc, X)
 
@@ -323,9 +338,9 @@ def _events(polys, tol):
             add(ot, un, X)
             add(o, np.full(len(o), float(end)), X)
     if not ev_poly:
-        return [np.zeros(0, np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0, np.int64)]
+        return none
     ep = np.concatenate(ev_poly)
-    return [ep, np.concatenate(ev_key), np.concatenate(ev_pt), np.where(ep == 0, 1, 2)]
+    return ep, np.concatenate(ev_key), np.concatenate(ev_pt), np.where(ep == 0, 1, 2)
 
 
 def _build_pslg(domain, edge, curves, points):
@@ -339,11 +354,10 @@ def _build_pslg(domain, edge, curves, points):
     turn = _turning(B0, True)
     corner = turn > max(1.5 * float(np.median(turn)), 1e-6)
     parsed = _parse_curves(curves, tol)
-    polys = [(B0, True)] + [(_densify(p, c, edge), c) for _, p, c in parsed]
+    polys = [(B0, True)] + [(_densify(_decimate(p, c, 0.25 * edge), c, edge), c) for _, p, c in parsed]
     curve_index = [-1] + [i for i, _, _ in parsed]
 
-    ev_poly, ev_key, ev_pt, ev_prio = _events(polys, tol) if len(polys) > 1 else (
-        np.zeros(0, np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0, np.int64))
+    ev_poly, ev_key, ev_pt, ev_prio = _events(polys, tol)
 
     # extra points: snapped onto a polyline within tol, else free vertices if inside the polygon
     P = points
@@ -444,9 +458,7 @@ def _build_pslg(domain, edge, curves, points):
             continue
         if len(s) < 2:
             continue
-        a = s
-        b = np.roll(s, -1) if closed else s[1:]
-        a = a if closed else s[:-1]
+        a, b = (s, np.roll(s, -1)) if closed else (s[:-1], s[1:])
         mid = 0.5 * (coords[a] + coords[b])
         dist, _, _ = closest_on_polyline(mid, B0, radius=tol, closed=True)
         kept = _inside_polygon(mid, B0) & ~((dist <= tol) & on_b[a] & on_b[b])
@@ -512,11 +524,36 @@ def _build_pslg(domain, edge, curves, points):
         remove = np.zeros(len(bs), bool)
         nb = len(bs)
         movable = is_orig_boundary[bs] & ~corner_lab[bs] & ~used[bs]
+        # curve vertices off the boundary: removing a boundary vertex must not leave one outside
+        off = np.r_[np.nonzero(used[:ncl] & ~on_b)[0], np.arange(ncl, len(coords))]
+        tree = cKDTree(coords[off]) if len(off) else None
+
+        def neighbour(k, step):
+            k = (k + step) % nb
+            while remove[k]:
+                k = (k + step) % nb
+            return k
+
+        def sliver_is_empty(k):
+            if tree is None:
+                return True
+            a, b, c = coords[bs[neighbour(k, -1)]], coords[bs[k]], coords[bs[neighbour(k, 1)]]
+            near = tree.query_ball_point(b, 2 * edge)
+            if not near:
+                return True
+            q = coords[off[near]]
+            d = _cross(b - a, c - a)
+            if abs(d) <= 1e-12 * edge * edge:       # collinear: removing b changes nothing
+                return True
+            l1 = _cross(b - q, c - q) / d
+            l2 = _cross(c - q, a - q) / d
+            return not np.any((l1 >= -SNAP) & (l2 >= -SNAP) & (1 - l1 - l2 >= -SNAP))
+
         for i in inserted:
             for step in (1, -1):
                 k = (i + step) % nb
                 while movable[k] and not remove[k] and \
-                        np.linalg.norm(coords[bs[k]] - coords[bs[i]]) < BOUNDARY_CLEAR * edge:
+                        np.linalg.norm(coords[bs[k]] - coords[bs[i]]) < BOUNDARY_CLEAR * edge and sliver_is_empty(k):
                     remove[k] = True
                     k = (k + step) % nb
         bs = bs[~remove]
@@ -525,8 +562,7 @@ def _build_pslg(domain, edge, curves, points):
     segs = [np.c_[bs, np.roll(bs, -1)]]
     marks = [np.full(len(bs), BOUNDARY_MARKER)]
     for labels, closed, ci in out_pieces:
-        b = np.roll(labels, -1) if closed else labels[1:]
-        a = labels if closed else labels[:-1]
+        a, b = (labels, np.roll(labels, -1)) if closed else (labels[:-1], labels[1:])
         segs.append(np.c_[a, b])
         marks.append(np.full(len(a), ci + 2))
     segs = np.vstack(segs)

@@ -47,7 +47,7 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
 }
 
 PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "passive")
-FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus")
+FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
 DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
@@ -82,6 +82,7 @@ class InterfaceSpec:
     between: Tuple[str, str]
     family: str
     through: Tuple[float, float]
+    towards: Optional[Tuple[float, float]] = None   # trace only the half heading towards this point
 
 
 @dataclass(frozen=True)
@@ -293,7 +294,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     for i, itf in enumerate(raw.get("interfaces") or []):
         ip = f"interfaces[{i}]"
         _mapping(itf, ip)
-        _keys(itf, ip, ("between", "family", "through"), required=("between", "family", "through"))
+        _keys(itf, ip, ("between", "family", "through", "towards"), required=("between", "family", "through"))
         b = itf["between"]
         if not isinstance(b, list) or len(b) != 2 or b[0] == b[1]:
             _fail(f"{ip}.between", b, "expected two different pattern names [A, B]")
@@ -303,8 +304,9 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         through = _point(itf["through"], f"{ip}.through")
         if not dom.contains(np.array([through]))[0]:
             _fail(f"{ip}.through", list(through), "must lie inside the domain")
+        towards = _point(itf["towards"], f"{ip}.towards") if itf.get("towards") is not None else None
         interfaces.append(InterfaceSpec((str(b[0]), str(b[1])), _choice(itf["family"], f"{ip}.family", FAMILIES),
-                                        through))
+                                        through, towards))
     if len(patterns) > 1 and not interfaces:
         raise SceneError(f"interfaces: missing; {len(patterns)} patterns need at least one interface between them")
 

@@ -224,3 +224,34 @@ def test_bad_inputs():
         conforming_mesh(Disc(1.0), 0.1, max_area=-1)
     with pytest.raises(ValueError, match=r"domain = 3"):
         conforming_mesh(3, 0.1)
+
+
+def test_boundary_stays_evenly_spaced_at_crossings():
+    edge = 0.04
+    rng = np.random.default_rng(1)
+    for _ in range(6):
+        a = rng.uniform(0, np.pi)
+        off = rng.uniform(-0.8, 0.8)
+        n = np.array([np.cos(a), np.sin(a)])
+        t = np.array([-n[1], n[0]])
+        line = np.array([off * n - 2 * t, off * n + 2 * t])
+        m = conforming_mesh(Disc(1.0), edge, curves=[line], seeds=[(off - 0.1) * n, (off + 0.1) * n])
+        L = np.linalg.norm(m.V[m.boundary_edges[:, 1]] - m.V[m.boundary_edges[:, 0]], axis=1)
+        assert L.min() >= 0.34 * edge and L.max() <= 1.4 * edge
+        assert np.array_equal(m.region, (m.centroids @ n > off).astype(np.int32))
+
+
+def test_points_on_a_curve_are_snapped_onto_it():
+    # pattern centres on a continuous-metric interface (the x axis): cone tips on the crease
+    m = conforming_mesh(Disc(1.0), 0.05, curves=[np.array([[-1.5, 0.0], [1.5, 0.0]])],
+                        seeds=[[0.0, 0.5], [0.0, -0.5]], points=[[-0.5, 1e-6], [0.5, 0.0]])
+    pv = m.point_vertex
+    assert np.all(pv >= 0) and np.allclose(m.V[pv], [[-0.5, 0.0], [0.5, 0.0]], atol=1e-15)
+    assert all(np.any(m.interface_edges == v) for v in pv)
+
+
+def test_closed_curve_left_side_is_inside():
+    m = conforming_mesh(Disc(1.0), 0.05, curves=[circle(0.5)], seeds=[[0.0, 0.0], [0.8, 0.0]])
+    assert np.all(m.region[m.interface_tris[:, 0]] == 0) and np.all(m.region[m.interface_tris[:, 1]] == 1)
+    m = conforming_mesh(Disc(1.0), 0.05, curves=[circle(0.5)[::-1]], seeds=[[0.0, 0.0], [0.8, 0.0]])
+    assert np.all(m.region[m.interface_tris[:, 0]] == 1) and np.all(m.region[m.interface_tris[:, 1]] == 0)

@@ -26,7 +26,7 @@ def test_uniform_metric_is_reproduced_exactly(mode):
     pm = programmed_lengths(m, lambda p: np.broadcast_to(a, (len(p), 2, 2)), mode=mode)
     e = m.V[np.roll(m.T, -1, axis=1)] - m.V[m.T]
     assert np.allclose(pm.rest1, np.sqrt(np.einsum("mki,ij,mkj->mk", e, a, e)), rtol=1e-14, atol=0)
-    assert np.abs(pm.abar - a).max() < 1e-11
+    assert np.abs(pm.abar - a).max() < 1e-13
     assert pm.triangle_inequality_ok and len(pm.violating) == 0
     assert pm.mode == mode and pm.interface.max == 0.0 and len(pm.interface.relative) == 0
 
