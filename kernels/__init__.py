@@ -8,10 +8,12 @@
 * ``get_state() -> (x, v)``: copies as (n, 3) float64 arrays.
 * ``forces(s) -> (n, 3)``: total force ``-dE/dx`` at actuation ``s`` for the current positions.
 * ``energies(s) -> (stretch, bend)``: the energy terms of ``morphsim/model.py`` at the current positions.
-* ``step(s, dt, gamma) -> stats``: one damped symplectic-Euler step
-  ``v <- (v + dt f(x, s) / m) / (1 + gamma dt)``, ``x <- x + dt v``; returns a float64 numpy array
+* ``step(s, dt, gamma) -> stats``: one damped drift-kick (symplectic Euler) step
+  ``x <- x + dt v``, ``f <- f(x, s)``, ``v <- (v + dt f / m) / (1 + gamma dt)``, so that the force and
+  velocity left behind belong to the same positions (FIRE mixes them; mixing a stale force stalls FIRE,
+  measured); returns a float64 numpy array
   ``[kinetic, power, fnorm2, vnorm2, fmax]`` after the step: ``kinetic = sum m |v|^2 / 2``,
-  ``power = sum f . v`` (f the force used in this step), ``fnorm2 = sum |f|^2``,
+  ``power = sum f . v`` (f the force of this step, at the new positions), ``fnorm2 = sum |f|^2``,
   ``vnorm2 = sum |v|^2`` and ``fmax = max_i |f_i|``.
 * ``mix(alpha, beta)``: ``v <- (1 - alpha) v + beta f`` with the force of the last step (FIRE mixing).
 * ``zero_velocity()``.

@@ -224,18 +224,18 @@ def step_stats(model, v, f) -> np.ndarray:
 
 
 def step(model, x, v, f, s, dt, gamma):
-    """One damped symplectic-Euler step, mirroring ``Backend.step``.
+    """One damped drift-kick (symplectic Euler) step, mirroring ``Backend.step``.
 
-    ``f`` is the force at ``x`` (``None``: computed here with :func:`forces`).  Returns
-    ``(x_new, v_new, f, stats)`` with ``v_new = (v + dt f / m) / (1 + gamma dt)``,
-    ``x_new = x + dt v_new`` and ``stats = [kinetic, power, fnorm2, vnorm2, fmax]`` of ``v_new, f``.
+    ``x_new = x + dt v``, ``f = forces(x_new, s)``, ``v_new = (v + dt f / m) / (1 + gamma dt)``; returns
+    ``(x_new, v_new, f, stats)`` with ``stats = [kinetic, power, fnorm2, vnorm2, fmax]`` of ``v_new, f``:
+    force and velocity belong to the same positions, as FIRE's mixing needs.  (``f`` is ignored; it is
+    kept in the signature for callers that pass the previous force.)
     """
     x = np.asarray(x, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
-    if f is None:
-        f = forces(model, x, s)
+    x_new = x + dt * v
+    f = forces(model, x_new, s)
     v_new = (v + dt * f / model.mass[:, None]) / (1.0 + gamma * dt)
-    x_new = x + dt * v_new
     return x_new, v_new, f, step_stats(model, v_new, f)
 
 

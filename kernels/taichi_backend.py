@@ -3,16 +3,19 @@
 The energy is the one of ``morphsim/model.py``; ``kernels/reference.py`` is its NumPy twin and the
 test oracle (its docstring has the hinge-angle sign and the gradient formulas used here).
 
-One ``step`` is one kernel launch with three parallel loops (Taichi runs them in order):
+One ``step`` (drift-kick: ``x <- x + dt v``, ``f <- f(x, s)``, ``v <- (v + dt f / m) / (1 + gamma dt)``)
+is one kernel launch with four parallel loops (Taichi runs them in order):
 
+0. per vertex: the drift ``x <- x + dt v``;
 1. per triangle: the three stretch corner forces into ``tri_f[3 t + k]`` (springs *or* neo-Hookean,
    chosen with ``ti.static`` at construction, so only the model's mode is compiled);
 2. per hinge: the four bending corner forces ``-2 w(s) theta dtheta/dx`` into ``hinge_f[4 e + j]``;
 3. per block of ``block_dim`` vertices: gather the corners through the CSR maps (no float atomics),
-   the damped symplectic Euler update ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and
+   the damped kick ``v <- (v + dt f / m) / (1 + gamma dt)`` and
    the block's partial ``[kinetic, power, fnorm2, vnorm2, max |f_i|^2]`` (float64 in both precisions);
    a short serial pass then sums the blocks in a fixed order (deterministic statistics) straight into
-   a NumPy array passed to the kernel.
+   a NumPy array passed to the kernel.  On ``device="cuda"`` the vertex loop is one thread per vertex
+   with global float64 reductions instead (not exercised by the CPU tests).
 
 Notes on speed (Taichi 1.7 CPU): every parallel loop sets ``ti.loop_config(block_dim=...)`` -- with the
 default, loops of ~10^4 items ran on one thread; a kernel's return value costs ~20 us per scalar in
@@ -112,6 +115,7 @@ class TaichiBackend:
         self.vblock = int(block_dim)
         self.n_vblocks = (n + self.vblock - 1) // self.vblock
         self.partial = ti.Vector.field(5, ti.f64, shape=self.n_vblocks)
+        self.stats5 = ti.field(ti.f64, shape=5)
         # topology and gather maps
         self.T = vfield(3, m, ti.i32)
         self.hinges = vfield(4, self.H, ti.i32)
@@ -275,34 +279,56 @@ class TaichiBackend:
         s = ti.cast(s_, self.fp)
         dt = ti.cast(dt_, self.fp)
         damp = ti.cast(1.0 / (1.0 + gamma_ * dt_), self.fp)
+        # drift x <- x + dt v, then the force at the new positions, then the kick
+        ti.loop_config(block_dim=self.block_dim)
+        for i in range(self.n):
+            self.x[i] += dt * self.v[i]
         self._corner_pass(s)
-        # vertices in blocks: serial sums inside a block into its own row of `partial` (no atomics)
-        ti.loop_config(block_dim=1)
-        for b in range(self.n_vblocks):
-            acc = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)   # kinetic, power, |f|^2, |v|^2, max|f_i|^2
-            for i in range(b * self.vblock, ti.min((b + 1) * self.vblock, self.n)):
-                fi = self._gather(i)
-                vi = (self.v[i] + (dt / self.mass[i]) * fi) * damp
-                self.x[i] += dt * vi
-                self.v[i] = vi
-                self.f[i] = fi
-                f64 = ti.cast(fi, ti.f64)
-                v64 = ti.cast(vi, ti.f64)
-                vv = v64.dot(v64)
-                ff = f64.dot(f64)
-                acc += ti.Vector([0.5 * ti.cast(self.mass[i], ti.f64) * vv, f64.dot(v64), ff, vv, 0.0])
-                acc[4] = ti.max(acc[4], ff)
-            self.partial[b] = acc
-        # one serial pass over the blocks, in a fixed order: the statistics are deterministic
-        tot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)
-        ti.loop_config(serialize=True)
-        for b in range(self.n_vblocks):
-            p = self.partial[b]
-            tot += ti.Vector([p[0], p[1], p[2], p[3], 0.0])
-            tot[4] = ti.max(tot[4], p[4])
-        for k in ti.static(range(4)):
-            out[k] = tot[k]
-        out[4] = ti.sqrt(tot[4])
+        if ti.static(self.device == "cpu"):
+            # vertices in blocks: serial sums inside a block into its own row of `partial` (no atomics)
+            ti.loop_config(block_dim=1)
+            for b in range(self.n_vblocks):
+                acc = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)
+                for i in range(b * self.vblock, ti.min((b + 1) * self.vblock, self.n)):
+                    st = self._vertex_update(i, dt, damp)
+                    acc += ti.Vector([st[0], st[1], st[2], st[3], 0.0])
+                    acc[4] = ti.max(acc[4], st[4])
+                self.partial[b] = acc
+            # one serial pass over the blocks, in a fixed order: the statistics are deterministic
+            tot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)
+            ti.loop_config(serialize=True)
+            for b in range(self.n_vblocks):
+                p = self.partial[b]
+                tot += ti.Vector([p[0], p[1], p[2], p[3], 0.0])
+                tot[4] = ti.max(tot[4], p[4])
+            for k in ti.static(range(4)):
+                out[k] = tot[k]
+            out[4] = ti.sqrt(tot[4])
+        else:
+            # GPU: one thread per vertex, global reductions (Taichi reduces them per warp first)
+            for k in ti.static(range(5)):
+                self.stats5[k] = 0.0
+            for i in range(self.n):
+                st = self._vertex_update(i, dt, damp)
+                for k in ti.static(range(4)):
+                    self.stats5[k] += st[k]
+                ti.atomic_max(self.stats5[4], st[4])
+            for k in ti.static(range(4)):
+                out[k] = self.stats5[k]
+            out[4] = ti.sqrt(self.stats5[4])
+
+    @ti.func
+    def _vertex_update(self, i, dt, damp):
+        """Gather and kick; returns (m|v|^2/2, f.v, |f|^2, |v|^2, |f|^2) in float64."""
+        fi = self._gather(i)
+        vi = (self.v[i] + (dt / self.mass[i]) * fi) * damp
+        self.v[i] = vi
+        self.f[i] = fi
+        f64 = ti.cast(fi, ti.f64)
+        v64 = ti.cast(vi, ti.f64)
+        vv = v64.dot(v64)
+        ff = f64.dot(f64)
+        return ti.Vector([0.5 * ti.cast(self.mass[i], ti.f64) * vv, f64.dot(v64), ff, vv, ff])
 
     @ti.kernel
     def _k_forces(self, s_: ti.f64):
@@ -397,7 +423,9 @@ def _disc_model(spacing=0.02, opts="pq30a0.00025", stretch="springs"):
     return build_model(X, T, 1.1 * rest0, thickness=0.02, stretch=stretch)
 
 
-def _benchmark(device="cpu", threads=None, steps=300):
+def _benchmark(device="cpu", threads=None, steps=40, repeats=15):
+    """Compile times (first call of each kernel; cold or warm depending on Taichi's offline cache) and
+    the best-of-``repeats`` time of ``steps`` steps, for the ~20k-triangle disc."""
     import time
     for stretch in ("springs", "neo_hookean"):
         model = _disc_model(stretch=stretch)
@@ -417,15 +445,16 @@ def _benchmark(device="cpu", threads=None, steps=300):
             B.mix(0.1, 0.0)
             B.zero_velocity()
             first_rest = time.perf_counter() - t0
-            for _ in range(20):
-                B.step(0.5, 1e-4, 1.0)
-            t0 = time.perf_counter()
-            for _ in range(steps):
-                B.step(0.5, 1e-4, 1.0)
-            dt = (time.perf_counter() - t0) / steps
-            print(f"{stretch:12s} {precision} threads={threads} m={model.n_triangles} init {init:.2f} s  "
-                  f"first step {first:6.2f} s  other kernels {first_rest:5.2f} s  step {dt * 1e3:7.3f} ms  "
-                  f"{model.n_triangles / dt:.3e} triangle-steps/s", flush=True)
+            best = np.inf
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                for _ in range(steps):
+                    B.step(0.5, 1e-4, 1.0)
+                best = min(best, (time.perf_counter() - t0) / steps)
+            print(f"{stretch:12s} {precision} threads={threads} m={model.n_triangles} H={len(model.hinges)} "
+                  f"init {init:.2f} s  first step {first:5.2f} s  other kernels {first_rest:5.2f} s  "
+                  f"step {best * 1e3:6.3f} ms  {model.n_triangles / best / 1e6:5.2f} M triangle-steps/s",
+                  flush=True)
 
 
 if __name__ == "__main__":

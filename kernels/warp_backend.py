@@ -234,11 +234,10 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         i = wp.tid()
         fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f)
         m = mass[i]
-        # damped symplectic Euler: v <- (v + dt f / m) / (1 + gamma dt), x <- x + dt v
+        # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
         vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
         f[i] = fi
         v[i] = vi
-        x[i] = x[i] + dt * vi
         # reductions [kinetic, power, fnorm2, vnorm2, fmax] in float64, row i % P
         r = i % partial.shape[0]
         v2 = wp.float64(wp.dot(vi, vi))
@@ -248,6 +247,12 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         wp.atomic_add(partial, r, 2, f2)
         wp.atomic_add(partial, r, 3, v2)
         wp.atomic_max(partial, r, 4, f2)
+
+    @kernel
+    def drift(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), dt: scalar):
+        # drift of the drift-kick step: x <- x + dt v
+        i = wp.tid()
+        x[i] = x[i] + dt * v[i]
 
     @kernel
     def stats_finalize(partial: wp.array2d(dtype=wp.float64), stats: wp.array(dtype=wp.float64)):
@@ -275,7 +280,7 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
     K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
     for k in (tri_forces_springs, tri_forces_nh, hinge_forces, tri_energy_springs, tri_energy_nh,
-              hinge_energy, gather_forces, step_update, stats_finalize, mix):
+              hinge_energy, gather_forces, drift, step_update, stats_finalize, mix):
         setattr(K, k.func.__name__, k)
     _KERNELS[precision] = K
     return K
@@ -373,6 +378,7 @@ class WarpBackend:
         self._gather_cmd = record(K.gather_forces, self.n, gather_args + [self.f_eval])
         self._update_cmd = record(K.step_update, self.n,
                                   gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])
+        self._drift_cmd = record(K.drift, self.n, [self.x, self.v, 0.0])
         self._finalize_cmd = record(K.stats_finalize, 1, [self.partial, self.stats])
         self._mix_cmd = record(K.mix, self.n, [self.v, self.f, 0.0, 0.0])
 
@@ -394,6 +400,8 @@ class WarpBackend:
         return es, eb
 
     def step(self, s, dt, gamma):
+        self._drift_cmd.set_param_by_name("dt", float(dt))
+        self._drift_cmd.launch()
         self._run(self._corner_cmds, float(s))
         u = self._update_cmd
         u.set_param_by_name("dt", float(dt))

@@ -116,7 +116,7 @@ def assemble(scene: Scene) -> Assembly:
     import time
 
     from .mesh import conforming_mesh
-    from .metric import programmed_lengths
+    from .programmed import programmed_lengths
     from .model import build_model
     from .patterns import metric
 

@@ -19,15 +19,16 @@ How curves are inserted (tolerance ``tol = edge / 1000``):
   is snapped onto it, and crossings between curves are computed and become shared vertices (three-region
   scenes); Triangle would also split crossing segments itself, but computing them here keeps each
   crossing an exact, shared vertex of both curves and of the resampling;
-* each remaining piece is resampled by arc length at spacing <= ``edge`` between its fixed points
-  (ends, crossings, snapped points and corners sharper than 15 degrees), so pass smooth curves finely
-  sampled: the mesh follows the polyline's chords.
+* input denser than ``edge / 4`` is first thinned to a subset of its own points about ``edge / 4``
+  apart (corners kept); each remaining piece is then resampled by arc length at spacing <= ``edge``
+  between its fixed points (ends, crossings, snapped points and corners sharper than 15 degrees), so
+  pass smooth curves finely sampled: the mesh follows the polyline's chords.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Sequence
+from typing import List
 
 import numpy as np
 
@@ -635,6 +636,9 @@ def _fmt_pt(p):
 # ----------------------------------------------------------------------------------------------
 # public
 # ----------------------------------------------------------------------------------------------
+AREA_FACTOR = 1.45
+
+
 def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_area=None, points=()) -> Mesh:
     """Quality triangulation of ``domain`` with the interface ``curves`` as chains of mesh edges.
 
@@ -642,8 +646,8 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     ----------
     domain : a :mod:`morphsim.domain` domain (``boundary(spacing)``, ``level(points)``).
     edge : target edge length (scene unit), ``0 < edge <= domain diameter / 2``.  Boundary and curves
-        are resampled at spacing ``edge``; the maximum triangle area defaults to the equilateral
-        ``sqrt(3) / 4 edge^2`` (so the mean edge comes out somewhat below ``edge``).
+        are resampled at spacing ``edge``; the maximum triangle area defaults to ``AREA_FACTOR`` times
+        the equilateral ``sqrt(3) / 4 edge^2``, so that the mean edge comes out close to ``edge``.
     curves : sequence of (N, 2) polylines (open, or closed by repeating the first point), clipped to the
         domain, snapped and intersected as described in the module docstring.
     seeds : optional (S, 2) points, one per region (pattern): triangle ``t`` gets ``region[t] = i`` when
@@ -663,7 +667,9 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     edge = _check_edge(domain, edge)
     min_angle = _check_min_angle(min_angle)
     if max_area is None:
-        max_area = math.sqrt(3.0) / 4.0 * edge ** 2
+        # Triangle's refined triangles come out smaller than the area cap (mean edge ~ 0.82 of the
+        # equilateral edge of the cap, measured), so the cap is raised to make the mean edge ~ edge
+        max_area = AREA_FACTOR * math.sqrt(3.0) / 4.0 * edge ** 2
     else:
         try:
             max_area = float(max_area)

@@ -153,7 +153,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "strain": ev["summary"], "thickness": model.thickness, "edge": scene.edge,
             "metric": scene.model["metric"], "stretch": scene.model["stretch"],
             "damping": scene.solver["damping"],
-            "interface_mismatch": getattr(asm.programmed, "mismatch_max", None),
+            "interface_mismatch": {"max": asm.programmed.interface.max, "rms": asm.programmed.interface.rms},
             "timings": asm.timings,
         }
         write_summary(os.path.join(out_dir, "summary.json"), summary)

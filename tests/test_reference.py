@@ -156,10 +156,11 @@ def test_step_and_mix():
     v = 0.1 * rng.standard_normal(x.shape)
     dt, gamma, s = 1e-3, 2.0, 0.3
     xn, vn, f, st = R.step(model, x, v, None, s, dt, gamma)
-    np.testing.assert_allclose(f, R.forces(model, x, s))
+    # drift-kick: x first, then the force at the new positions, then v
+    np.testing.assert_allclose(xn, x + dt * v, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(f, R.forces(model, xn, s))
     m = model.mass[:, None]
     np.testing.assert_allclose(vn * (1 + gamma * dt), v + dt * f / m, rtol=1e-13, atol=1e-15)
-    np.testing.assert_allclose(xn, x + dt * vn, rtol=1e-14)
     expect = [0.5 * np.sum(m * vn ** 2), np.sum(f * vn), np.sum(f ** 2), np.sum(vn ** 2),
               np.linalg.norm(f, axis=1).max()]
     np.testing.assert_allclose(st, expect, rtol=1e-13)

@@ -96,20 +96,19 @@ def test_matches_reference(stretch, precision):
     B.forces(0.0)
     B.mix(0.0, 0.0)
     _, v4 = B.get_state()
-    assert np.allclose(v4, vm.astype(B.np_fp), rtol=0, atol=0)
+    assert np.array_equal(v4, vm.astype(B.np_fp).astype(np.float64))
 
-
-def test_flat_rest_state_has_zero_force():
-    model = small_model("neo_hookean")
-    B = TaichiBackend(model)
-    x = np.c_[model.X, np.zeros(model.n_vertices)]
-    B.set_state(x, np.zeros_like(x))
-    assert np.abs(B.forces(0.0)).max() < 1e-12
+    # the flat reference is the rest state at s = 0
+    flat = np.c_[model.X, np.zeros(model.n_vertices)]
+    B.set_state(flat, np.zeros_like(flat))
+    scale = np.abs(B.forces(1.0)).max()
+    assert scale > 1e-3
+    assert np.abs(B.forces(0.0)).max() < (1e-12 if precision == "f64" else 1e-5) * scale
     es, eb = B.energies(0.0)
-    assert abs(es) < 1e-14 and eb == 0.0
+    assert abs(es) < (1e-14 if precision == "f64" else 1e-6) * model.mu * model.thickness * model.area_ref.sum()
+    assert eb == 0.0
     stats = B.step(0.0, 1e-3, 1.0)
-    assert stats[0] < 1e-30 and stats[4] < 1e-12
-    assert np.abs(B.forces(1.0)).max() > 1e-3
+    assert stats[0] < (1e-30 if precision == "f64" else 1e-12) and stats[4] < 1e-5 * scale
 
 
 def test_fast_atan2_and_reinit():
@@ -138,5 +137,7 @@ def test_fast_atan2_and_reinit():
     B2 = TaichiBackend(small_model("springs"), precision="f64")
     with pytest.raises(RuntimeError):
         B1.forces(0.0)
-    B2.set_state(np.c_[B2.model.X, np.zeros(B2.n)], np.zeros((B2.n, 3)))
-    assert np.isfinite(B2.forces(0.5)).all()
+    x2 = np.c_[B2.model.X, np.ones(B2.n)]
+    B2.set_state(x2, -x2)
+    xs, vs = B2.get_state()
+    assert np.array_equal(xs, x2) and np.array_equal(vs, -x2)

@@ -7,7 +7,7 @@ import pytest
 from morphsim.analysis import length_angle_deficits
 from morphsim.domain import Disc, Rectangle
 from morphsim.mesh import conforming_mesh
-from morphsim.metric import pattern_metrics, programmed_lengths
+from morphsim.programmed import pattern_metrics, programmed_lengths
 from morphsim.patterns import LCE, Circle, Uniform
 
 MAT = LCE(0.8)

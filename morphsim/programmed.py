@@ -18,9 +18,7 @@ reports the relative mismatch ``|L_left - L_right| / ((L_left + L_right) / 2)``.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import numpy as np
 
