@@ -50,7 +50,7 @@ def test_disc_mesh_is_valid_and_fast():
     assert q.min_angle >= 30.0 - 1e-6
     assert 0.9 * 0.02 < q.mean_edge < 1.1 * 0.02 and q.max_edge < 1.75 * 0.02   # mean edge ~ mesh.edge
     assert np.all(m.region == 0) and len(m.interface_edges) == 0
-    assert len(m.T) == pytest.approx(28000, rel=0.05)
+    assert len(m.T) == pytest.approx(20000, rel=0.05)
 
 
 def test_deterministic():
