@@ -42,7 +42,7 @@ __all__ = ["Model", "build_model", "SPRING_C", "HINGE_C", "triangle_areas_from_l
            "metric_from_lengths_map"]
 
 SPRING_C = 4.0
-HINGE_C = 1.0 / 3.0
+HINGE_C = 0.1455          # calibrated: cylinder bending energy = plate energy (tests/test_model.py)
 
 
 @dataclass

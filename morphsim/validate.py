@@ -15,9 +15,10 @@ def fit_cone_half_angle(X: np.ndarray, x: np.ndarray, center=(0.0, 0.0), r_min: 
     """Half-angle (radians, axis to slant) of the deformed sheet ``x`` (n, 3) of a single-centre pattern.
 
     Vertices are grouped in rings of reference radius between ``r_min`` and ``r_max`` about ``center``;
-    each ring's centroid lies on the cone axis (rotational symmetry), the axis is the line fitted
-    through the centroids, and the half-angle follows from the slope of the ring radius (distance
-    from the axis) against the height along the axis: ``tan(phi) = d rho / d z``.  The tip (blunted)
+    each ring is a circle in a plane normal to the axis (rotational symmetry), so the axis is the common
+    normal of the rings (smallest principal direction of the ring points about their centroids) through
+    the mean centroid, and the half-angle follows from the slope of the ring radius (distance from the
+    axis) against the height along the axis: ``tan(phi) = d rho / d z``.  The tip (blunted)
     is left out by ``r_min``.
     """
     X = np.asarray(X)
@@ -32,9 +33,12 @@ def fit_cone_half_angle(X: np.ndarray, x: np.ndarray, center=(0.0, 0.0), r_min: 
         cents.append(x[sel].mean(axis=0))
         sel_rings.append(sel)
     cents = np.array(cents)
+    # each ring is a circle in a plane normal to the axis: the axis is the normal of all rings
+    # (their points, each centred on its ring's centroid), the least-varying direction
+    pooled = np.vstack([x[sel] - c for sel, c in zip(sel_rings, cents)])
+    _, _, vt = np.linalg.svd(pooled, full_matrices=False)
+    axis = vt[-1]
     c0 = cents.mean(axis=0)
-    _, _, vt = np.linalg.svd(cents - c0)
-    axis = vt[0]
     rho, z = [], []
     for sel in sel_rings:
         d = x[sel] - c0
