@@ -36,7 +36,7 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
         "damping": "fire",          # fire | viscous | kinetic
         "ramp_steps": 2000,         # steps of the actuation ramp s: 0 -> 1
         "max_steps": 200000,
-        "dt_safety": 0.9,           # fraction of the estimated stable time step
+        "dt_safety": 1.2,           # multiple of the Gershgorin stable-step bound (measured limit: 1.5-1.8x it)
         "tol_force": 1e-5,          # max vertex force / (mu h edge)
         "tol_kinetic": 1e-10,       # kinetic energy / (mu h area)
         "viscous": None,            # damping rate gamma for 'viscous' (None: from the slowest bending mode)
