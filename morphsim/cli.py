@@ -31,7 +31,8 @@ def _parser():
 
 def _progress_line(fr):
     ramp = f"ramp {100 * fr.s:5.1f}%"
-    return f"\r  {ramp}  step {fr.step:8d}  residual {fr.residual:9.3e}  kinetic {fr.kinetic:9.3e}  dt {fr.dt:8.2e}"
+    return (f"\r  {ramp}  step {fr.step:8d}  residual {fr.residual:9.3e}  kinetic {fr.kinetic:9.3e}  "
+            f"strain p95 {fr.strain_p95:8.2e}  dt {fr.dt:8.2e}")
 
 
 def main(argv=None) -> int:

@@ -115,10 +115,14 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         observers.append(observe)
     x_start = scene_initial_shape(asm) if x0 is None else x0
 
+    def progress_with_strain(fr):
+        fr.strain_p95 = evaluate(asm, fr.x, fr.s)["summary"]["outside"]["p95"]
+        progress(fr)
+
     result = None
     try:
         result = solve(backend, model, scene.solver, x_start, every=scene.output["every"], observers=observers,
-                       progress=progress)
+                       progress=progress_with_strain if progress is not None else None)
     finally:
         x = result.x if result is not None else backend.get_state()[0]
         ev = evaluate(asm, x, 1.0)

@@ -99,6 +99,7 @@ class Frame:
     residual: float
     kinetic: float
     final: bool = False
+    strain_p95: float = float("nan")     # filled in by run.py for progress displays
 
 
 @dataclass
@@ -204,7 +205,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 now = time.perf_counter()
                 if now - last_progress > 0.5:
                     last_progress = now
-                    progress(Frame(step, t_sim, s, dt, None, residual, kinetic))
+                    progress(Frame(step, t_sim, s, dt, backend.get_state()[0], residual, kinetic))
     except KeyboardInterrupt:
         reason = "interrupted"
         message = f"interrupted at step {step}; the state reached so far is written"
