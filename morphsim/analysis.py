@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from .patterns import check_positive
+
 __all__ = [
     "triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary", "rigid_align",
     "interior_vertices", "vertex_angle_deficits", "length_angle_deficits", "closest_on_polyline",
@@ -50,16 +52,6 @@ def _triangles(T, n=None, name="T"):
     if len(T) and (T.min() < 0 or (n is not None and T.max() >= n)):
         raise ValueError(f"{name}: vertex indices must lie in [0, {n}); got [{T.min()}, {T.max()}]")
     return T.astype(np.int64)
-
-
-def _positive(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}: expected a positive number") from None
-    if not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
-    return v
 
 
 # ----------------------------------------------------------------------------------------------
@@ -222,8 +214,8 @@ def blunted_mask(centroids, centers, curves, thickness, factor=10.0, domain=None
     ``closed`` an optional sequence of bools, one per curve).
     """
     Cm = _array(centroids, "centroids", (2,))
-    h = _positive("thickness", thickness)
-    f = _positive("factor", factor)
+    h = check_positive("thickness", thickness)
+    f = check_positive("factor", factor)
     R = f * h
     ok = np.ones(len(Cm), dtype=bool)
     cen = [np.asarray(c, dtype=np.float64).reshape(-1) for c in (centers if centers is not None else [])]
@@ -415,7 +407,7 @@ def profile_along_curve(points, values, curve, strip, bins, closed=False):
     vals = np.asarray(values, dtype=np.float64).reshape(-1)
     if vals.shape != (len(P),):
         raise ValueError(f"values: expected one value per point ({len(P)}), got {vals.shape[0]}")
-    strip = _positive("strip", strip)
+    strip = check_positive("strip", strip)
     C = _polyline(curve)
     total = float(np.sum(np.linalg.norm(np.diff(np.vstack([C, C[:1]]) if closed else C, axis=0), axis=1)))
     if np.ndim(bins) == 0:

@@ -637,13 +637,7 @@ def trace_interface(pattern1, pattern2, material, start, family, domain=None, ma
     L = _length_scale(domain)
     if max_length is None:
         max_length = 20.0 * float(domain.size) if domain is not None else 10.0
-    try:
-        ml = float(max_length)
-    except (TypeError, ValueError):
-        raise ValueError(f"max_length = {max_length!r}: expected a number > 0") from None
-    if not math.isfinite(ml) or ml <= 0:
-        raise ValueError(f"max_length = {max_length!r}: must be a finite number > 0")
-    max_length = ml
+    max_length = check_positive("max_length", max_length)
     spacing = SPACING * L if spacing is None else check_positive("spacing", spacing)
     if domain is not None:
         lev = float(domain.level(x0[None])[0])
