@@ -18,7 +18,7 @@ reports the relative mismatch ``|L_left - L_right| / ((L_left + L_right) / 2)``.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -74,6 +74,7 @@ class ProgrammedMetric:
     interface: InterfaceMismatch
     mode: str
     n_gauss: int
+    fallback: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # centroid-metric triangles
 
 
 def pattern_metrics(patterns, material) -> list:
@@ -156,22 +157,19 @@ def programmed_lengths(mesh, region_metric, mode: str = "edge", n_gauss: int = 3
             q = _quad_form(np.repeat(E[sel], n_gauss, axis=0), A, ri).reshape(len(sel), n_gauss)
             L_u[sel] = np.sqrt(q) @ w01
         rest1 = L_u[inv].reshape(m, 3)
+        # where the metric turns so fast within a triangle (next to a pattern centre, strong
+        # anisotropy, coarse mesh) that its three integrated lengths make no triangle, fall back to
+        # the centroid metric for that triangle (always a valid triangle); reported in ``fallback``
+        fallback = _violating(rest1)
+        if len(fallback):
+            rest1[fallback] = _centroid_lengths(V, T, region, fns, fallback)
     else:
-        E = V[np.roll(T, -1, axis=1)] - V[T]          # (m, 3, 2)
-        C = V[T].mean(axis=1)
-        rest1 = np.empty((m, 3))
-        for ri in range(nreg):
-            sel = np.nonzero(region == ri)[0]
-            if len(sel) == 0:
-                continue
-            A = _eval_metric(fns[ri], C[sel], ri)
-            q = _quad_form(E[sel].reshape(-1, 2), np.repeat(A, 3, axis=0), ri)
-            rest1[sel] = np.sqrt(q).reshape(-1, 3)
+        rest1 = _centroid_lengths(V, T, region, fns, np.arange(m))
+        fallback = np.zeros(0, np.int64)
 
     coef = np.einsum("mij,mj->mi", metric_from_lengths_map(V, T), rest1 ** 2)
     abar = np.stack([np.stack([coef[:, 0], coef[:, 1]], -1), np.stack([coef[:, 1], coef[:, 2]], -1)], -1)
-    s = rest1.sum(axis=1)
-    bad = np.nonzero(np.any(2.0 * rest1 >= s[:, None], axis=1))[0]
+    bad = _violating(rest1)
 
     ie = np.asarray(getattr(mesh, "interface_edges", np.zeros((0, 2))), dtype=np.int64).reshape(-1, 2)
     it = np.asarray(getattr(mesh, "interface_tris", np.zeros((0, 2))), dtype=np.int64).reshape(-1, 2)
@@ -189,4 +187,23 @@ def programmed_lengths(mesh, region_metric, mode: str = "edge", n_gauss: int = 3
         z = np.zeros(0)
         mis = InterfaceMismatch(edges=ie, curve_id=cid, left=z, right=z, relative=z, max=0.0, rms=0.0)
     return ProgrammedMetric(rest1=rest1, abar=abar, triangle_inequality_ok=len(bad) == 0, violating=bad,
-                            interface=mis, mode=mode, n_gauss=n_gauss)
+                            interface=mis, mode=mode, n_gauss=n_gauss, fallback=fallback)
+
+
+def _violating(L: np.ndarray) -> np.ndarray:
+    """Triangles whose three lengths violate the strict triangle inequality."""
+    return np.nonzero(np.any(2.0 * L >= L.sum(axis=1)[:, None], axis=1))[0]
+
+
+def _centroid_lengths(V, T, region, fns, tris) -> np.ndarray:
+    """Edge lengths of the triangles ``tris`` with their region's metric sampled at the centroid."""
+    E = V[np.roll(T[tris], -1, axis=1)] - V[T[tris]]          # (k, 3, 2)
+    C = V[T[tris]].mean(axis=1)
+    out = np.empty((len(tris), 3))
+    reg = region[tris]
+    for ri in np.unique(reg):
+        sel = np.nonzero(reg == ri)[0]
+        A = _eval_metric(fns[ri], C[sel], int(ri))
+        q = _quad_form(E[sel].reshape(-1, 2), np.repeat(A, 3, axis=0), int(ri))
+        out[sel] = np.sqrt(q).reshape(-1, 3)
+    return out

@@ -158,6 +158,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "metric": scene.model["metric"], "stretch": scene.model["stretch"],
             "damping": scene.solver["damping"],
             "interface_mismatch": {"max": asm.programmed.interface.max, "rms": asm.programmed.interface.rms},
+            "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
             "timings": asm.timings,
         }
         write_summary(os.path.join(out_dir, "summary.json"), summary)

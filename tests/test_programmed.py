@@ -130,3 +130,24 @@ def test_bad_inputs(split_rect):
     un = conforming_mesh(Rectangle(2.0, 1.0), 0.1, curves=VERTICAL, seeds=[[-0.5, 0.0]])
     with pytest.raises(ValueError, match=r"triangles not reached by any region seed: add a seed in the region containing \(0\."):
         programmed_lengths(un, fns)
+
+
+def test_invalid_integrated_triangles_fall_back_to_the_centroid_metric():
+    """Strong contraction next to a circle pattern's centre on a coarse mesh: some triangles' three
+    edge-integrated lengths make no triangle; those take the centroid metric, all others keep theirs."""
+    from morphsim import Circle, LCE, metric as metric_of
+    from morphsim.domain import Disc
+    from morphsim.mesh import conforming_mesh
+
+    mesh = conforming_mesh(Disc(1.0), 0.04, seeds=[(0.013, 0.021)])
+    mat = LCE(0.3)
+    pat = Circle((0.013, 0.021))
+    fn = lambda p: metric_of(pat, mat, p)
+    pm = programmed_lengths(mesh, [fn], mode="edge")
+    cm = programmed_lengths(mesh, [fn], mode="centroid")
+    assert pm.triangle_inequality_ok and len(pm.violating) == 0
+    assert len(pm.fallback) >= 1
+    np.testing.assert_allclose(pm.rest1[pm.fallback], cm.rest1[pm.fallback], rtol=1e-14)
+    keep = np.setdiff1d(np.arange(len(mesh.T)), pm.fallback)
+    assert np.all(np.linalg.eigvalsh(pm.abar) > 0)
+    assert np.max(np.abs(pm.rest1[keep] - cm.rest1[keep]) / cm.rest1[keep]) > 1e-4   # edge mode kept elsewhere
