@@ -1,0 +1,22 @@
+# Fig. 5d: two rotationally symmetric patterns, alpha_A(r) = r^2 about (0.4, 0) and alpha_B(r) = -r about
+# (-0.4, 0) (the paper's pattern 1 at (c, 0)), joined along their continuous-metric interface (n_A =
+# +-n_B, eq. 3.2 / morphsim.interface.continuous_condition): a loop through both centres that crosses
+# the y axis at y = 0.12225 and y = -0.58182 (roots found by scanning x = 0 and brentq).  It is traced
+# through its top point [0, 0.12225] and continued through both centres.  The domain is the rectangle
+# [-1, 1] x [-0.35, 0.85], whose bottom edge cuts the loop's lower arc almost at right angles: a closed
+# loop through two centres inside the domain would be continued around and around by the assembly.
+# A fills the inside of the loop, B the outside; both centres lie on the interface.  The director and
+# the metric are continuous across it, yet the crease carries Gaussian curvature (eq. 4.7).
+# Multistable; both buckle: up.
+name: axisym_continuous
+material: {lambda_par: 0.9, thickness: 0.01}
+domain: {rectangle: {width: 2.0, height: 1.2, center: [0.0, 0.25]}}
+mesh: {edge: 0.02}
+patterns:
+  A: {kind: axisymmetric, center: [0.4, 0.0], alpha_of_r: "r**2", buckle: up}
+  B: {kind: axisymmetric, center: [-0.4, 0.0], alpha_of_r: "-r", buckle: up}
+interfaces:
+  - {between: [A, B], family: continuous, through: [0.0, 0.12224771143574091]}
+regions: {A: [0.0, -0.2], B: [0.0, 0.6]}
+solver: {backend: taichi, precision: f64}
+output: {every: 200, record: true}

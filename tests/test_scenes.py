@@ -1,0 +1,127 @@
+"""The shipped scenes (scenes/*.yaml): every file parses and assembles; a fast subset is simulated on
+coarse meshes (edge 0.05, thickness unchanged) and compared with the exact references.
+
+Bounds are set from measurement (edge 0.05, taichi, f64), with a margin of at most x2:
+
+* circle_hyperbolic: RMS distance to two_cone_isometry 0.0248 (the other placement of cone 2: 0.258);
+* circle_elliptic: 0.0261 (landed on the up2 = up1 placement, a pointed tip; the inverted cap: 0.095);
+* flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.092;
+* strain outside the blunted zones p95: 1.5e-3 - 1.7e-3 for these three (paper: <~ 0.003).
+
+The RMS distance to the exact two-cone isometry does not shrink with the mesh (0.0248 at edge 0.05 and
+at 0.02) nor with the thickness (0.026 at h = 0.02): the simulated sheet is another isometry (strain
+p95 1.4e-3) of lower bending energy; started exactly on the analytic two-cone surface it relaxes to the
+same distance.  Hence a bound of 0.04, not a convergence test.  The whole file takes about a minute on
+two cores.
+"""
+import glob
+import math
+import os
+
+import numpy as np
+import pytest
+
+from tools.validate_scenes import analyse, load
+
+SCENES = sorted(glob.glob(os.path.join("scenes", "*.yaml")))
+COARSE = 0.05
+
+
+def test_the_scene_set_is_complete():
+    names = {os.path.splitext(os.path.basename(p))[0] for p in SCENES}
+    required = {"cone", "spirals", "twin_cones", "circle_hyperbolic", "circle_elliptic", "circle_continuous",
+                "axisym_twinning", "axisym_continuous", "spiral_circle_bisector", "concentric_spirals",
+                "spirals_continuous_circle", "spirals_identical_continuous", "flat_spirals_twinning",
+                "spirals_pm125_twinning", "anticone_spirals", "anticone_spirals_complement", "twisting_cone",
+                "three_circles", "active_passive"}
+    assert required <= names, sorted(required - names)
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[os.path.basename(p) for p in SCENES])
+def test_scene_parses_and_assembles(path):
+    from morphsim.assemble import assemble
+
+    with open(path) as fh:
+        head = [l for l in fh.read().splitlines() if l.startswith("#")]
+    assert len(head) >= 3, "each scene starts with a header comment (figure, expected surface, branch)"
+    scene = load(path)                                   # shipped resolution parses
+    assert scene.name == os.path.splitext(os.path.basename(path))[0]
+    assert scene.edge == 0.02 and scene.material.thickness == 0.01
+    asm = assemble(load(path, edge=COARSE))
+    mesh = asm.mesh
+    assert len(mesh.T) > 1000
+    # every triangle belongs to a pattern, every pattern has its own region (one component each)
+    assert np.all(mesh.region >= 0)
+    counts = np.bincount(mesh.region, minlength=len(asm.names))
+    assert np.all(counts > 50), dict(zip(asm.names, counts))
+    assert len(np.unique(mesh.component)) == len(asm.names)
+    for itf in asm.interfaces:
+        assert len(itf.points) >= 10 and itf.length > 0.5
+    if asm.interfaces:
+        # compatible interfaces: the programmed lengths of the two sides of every interface edge agree,
+        # away from the centres (there the chords of a coarse mesh see the singular director); measured
+        # max 5.1e-3 (spiral_circle_bisector), 1e-15 for straight interfaces
+        im = asm.programmed.interface
+        assert len(im.edges) > 10
+        mid = mesh.V[im.edges].mean(axis=1)
+        far = np.ones(len(mid), bool)
+        for c in asm.centers:
+            far &= np.hypot(*(mid - c).T) > 0.1
+        assert im.relative[far].max() < 1e-2
+
+
+@pytest.fixture(scope="module")
+def coarse_runs(tmp_path_factory):
+    from morphsim.run import run_scene
+
+    out = {}
+    for name in ("circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning"):
+        d = tmp_path_factory.mktemp(name)
+        scene = load(os.path.join("scenes", name + ".yaml"), edge=COARSE, out_dir=str(d))
+        r = run_scene(scene, out_dir=str(d), record=False)
+        out[name] = (r, analyse(r.assembly, r.x, r.summary))
+    return out
+
+
+@pytest.mark.parametrize("name", ["circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning"])
+def test_coarse_run_converges_near_isometrically(coarse_runs, name):
+    r, res = coarse_runs[name]
+    assert r.summary["converged"], r.summary["message"]
+    assert res["strain_outside"]["p95"] <= 0.003
+    assert res["strain_outside"]["rms"] <= 0.003
+
+
+@pytest.mark.parametrize("name, bound, other", [("circle_hyperbolic", 0.04, 0.2), ("circle_elliptic", 0.04, 0.07)])
+def test_two_circle_scenes_match_the_exact_isometry(coarse_runs, name, bound, other):
+    _, res = coarse_runs[name]
+    tc = res["two_cone"]
+    assert tc["family"] == ("hyperbolic" if name == "circle_hyperbolic" else "elliptic")
+    assert tc["branch"] == "up2=up1"
+    assert tc["shape_rms"] < bound
+    # the other placement of cone 2 is clearly a different surface (so the bound discriminates)
+    assert tc["candidates"]["up2=not up1"]["shape_rms"] > other
+    # both tips up (buckle: up) on the hyperbolic scene; on the elliptic one B's centre is covered by A
+    br = {b["pattern"]: b for b in res["branches"]}
+    assert br["A"]["side"] == "up" and br["A"]["local"] == "peak"
+    if name == "circle_elliptic":
+        assert br["B"]["region"] == "A"
+    else:
+        assert br["B"]["side"] == "up" and br["B"]["local"] == "peak"
+
+
+def test_flat_spiral_crease_curvature_matches_crease_gc(coarse_runs):
+    _, res = coarse_runs["flat_spirals_twinning"]
+    (c,) = res["crease"]
+    assert c["side_agreement"] == 1.0 and {c["left"], c["right"]} == {"A", "B"}
+    # the side convention: crease_gc with the left pattern as pattern 1 equals eq. 4.9 along x = 0
+    assert c["closed_form_max_rel"] < 1e-6
+    assert c["bins_used"] >= 20
+    # measured angle deficits (per reference length) against crease_gc: L2-relative 0.092 measured
+    assert c["l2_rel"] < 0.18
+    # eq. 4.9: positive below the centres' axis, negative above (A, on the left, is the x < 0 spiral)
+    l, meas, used = np.asarray(c["l"]), np.asarray(c["measured"]), np.asarray(c["used"], bool)
+    y = np.interp(l, [0, l[-1] + 0.5 * c["bin"]], [-1, 1]) if c["left"] == "A" else -np.interp(
+        l, [0, l[-1] + 0.5 * c["bin"]], [-1, 1])
+    assert np.mean(meas[used & (y < -0.2)]) > 0.2 and np.mean(meas[used & (y > 0.2)]) < -0.2
+    # the flat spirals carry no other curvature: total over the used bins matches the prediction
+    assert math.isclose(c["total_measured"], c["total_predicted"], abs_tol=0.1)

@@ -1,0 +1,117 @@
+"""Stability of the dynamic relaxation (issue: stability on stiff and extreme cases), on coarse meshes.
+
+* the blow-up guard seen through ``run_scene``: an injected instability (``dt_safety`` 5, passed straight
+  to the solver past the scene validation, which allows at most 2) stops within a bounded number of steps
+  with reason "blowup", a message saying what to change, and finite outputs (``summary.json``,
+  ``final.vtu`` with the last good state);
+* an abrupt ramp (``ramp_steps`` 0) and a strong contraction (lambda_par 0.5) converge to their cones;
+* the stable-step estimate ``stable_dt`` against the *dynamic* limit: bisection on ``dt`` of undamped
+  drift-kick dynamics from a fixed perturbed equilibrium (``tools/stability.py: measured_dt_limit``; the
+  eigenvalue check by power iteration is in ``tests/test_simulation.py``).
+
+The measured ratios limit / estimate (coarse cone mesh, spirals mesh) are 1.3-1.7; they must exceed the
+default ``dt_safety`` 1.2 with a margin, and stay below 2.5 (an estimate that is not needlessly small).
+"""
+import dataclasses
+import importlib.util
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+
+import morphsim as ms
+from morphsim.assemble import assemble, scene_initial_shape
+from morphsim.run import make_backend, run_scene
+from morphsim.scene import parse_scene
+from morphsim.solver import solve, stable_dt
+from morphsim.validate import fit_cone_half_angle
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _stability_tool():
+    spec = importlib.util.spec_from_file_location("stability_tool", os.path.join(ROOT, "tools", "stability.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def coarse(scene="cone", edge=0.1, material=None, **solver):
+    raw = yaml.safe_load(open(os.path.join(ROOT, "scenes", f"{scene}.yaml")))
+    raw["mesh"]["edge"] = edge
+    raw["material"].update(material or {})
+    raw["solver"] = dict(raw.get("solver") or {}, **solver)
+    raw["output"] = {"every": 100, "record": False}
+    return parse_scene(raw)
+
+
+def cone_angle_error_deg(asm, x):
+    (pat,) = asm.patterns.values()
+    exact = ms.cone(pat, asm.material)
+    fit = fit_cone_half_angle(asm.model.X, x, center=tuple(pat.center), r_min=0.25)
+    return abs(math.degrees(fit["half_angle"] - exact.half_angle)), math.degrees(exact.half_angle)
+
+
+def test_guard_through_run_scene_writes_blowup_and_finite_state(tmp_path):
+    scene = coarse(edge=0.1)
+    # past the validation (dt_safety <= 2): the solver gets 5 x the estimated stable step; undamped, so
+    # nothing but the guard can stop it
+    scene = dataclasses.replace(scene, solver=dict(scene.solver, dt_safety=5.0, damping="viscous", viscous=0.0))
+    res = run_scene(scene, out_dir=str(tmp_path), record=False)
+    s = json.load(open(tmp_path / "summary.json"))
+    assert s["reason"] == "blowup" and not s["converged"]
+    assert s["steps"] < 200                                    # measured: ~30
+    assert "unstable at step" in s["message"] and "dt_safety" in s["message"] and "last good state" in s["message"]
+    import meshio
+
+    m = meshio.read(tmp_path / "final.vtu")
+    assert np.all(np.isfinite(m.points)) and m.points.shape == (s["vertices"], 3)
+    np.testing.assert_allclose(m.points, res.x)
+    assert all(math.isfinite(s["strain"]["all"][k]) for k in ("rms", "p95", "max"))
+    # the state kept is the last checked one (here the start: the blow-up comes before step 100)
+    np.testing.assert_allclose(res.x, scene_initial_shape(res.assembly))
+
+
+def test_abrupt_ramp_converges():
+    scene = coarse(edge=0.1, ramp_steps=0)
+    asm = assemble(scene)
+    be, _ = make_backend(asm.model, scene.solver)
+    res = solve(be, asm.model, scene.solver, scene_initial_shape(asm), every=10 ** 9)
+    assert res.converged, res.message
+    err, _ = cone_angle_error_deg(asm, res.x)
+    assert err < 0.5
+
+
+def test_strong_contraction_converges():
+    scene = coarse(edge=0.1, material={"lambda_par": 0.5})
+    asm = assemble(scene)
+    be, _ = make_backend(asm.model, scene.solver)
+    res = solve(be, asm.model, scene.solver, scene_initial_shape(asm), every=10 ** 9)
+    assert res.converged, res.message
+    err, exact = cone_angle_error_deg(asm, res.x)
+    assert exact == pytest.approx(20.7, abs=0.1)          # sin(phi) = 0.5 ** 1.5
+    assert err < 1.0
+
+
+@pytest.mark.parametrize("scene,edge", [("cone", 0.1), ("spirals", 0.08)])
+def test_stable_step_estimate_against_dynamic_limit(scene, edge):
+    """Flat reference (the equilibrium at s = 0) and, for the cone, its relaxed state at s = 1."""
+    tool = _stability_tool()
+    sc = coarse(scene, edge)
+    asm = assemble(sc)
+    M = asm.model
+    be, _ = make_backend(M, sc.solver)
+    flat = np.concatenate([M.X, np.zeros((M.n_vertices, 1))], axis=1)
+    states = [(0.0, flat)]
+    if scene == "cone":
+        res = solve(be, M, sc.solver, scene_initial_shape(asm), every=10 ** 9)
+        assert res.converged
+        states.append((1.0, res.x))
+    for s, x in states:
+        m = tool.measured_dt_limit(be, M, x, s)
+        assert m["estimate"] == pytest.approx(stable_dt(M))
+        # a limit on undamped dynamics: the run's dt_safety 1.2 must stay below it, with a margin
+        assert 1.25 < m["ratio"] < 2.5, (scene, s, m)

@@ -1,0 +1,752 @@
+"""Error against run time: how accurate is a run for the time it takes, and which settings are worth it.
+
+    python tools/error_vs_runtime.py                 # the full sweep (about 30 min on a 2-core CPU)
+    python tools/error_vs_runtime.py --quick         # the reduced sweep (about 10-15 min)
+    python tools/error_vs_runtime.py --plot-only     # redo the figure, orders and Markdown from the CSV
+    python tools/error_vs_runtime.py --edges 0.08 0.04 0.02 0.01 --scenes cone   # a custom edge sweep
+
+Scenes with exact references:
+
+* ``cone`` (``scenes/cone.yaml``): one circle pattern -> the exact cone ``morphsim.cone``; errors: the
+  fitted half-angle (``morphsim.validate.fit_cone_half_angle``) and the RMS distance to the exact cone
+  after the best rigid alignment (``shape_rms``).
+* ``circles_hyperbolic`` / ``circles_elliptic`` (``scenes/circles_*.yaml`` when present, else the
+  equivalent scenes defined below): two circle patterns at (+-0.4, 0) on the unit disc stitched along the
+  hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse (bisector family through (0, 0.5),
+  A inside); exact shapes from ``morphsim.cones.two_cone_isometry`` (every assignment of the centres and
+  both ``up`` choices are tried, the closest kept); errors: ``shape_rms`` and the crease curvature
+  ``crease_gc_err`` -- the relative L2 difference of the measured concentrated Gaussian curvature per
+  reference length (``morphsim.analysis.crease_curvature_profile``, angle deficits binned along the
+  interface) and eq. 4.5 (``morphsim.curvature.crease_gc``), over the bins outside the blunted zones.
+* ``spirals`` (``scenes/spirals.yaml``): no exact shape; errors: the strain measures only.
+
+Every run records ``strain_p95`` / ``strain_rms`` (outside the blunted zones, 10 thicknesses from
+centres and interfaces), ``wall_s`` (the solver loop only) and ``setup_s`` (backend construction and
+the first launch of every kernel, i.e. compilation or a cache read) apart.
+
+The sweep is one-at-a-time around a base point (edge 0.04, thickness 0.01, edge-integrated metric,
+springs, f64, Taichi, all threads, FIRE) plus edge sweeps of the base settings (and of a few alternatives,
+on the cone).  Each run is a fresh subprocess (Taichi's runtime is global to a process), niced.  Rows are
+appended to the CSV as they finish; ``--resume`` skips the configurations already in it.
+
+Outputs: ``docs/error_vs_runtime.csv`` (one row a run), ``docs/error_vs_runtime.png`` (log-log error
+against wall time, one panel per error measure, Pareto fronts highlighted) and
+``docs/error_vs_runtime.md`` (table, figure, observed orders in the edge length, a guide).
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import csv
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DOCS = os.path.join(ROOT, "docs")
+
+SCENE_FILES = {"cone": "scenes/cone.yaml", "circles_hyperbolic": "scenes/circles_hyperbolic.yaml",
+               "circles_elliptic": "scenes/circles_elliptic.yaml", "spirals": "scenes/spirals.yaml"}
+
+# equivalents of the colleague's circle-circle scenes, used when the files are not there (yet)
+BUILTIN = {
+    "circles_hyperbolic": {
+        "name": "circles_hyperbolic",
+        "material": {"lambda_par": 0.9, "thickness": 0.01},
+        "domain": {"disc": {"radius": 1.0}},
+        "mesh": {"edge": 0.02},
+        "patterns": {"A": {"kind": "circle", "center": [-0.4, 0.0], "buckle": "up"},
+                     "B": {"kind": "circle", "center": [0.4, 0.0], "buckle": "up"}},
+        "interfaces": [{"between": ["A", "B"], "family": "orthogonal", "through": [0.15, 0.0]}],
+        "regions": {"A": [-0.8, 0.0], "B": [0.8, 0.0]},
+    },
+    "circles_elliptic": {
+        "name": "circles_elliptic",
+        "material": {"lambda_par": 0.9, "thickness": 0.01},
+        "domain": {"disc": {"radius": 1.0}},
+        "mesh": {"edge": 0.02},
+        "patterns": {"A": {"kind": "circle", "center": [-0.4, 0.0], "buckle": "down"},
+                     "B": {"kind": "circle", "center": [0.4, 0.0], "buckle": "up"}},
+        "interfaces": [{"between": ["A", "B"], "family": "bisector", "through": [0.0, 0.5]}],
+        "regions": {"A": [-0.4, 0.0], "B": [0.9, 0.0]},
+    },
+}
+
+BASE = {"edge": 0.04, "thickness": 0.01, "metric": "edge", "stretch": "springs", "precision": "f64",
+        "backend": "taichi", "threads": 2, "damping": "fire", "dt_safety": 1.2,
+        "ramp_steps": 2000}
+
+COLUMNS = ["scene", "variation", "edge", "thickness", "metric", "stretch", "precision", "backend", "threads",
+           "damping", "dt_safety", "ramp_steps", "triangles", "steps", "wall_s", "setup_s", "prep_s", "strain_p95", "strain_rms",
+           "cone_angle_err_deg", "shape_rms", "crease_gc_err", "converged", "reason", "source"]
+ERRORS = ["strain_p95", "strain_rms", "cone_angle_err_deg", "shape_rms", "crease_gc_err"]
+ERROR_LABEL = {"strain_p95": "strain p95 (outside blunted zones)", "strain_rms": "strain RMS (outside)",
+               "cone_angle_err_deg": "|cone half-angle error| (deg)", "shape_rms": "RMS distance to exact shape",
+               "crease_gc_err": "crease curvature rel. L2 error"}
+KEY = ("scene", "edge", "thickness", "metric", "stretch", "precision", "backend", "threads", "damping", "dt_safety",
+       "ramp_steps")
+
+
+# ----------------------------------------------------------------------------------------------
+# scenes
+# ----------------------------------------------------------------------------------------------
+def scene_raw(name: str):
+    """The scene mapping and where it came from (the YAML file, or the built-in equivalent)."""
+    import yaml
+
+    path = os.path.join(ROOT, SCENE_FILES[name])
+    if os.path.isfile(path):
+        with open(path, encoding="utf-8") as fh:
+            return yaml.safe_load(fh), SCENE_FILES[name]
+    return copy.deepcopy(BUILTIN[name]), "built-in"
+
+
+def configure(raw: dict, cfg: dict, max_steps: int) -> dict:
+    raw = copy.deepcopy(raw)
+    raw["mesh"] = dict(raw.get("mesh") or {}, edge=float(cfg["edge"]))
+    raw["material"] = dict(raw["material"], thickness=float(cfg["thickness"]))
+    raw["model"] = dict(raw.get("model") or {}, metric=cfg["metric"], stretch=cfg["stretch"])
+    raw["solver"] = dict(raw.get("solver") or {}, backend=cfg["backend"], precision=cfg["precision"],
+                         threads=int(cfg["threads"]), damping=cfg["damping"], dt_safety=float(cfg.get("dt_safety", 1.2)),
+                         ramp_steps=int(cfg.get("ramp_steps", 2000)), max_steps=int(cfg.get("max_steps", max_steps)))
+    raw["output"] = {"record": False, "vtu": False, "every": 10 ** 9}
+    return raw
+
+
+# ----------------------------------------------------------------------------------------------
+# error measures against the exact references
+# ----------------------------------------------------------------------------------------------
+def outside_vertices(asm, tri_mask):
+    import numpy as np
+
+    vm = np.zeros(asm.model.n_vertices, bool)
+    vm[np.unique(asm.model.T[tri_mask])] = True
+    return vm
+
+
+def cone_errors(asm, x, tri_mask) -> dict:
+    """Half-angle error (degrees) and RMS distance to the exact cone of a single constant-alpha pattern."""
+    import numpy as np
+
+    import morphsim as ms
+    from morphsim.validate import fit_cone_half_angle, shape_rms
+
+    (pat,) = asm.patterns.values()
+    exact = ms.cone(pat, asm.material)
+    X = asm.model.X
+    h = asm.model.thickness
+    out = {"cone_angle_err_deg": math.nan, "shape_rms": math.nan}
+    if exact.kind == "cone":
+        r_min = max(0.2, 12.0 * h)
+        fit = fit_cone_half_angle(X, x, center=tuple(pat.center), r_min=r_min)
+        out["cone_angle_err_deg"] = abs(math.degrees(fit["half_angle"] - exact.half_angle))
+        vm = outside_vertices(asm, tri_mask)
+        if vm.sum() >= 3:
+            out["shape_rms"] = shape_rms(x, exact.map(X), vm)
+    return out
+
+
+def two_cone_reference(asm):
+    """The exact two-cone isometry of a circle-circle scene: every centre order, up1 and up2 (the region
+    of each vertex follows the isometry's own rule); returns the candidates (lazily evaluated later)."""
+    from morphsim.cones import two_cone_isometry
+
+    (spec,) = asm.scene.interfaces
+    a, b = spec.between
+    family = {"orthogonal": "hyperbolic", "bisector": "elliptic"}[spec.family]
+    ca, cb = asm.patterns[a].center, asm.patterns[b].center
+    out = []
+    for c1, c2 in ((ca, cb), (cb, ca)):
+        for up1 in (True, False):
+            for up2 in (True, False):
+                try:
+                    out.append(two_cone_isometry(c1, c2, asm.material, family, spec.through, up1=up1, up2=up2))
+                except ValueError:
+                    pass
+    return out
+
+
+def crease_error(asm, x, strip=None, bin_len=None, return_profile=False):
+    """Relative L2 error of the measured crease curvature per reference length against eq. 4.5.
+
+    Angle deficits of the deformed mesh within ``strip`` (default ``max(10 h, 3 edge)``) of the traced
+    interface are binned along it (bins ``max(0.1, 3 edge)`` long) by ``crease_curvature_profile``;
+    vertices within ``max(10 h, 2 edge)`` of a pattern centre (the apices' own curvature) are left out,
+    and bins within ``10 h + strip`` of a centre or of an open curve's ends (the boundary) are dropped.
+    The reference ``crease_gc`` (pattern 1 = the region on the left of the curve's point order, from the
+    mesh's ``interface_tris``) is averaged over the same bins."""
+    import numpy as np
+
+    from morphsim.analysis import crease_curvature_profile, interior_vertices
+    from morphsim.curvature import crease_gc
+
+    itf = asm.interfaces[0]
+    mesh, model = asm.mesh, asm.model
+    h, edge = model.thickness, asm.scene.edge
+    strip = strip or max(10 * h, 3 * edge)
+    bin_len = bin_len or max(0.1, 3 * edge)
+    C = np.asarray(itf.points, float)
+    closed = bool(itf.closed)
+    seg = np.linalg.norm(np.diff(C, axis=0), axis=1)
+    keep_pts = np.r_[True, seg > 1e-12]
+    C = C[keep_pts]
+    arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(C, axis=0), axis=1))]
+    total = arc[-1]
+    nb = max(1, int(round(total / bin_len)))
+    edges = np.linspace(0.0, total, nb + 1)
+    # left / right patterns of the curve from the mesh
+    sel = np.asarray(mesh.curve_id) == 0
+    left = np.bincount(mesh.region[mesh.interface_tris[sel, 0]]).argmax()
+    right = np.bincount(mesh.region[mesh.interface_tris[sel, 1]]).argmax()
+    p1, p2 = asm.region_pattern(int(left)), asm.region_pattern(int(right))
+    # measured
+    interior = interior_vertices(model.T, model.n_vertices)
+    rc = max(10 * h, 2 * edge)
+    for c in asm.centers:
+        interior &= np.hypot(*(model.X - c).T) > rc
+    lc, meas = crease_curvature_profile(model.X, x, model.T, C, strip, edges, interior_mask=interior,
+                                        closed=closed)
+    # reference, averaged over the bins (trapezoid integral on the polyline's arc length)
+    _, ref_pts = crease_gc(p1, p2, asm.material, C, kind="twinning")
+    cum = np.r_[0.0, np.cumsum(0.5 * (ref_pts[1:] + ref_pts[:-1]) * np.diff(arc))]
+    ref = np.diff(np.interp(edges, arc, cum)) / np.diff(edges)
+    # bins outside the blunted zones
+    mid = np.stack([np.interp(lc, arc, C[:, 0]), np.interp(lc, arc, C[:, 1])], 1)
+    ok = np.ones(len(lc), bool)
+    for c in asm.centers:
+        ok &= np.hypot(*(mid - c).T) > 10 * h + strip
+    if not closed:
+        ok &= (lc > 10 * h + strip + 0.5 * bin_len) & (lc < total - 10 * h - strip - 0.5 * bin_len)
+    w = np.diff(edges)[ok]
+    err = float(np.sqrt(np.sum(w * (meas[ok] - ref[ok]) ** 2) / np.sum(w * ref[ok] ** 2))) if ok.any() else math.nan
+    if return_profile:
+        return err, {"l": lc, "measured": meas, "reference": ref, "kept": ok}
+    return err
+
+
+def errors(asm, x, ev) -> dict:
+    """All error measures of a final state ``x`` (``ev``: ``morphsim.run.evaluate``)."""
+    from morphsim.validate import shape_rms
+
+    out = {k: math.nan for k in ERRORS}
+    summ = ev["summary"]["outside"]
+    out["strain_p95"], out["strain_rms"] = summ["p95"], summ["rms"]
+    kinds = {p.__class__.__name__ for p in asm.patterns.values()}
+    if len(asm.patterns) == 1 and not asm.interfaces:
+        try:
+            out.update(cone_errors(asm, x, ev["mask"]))
+        except ValueError:
+            pass
+    elif kinds == {"Circle"} and len(asm.interfaces) == 1 and asm.scene.interfaces[0].family in ("orthogonal", "bisector"):
+        vm = outside_vertices(asm, ev["mask"])
+        X = asm.model.X
+        best = math.inf
+        for iso in two_cone_reference(asm):
+            best = min(best, shape_rms(x, iso.map(X), vm))
+        out["shape_rms"] = best
+        out["crease_gc_err"] = crease_error(asm, x)
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# one run (in a subprocess)
+# ----------------------------------------------------------------------------------------------
+def run_one(cfg: dict, max_steps: int) -> dict:
+    sys.path.insert(0, ROOT)
+    import numpy as np
+
+    from morphsim.assemble import assemble, scene_initial_shape
+    from morphsim.run import evaluate, make_backend
+    from morphsim.scene import parse_scene
+    from morphsim.solver import solve
+
+    raw, source = scene_raw(cfg["scene"])
+    scene = parse_scene(configure(raw, cfg, max_steps))
+    t = time.perf_counter()
+    asm = assemble(scene)
+    prep = time.perf_counter() - t
+    x0 = scene_initial_shape(asm)
+    t = time.perf_counter()
+    be, _ = make_backend(asm.model, scene.solver)
+    # first launch of every kernel the solver uses: compilation (or a cache read) is set-up time
+    be.set_state(x0, np.zeros_like(x0))
+    be.step(0.0, 0.0, 0.0)
+    be.mix(0.0, 0.0)
+    be.zero_velocity()
+    be.get_state()
+    setup = time.perf_counter() - t
+    res = solve(be, asm.model, scene.solver, x0, every=10 ** 9)
+    ev = evaluate(asm, res.x, 1.0)
+    row = dict(cfg)
+    row.update(triangles=asm.model.n_triangles, steps=res.steps, wall_s=res.wall_s, setup_s=setup, prep_s=prep,
+               converged=bool(res.converged), reason=res.reason, source=source)
+    row.update(errors(asm, res.x, ev))
+    return row
+
+
+# ----------------------------------------------------------------------------------------------
+# the sweep
+# ----------------------------------------------------------------------------------------------
+def plan(quick: bool, scenes, edges=None):
+    """(variation label, config) pairs: edge sweeps of the base settings plus one-at-a-time variations.
+
+    Full: edges 0.08 .. 0.02 on every scene (the cone down to 0.01), thickness 0.03 .. 0.003, the other
+    settings once each at the base edge 0.04, the thin sheet (h 0.003) also at edges 0.028 and 0.02, and the
+    cone's cheap alternatives (f32, centroid metric, neo-Hookean) at edges 0.08 and 0.028.  Quick: edges
+    down to 0.028, three thicknesses, backend and threads only on the cone and the spirals.  Runs that
+    cannot reach the tolerance are capped: f32 (its residual stalls at ~1e-4) and kinetic damping at the
+    default step (it locks up, see the Markdown) at 30000 steps."""
+    runs = []
+
+    def add(label, scene, **over):
+        cfg = dict(BASE, scene=scene, **over)
+        runs.append((label, cfg))
+
+    default_edges = edges is None
+    if default_edges:
+        edges = [0.08, 0.056, 0.04, 0.028] if quick else [0.08, 0.056, 0.04, 0.028, 0.02]
+    for sc in scenes:
+        for e in edges:
+            add("base" if e == BASE["edge"] else "edge", sc, edge=e)
+        if sc == "cone" and not quick and default_edges:
+            add("edge", sc, edge=0.014)
+            add("edge", sc, edge=0.01)
+        thick = [0.03, 0.005, 0.003] if quick else [0.03, 0.02, 0.005, 0.003]
+        for h in thick:
+            add("thickness", sc, thickness=h)
+        if sc == "cone" and not quick:
+            # the thin sheet on finer meshes: at the default ramp it wrinkles and stalls (capped), with a
+            # ramp ~0.2 periods of the slowest bending mode long it converges
+            add("thickness", sc, thickness=0.003, edge=0.028, max_steps=40000)
+            for e in (0.028, 0.02):
+                add("thickness", sc, thickness=0.003, edge=e, ramp_steps=12000)
+        add("metric", sc, metric="centroid")
+        add("stretch", sc, stretch="neo_hookean")
+        add("precision", sc, precision="f32", max_steps=30000)
+        add("damping", sc, damping="kinetic", max_steps=30000)
+        add("damping", sc, damping="kinetic", dt_safety=0.7)
+        add("damping", sc, damping="viscous")
+        if sc in ("cone", "spirals") or not quick:
+            add("backend", sc, backend="warp")
+            add("threads", sc, threads=1)
+    # edge sweeps of the cheaper alternatives on the cone (Pareto candidates)
+    if "cone" in scenes:
+        for e in (0.08, 0.028):
+            add("edge", "cone", edge=e, precision="f32", max_steps=30000)
+            add("edge", "cone", edge=e, metric="centroid")
+            add("edge", "cone", edge=e, stretch="neo_hookean")
+    seen, out = set(), []
+    for label, cfg in runs:
+        k = key_of(cfg)
+        if k not in seen:
+            seen.add(k)
+            out.append((label, cfg))
+    return out
+
+
+def key_of(row) -> tuple:
+    out = []
+    for c in KEY:
+        v = row.get(c, BASE.get(c))
+        if v in ("", None):
+            v = BASE.get(c)
+        if c in ("edge", "thickness", "dt_safety"):
+            v = round(float(v), 6)
+        elif c in ("threads", "ramp_steps"):
+            v = int(float(v))
+        out.append(v)
+    return tuple(out)
+
+
+def read_csv(path):
+    if not os.path.isfile(path):
+        return []
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        for c in ("edge", "thickness", "dt_safety", "wall_s", "setup_s", "prep_s") + tuple(ERRORS):
+            try:
+                r[c] = float(r[c])
+            except (TypeError, ValueError):
+                r[c] = math.nan
+        for c in ("triangles", "steps", "threads", "ramp_steps"):
+            r[c] = int(float(r[c])) if r.get(c) not in ("", None) else (BASE.get(c) or 0)
+        if not math.isfinite(r["dt_safety"]):
+            r["dt_safety"] = BASE["dt_safety"]
+        r["converged"] = str(r["converged"]) == "True"
+    return rows
+
+
+def append_csv(path, row):
+    new = not os.path.isfile(path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS, extrasaction="ignore")
+        if new:
+            w.writeheader()
+        w.writerow({k: (f"{row[k]:.6g}" if isinstance(row.get(k), float) else row.get(k)) for k in COLUMNS})
+
+
+def sweep(args):
+    runs = plan(args.quick, args.scenes, args.edges)
+    done = {key_of(r) for r in read_csv(args.csv)} if args.resume else set()
+    if not args.resume and os.path.isfile(args.csv):
+        os.remove(args.csv)
+    t_all = time.perf_counter()
+    print(f"{len(runs)} runs ({len(done)} already in {args.csv})", flush=True)
+    for i, (label, cfg) in enumerate(runs):
+        if key_of(cfg) in done:
+            continue
+        cmd = ["nice", "-n", str(args.nice), sys.executable, os.path.abspath(__file__), "--worker", json.dumps(cfg),
+               "--max-steps", str(args.max_steps)]
+        t = time.perf_counter()
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=args.timeout)
+            line = [l for l in p.stdout.splitlines() if l.startswith("RESULT ")]
+        except subprocess.TimeoutExpired:
+            p, line = None, []
+        if line:
+            row = json.loads(line[-1][7:])
+        else:
+            row = dict(cfg, triangles=0, steps=0, wall_s=time.perf_counter() - t, setup_s=math.nan, prep_s=math.nan,
+                       converged=False, reason="timeout" if p is None else "error", source="")
+            row.update({k: math.nan for k in ERRORS})
+            if p is not None:
+                print(p.stderr[-1500:], file=sys.stderr)
+        row["variation"] = label
+        append_csv(args.csv, row)
+        errs = " ".join(f"{k}={row[k]:.3g}" for k in ERRORS if isinstance(row.get(k), float) and math.isfinite(row[k]))
+        print(f"[{i + 1}/{len(runs)} {time.perf_counter() - t_all:6.0f}s] {cfg['scene']:18s} {label:9s} "
+              f"edge={cfg['edge']:<6g} h={cfg['thickness']:<6g} {cfg['metric']:8s} {cfg['stretch']:11s} "
+              f"{cfg['precision']} {cfg['backend']:6s} t{cfg['threads']} {cfg['damping']:8s} dt{cfg['dt_safety']:g} -> "
+              f"{row['triangles']} tri, {row['steps']} steps, {row['wall_s']:.1f} s (+{row['setup_s']:.1f}), "
+              f"{row['reason']}; {errs}", flush=True)
+
+
+# ----------------------------------------------------------------------------------------------
+# analysis: orders, Pareto fronts, figure, Markdown
+# ----------------------------------------------------------------------------------------------
+def is_base_settings(r, but=("edge",)):
+    return all(str(r[k]) == str(BASE[k]) if k not in ("thickness", "dt_safety") else abs(r[k] - BASE[k]) < 1e-12
+               for k in BASE if k not in but)
+
+
+def orders(rows, min_edge=0.0):
+    """Least-squares slope of log(error) against log(edge) over the base-settings edge sweep (edges >=
+    ``min_edge``), per scene and error measure: {(scene, error): (order, n_points, edges)}."""
+    import numpy as np
+
+    out = {}
+    for sc in sorted({r["scene"] for r in rows}):
+        sweep_rows = [r for r in rows if r["scene"] == sc and is_base_settings(r) and r["converged"]
+                      and r["edge"] >= min_edge - 1e-12]
+        for e in ERRORS:
+            pts = [(r["edge"], r[e]) for r in sweep_rows if math.isfinite(r[e]) and r[e] > 0]
+            if len({p[0] for p in pts}) >= 3:
+                h = np.log([p[0] for p in pts])
+                y = np.log([p[1] for p in pts])
+                out[(sc, e)] = (float(np.polyfit(h, y, 1)[0]), len(pts), sorted({p[0] for p in pts}))
+    return out
+
+
+COARSE = 0.028      # the coarse range of the order fits: edges >= this (above the thickness floor)
+
+
+def pareto(points):
+    """Indices of the non-dominated (time, error) points, sorted by time (lower is better in both)."""
+    order = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
+    front, best = [], math.inf
+    for i in order:
+        if points[i][1] < best:
+            front.append(i)
+            best = points[i][1]
+    return front
+
+
+def label_of(r):
+    diffs = [f"{k}={r[k]:g}" if isinstance(r[k], float) else f"{k}={r[k]}"
+             for k in ("thickness", "metric", "stretch", "precision", "backend", "threads", "damping", "dt_safety",
+       "ramp_steps")
+             if (abs(r[k] - BASE[k]) > 1e-12 if k in ("thickness", "dt_safety") else str(r[k]) != str(BASE[k]))]
+    return ", ".join(diffs) or "base"
+
+
+def plot(rows, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    present = [e for e in ERRORS if any(math.isfinite(r[e]) and r[e] > 0 for r in rows)]
+    n = len(present)
+    ncol = 3 if n > 4 else 2
+    nrow = (n + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 4.3 * nrow), squeeze=False)
+    scenes = sorted({r["scene"] for r in rows})
+    colours = dict(zip(scenes, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    markers = {"base": "o", "edge": "o", "thickness": "s", "metric": "^", "stretch": "v", "precision": "D",
+               "backend": "P", "threads": "X", "damping": "*"}
+    for ax, e in zip(axes.ravel(), present):
+        for sc in scenes:
+            rs = [r for r in rows if r["scene"] == sc and math.isfinite(r[e]) and r[e] > 0 and r["wall_s"] > 0]
+            if not rs:
+                continue
+            for r in rs:
+                ax.scatter(r["wall_s"], r[e], color=colours[sc], marker=markers.get(r["variation"], "o"), s=28,
+                           alpha=0.9 if r["converged"] else 0.35,
+                           edgecolors="k" if not r["converged"] else "none", linewidths=0.8)
+            base = sorted([r for r in rs if is_base_settings(r)], key=lambda r: r["edge"], reverse=True)
+            if len(base) > 1:
+                ax.plot([r["wall_s"] for r in base], [r[e] for r in base], "-", c=colours[sc], lw=0.8, alpha=0.5)
+            conv = [r for r in rs if r["converged"] and abs(r["thickness"] - BASE["thickness"]) < 1e-12]
+            front = [conv[i] for i in pareto([(r["wall_s"], r[e]) for r in conv])]
+            ax.step([r["wall_s"] for r in front], [r[e] for r in front], where="post", c=colours[sc], lw=2.2,
+                    label=f"{sc} (Pareto front)")
+            ax.scatter([r["wall_s"] for r in front], [r[e] for r in front], s=90, facecolors="none",
+                       edgecolors=colours[sc], linewidths=1.5)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time of the solve (s)")
+        ax.set_ylabel(ERROR_LABEL[e])
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+        from matplotlib.lines import Line2D
+
+        handles = [Line2D([], [], marker=m, ls="", c="gray", label=k) for k, m in markers.items() if k != "base"]
+        handles.append(Line2D([], [], marker="o", ls="", mfc="none", mec="k", label="not converged"))
+        ax.legend(handles=handles, loc="center", title="variation (marker)")
+        break
+    fig.suptitle("morphsim: error against solve time (thin line: base settings, edge sweep; thick: Pareto front "
+                 "of the numerical settings at h = 0.01)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fmt(v, spec=".3g"):
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else format(v, spec)
+    return str(v)
+
+
+def machine() -> str:
+    name = platform.processor() or platform.machine()
+    try:
+        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            if line.startswith("Model name"):
+                name = line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return f"{name}, {os.cpu_count()} CPU cores (shared)"
+
+
+def write_markdown(rows, ords, path, png, ords_coarse=None):
+    lines = ["# Error against run time", "",
+             f"Machine: {machine()}; Taichi 1.7.4 / Warp 1.19 on the CPU.  Generated by "
+             "`tools/error_vs_runtime.py` (rows: `docs/error_vs_runtime.csv`).  `wall_s` is the solver loop "
+             "only; `setup_s` (backend construction and the first launch of every kernel: compilation or a "
+             "cache read) is apart.  The CPU is shared: wall times are indicative to ~20 %.", "",
+             f"![error against wall time]({os.path.basename(png)})", "",
+             "Errors: `strain_p95` / `strain_rms` -- strain relative to the programmed metric outside the "
+             "blunted zones (10 thicknesses from centres and interfaces); `cone_angle_err_deg` -- fitted "
+             "half-angle minus the exact one (single cone); `shape_rms` -- RMS distance to the exact isometry "
+             "after the best rigid alignment, over the vertices outside the blunted zones (unit: the disc "
+             "radius); `crease_gc_err` -- relative L2 error of the measured crease curvature per reference "
+             "length (binned angle deficits) against eq. 4.5, outside the blunted zones.", "",
+             "## Observed order in the edge length", "",
+             "Least-squares slope of log(error) against log(edge), base settings (thickness 0.01), converged "
+             "runs.  The errors do not go to zero with the edge: the exact references are the h -> 0 "
+             "isometries, so each error tends to a thickness-dependent floor (bending and blunting), which "
+             "flattens the slope at the fine end.", "",
+             "| scene, range | " + " | ".join(ERRORS) + " |", "|---|" + "---|" * len(ERRORS)]
+    for sc in sorted({r["scene"] for r in rows}):
+        for label, od in (("all edges", ords), (f"edges >= {COARSE:g}", ords_coarse or {})):
+            cells = []
+            for e in ERRORS:
+                o = od.get((sc, e))
+                cells.append(f"{o[0]:.2f} ({o[1]} pts, {o[2][0]:g}-{o[2][-1]:g})" if o else "")
+            if any(cells):
+                lines.append(f"| {sc}, {label} | " + " | ".join(cells) + " |")
+    lines += ["", "## All runs", "",
+              "| scene | variation | edge | h | settings | triangles | steps | wall_s | setup_s | strain_p95 | "
+              "strain_rms | cone_angle_err_deg | shape_rms | crease_gc_err | converged |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: (r["scene"], r["variation"] != "base", r["variation"], -r["edge"])):
+        lines.append(
+            f"| {r['scene']} | {r['variation']} | {r['edge']:g} | {r['thickness']:g} | {label_of(r)} | "
+            f"{r['triangles']} | {r['steps']} | {fmt(r['wall_s'], '.1f')} | {fmt(r['setup_s'], '.1f')} | "
+            f"{fmt(r['strain_p95'])} | {fmt(r['strain_rms'])} | {fmt(r['cone_angle_err_deg'])} | "
+            f"{fmt(r['shape_rms'])} | {fmt(r['crease_gc_err'])} | "
+            f"{'yes' if r['converged'] else r['reason']} |")
+    lines += ["", "## Pareto fronts (converged runs)", ""]
+    for e in ERRORS:
+        for sc in sorted({r["scene"] for r in rows}):
+            conv = [r for r in rows if r["scene"] == sc and r["converged"] and math.isfinite(r[e]) and r[e] > 0
+                    and abs(r["thickness"] - BASE["thickness"]) < 1e-12]
+            if not conv:
+                continue
+            front = [conv[i] for i in pareto([(r["wall_s"], r[e]) for r in conv])]
+            lines.append(f"* {e}, {sc}: " + "; ".join(
+                f"edge {r['edge']:g} ({label_of(r)}) {r['wall_s']:.1f} s -> {r[e]:.3g}" for r in front))
+    lines += ["", GUIDE_PLACEHOLDER, ""]
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(lines))
+
+
+GUIDE_PLACEHOLDER = "<!-- guide -->"
+
+
+def guide_text(rows, ords) -> str:
+    """The 'what to choose' section, written from the measured rows (every number is quoted from the CSV;
+    a statement whose rows are missing is left out)."""
+    def get(scene, **kw):
+        want = dict(BASE, **kw)
+        for r in rows:
+            if r["scene"] != scene:
+                continue
+            if all((abs(float(r[k]) - float(v)) < 1e-9) if k in ("edge", "thickness", "dt_safety") else
+                   str(r[k]) == str(v) for k, v in want.items()):
+                return r
+        return None
+
+    def ratio(a, b, key="wall_s"):
+        return a[key] / b[key] if a and b and b[key] else math.nan
+
+    L = ["## What to choose", "",
+         "Numbers below are from the table (h = 0.01 unless said; wall times of the solve on this shared "
+         "2-core CPU, +-20 %).", ""]
+    c08, c04, c028, c02 = (get("cone", edge=e) for e in (0.08, 0.04, 0.028, 0.02))
+    s04, s02 = get("spirals"), get("spirals", edge=0.02)
+    if c08 and c04 and c028:
+        L.append(f"* **Mesh edge -- the main knob.**  Cone: edge 0.08 ({c08['triangles']} triangles) takes "
+                 f"{c08['wall_s']:.1f} s for a half-angle within {c08['cone_angle_err_deg']:.2f} deg and a shape within "
+                 f"{c08['shape_rms']:.3f} of the radius -- enough to see what a pattern does.  Edge 0.04 "
+                 f"({c04['wall_s']:.1f} s): {c04['cone_angle_err_deg']:.3f} deg, {c04['shape_rms']:.4f}.  Edge 0.028 "
+                 f"({c028['wall_s']:.1f} s): {c028['cone_angle_err_deg']:.3f} deg, {c028['shape_rms']:.4f}"
+                 + (f"; finer meshes (edge 0.02: {c02['wall_s']:.0f} s) stay at that level" if c02 else "") +
+                 " -- at h = 0.01 the errors reach a floor set by the thickness (the exact cone is the h -> 0 "
+                 "limit), so below edge ~3 h a finer mesh buys nothing for the shape.")
+    if s04:
+        L.append(f"* **Stitched patterns** (circle-circle, spirals): the strain outside the blunted zones and the "
+                 f"distance to the exact two-cone isometry hardly change with the edge (spirals p95 "
+                 f"{s04['strain_p95']:.4f} at edge 0.04"
+                 + (f", {s02['strain_p95']:.4f} at 0.02 for {ratio(s02, s04):.0f} x the time" if s02 else "") +
+                 "): they are set by the thickness, and the two-cone isometry is one of a family of isometries "
+                 "(cones over non-circular base curves are developable too), of which the relaxed sheet picks "
+                 "another, so `shape_rms` there is not a discretisation error.  The crease curvature, an "
+                 "intrinsic quantity, is the measure that converges; edge 0.04 gets it within ~10-15 %, with "
+                 "~+-30 % noise from the binning of angle deficits.  Use edge <= 0.04 for stitched scenes, "
+                 "0.02 (the shipped scenes) for figures.")
+    nh, cen = get("cone", stretch="neo_hookean"), get("cone", metric="centroid")
+    nhs = get("spirals", stretch="neo_hookean")
+    if nh and c04:
+        L.append(f"* **model.stretch: neo_hookean** on a single cone: {nh['steps']} steps instead of {c04['steps']} "
+                 f"and {c04['cone_angle_err_deg'] / nh['cone_angle_err_deg']:.0f} x smaller angle error "
+                 f"({nh['cone_angle_err_deg']:.4f} deg) at edge 0.04 -- the best accuracy per second for one-pattern "
+                 "cones." + (f"  On the stitched scenes it costs {ratio(nhs, s04, 'steps'):.1f} x the steps (spirals) "
+                             "for the same errors: keep springs there." if nhs and s04 else ""))
+    if cen and c04:
+        L.append(f"* **model.metric: centroid** is not cheaper ({cen['wall_s']:.1f} s vs {c04['wall_s']:.1f} s) and "
+                 f"its strain p95 is {cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's "
+                 f"({cen['strain_p95']:.4f}): one constant metric per triangle is not compatible across edges.  "
+                 "Its cone angle looks better because the error measure is the fitted slope far from the tip; keep "
+                 "the default `edge` metric, which also makes stitched interfaces compatible in the discrete model.")
+    f32 = get("cone", precision="f32")
+    if f32:
+        L.append(f"* **precision: f32** never reaches the default tolerance (tol_force 1e-5): the residual stalls "
+                 f"at ~1e-4 and the shape drifts while the run goes on (cone: {f32['reason']} after {f32['steps']} "
+                 f"steps, angle error {f32['cone_angle_err_deg']:.3f} deg against {c04['cone_angle_err_deg']:.3f}); "
+                 "on the CPU it is not faster either.  Use f64.")
+    w, t1 = get("cone", backend="warp"), get("cone", threads=1)
+    ws, t1s = get("spirals", backend="warp"), get("spirals", threads=1)
+    if w and t1:
+        L.append(f"* **Backend and threads** change the time only: identical steps and errors.  Warp (one CPU "
+                 f"thread) {w['wall_s']:.1f} s vs Taichi {c04['wall_s']:.1f} s on the cone"
+                 + (f", {ws['wall_s']:.1f} vs {s04['wall_s']:.1f} s on the spirals" if ws and s04 else "") +
+                 f"; Taichi with 1 thread {t1['wall_s']:.1f} s vs 2 threads {c04['wall_s']:.1f} s -- on this shared "
+                 "2-core machine the second thread does not help at these sizes.  Set-up (compilation or cache "
+                 f"read): Warp {w['setup_s']:.1f} s, Taichi {c04['setup_s']:.1f} s.  Either is fine on a CPU.")
+    kin, kin7, vis = get("cone", damping="kinetic"), get("cone", damping="kinetic", dt_safety=0.7), get("cone", damping="viscous")
+    if kin and kin7 and vis:
+        L.append(f"* **solver.damping: fire** (default) is the fastest everywhere.  viscous: "
+                 f"{ratio(vis, c04, 'steps'):.1f} x the steps on the cone.  **kinetic at the default dt_safety 1.2 "
+                 f"does not converge** ({kin['reason']} after {kin['steps']} steps, strain p95 "
+                 f"{kin['strain_p95']:.3f}: it locks into a flip-flop, see docs/stability.md); with "
+                 f"`solver.dt_safety: 0.7` it converges in {kin7['steps']} steps ({ratio(kin7, c04, 'steps'):.1f} x "
+                 "FIRE).")
+    th3, th3r, th3r2 = get("cone", thickness=0.003), get("cone", thickness=0.003, edge=0.028, ramp_steps=12000), \
+        get("cone", thickness=0.003, edge=0.02, ramp_steps=12000)
+    th3d = get("cone", thickness=0.003, edge=0.028)
+    th30 = get("cone", thickness=0.03)
+    if th3:
+        msg = (f"* **Thin sheets need finer meshes and slower ramps.**  At edge 0.04 the h = 0.003 cone is off by "
+               f"{th3['cone_angle_err_deg']:.2f} deg (h = 0.01: {c04['cone_angle_err_deg']:.3f})")
+        if th3d:
+            msg += (f"; on the finer edge 0.028 with the default 2000-step ramp it wrinkles and stalls "
+                    f"({th3d['reason']} after {th3d['steps']} steps)")
+        if th3r:
+            msg += (f", while a 12000-step ramp converges in {th3r['steps']} steps ({th3r['wall_s']:.0f} s, "
+                    f"{th3r['cone_angle_err_deg']:.3f} deg)")
+        if th3r2:
+            msg += f" and at edge 0.02 in {th3r2['steps']} steps ({th3r2['cone_angle_err_deg']:.3f} deg)"
+        msg += (".  Rule of thumb: edge <= ~5 h for a sub-0.1-degree cone, and `solver.ramp_steps` of a fifth of "
+                "the slowest bending period (docs/stability.md) when h < 0.005.")
+        L.append(msg)
+    L += ["", "In short: **edge 0.08** to explore (seconds), **edge 0.04** for numbers to ~0.05 deg / 0.5 % "
+          "(~5-10 s), **edge 0.028-0.02** for figures (tens of seconds to a few minutes); neo_hookean for "
+          "single-pattern cones, springs for stitched ones; f64, FIRE; backend and threads as convenient."]
+    return "\n".join(L)
+
+
+def analyse(args):
+    rows = read_csv(args.csv)
+    if not rows:
+        print(f"no rows in {args.csv}")
+        return
+    ords = orders(rows)
+    ords_c = orders(rows, COARSE)
+    print("observed order in the edge length (slope of log error vs log edge, base settings):")
+    for (sc, e), (o, n, es) in sorted(ords.items()):
+        oc = ords_c.get((sc, e))
+        print(f"  {sc:20s} {e:20s} {o:6.2f}  ({n} runs, edges {es[0]:g}..{es[-1]:g})"
+              + (f"   edges >= {COARSE:g}: {oc[0]:6.2f} ({oc[1]} runs)" if oc else ""))
+    png = os.path.join(DOCS, "error_vs_runtime.png")
+    plot(rows, png)
+    md = os.path.join(DOCS, "error_vs_runtime.md")
+    write_markdown(rows, ords, md, png, ords_c)
+    text = open(md, encoding="utf-8").read()
+    open(md, "w", encoding="utf-8").write(text.replace(GUIDE_PLACEHOLDER, guide_text(rows, ords)))
+    print(f"wrote {png} and {md}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--quick", action="store_true", help="the reduced sweep (edges down to 0.028, fewer variations)")
+    p.add_argument("--scenes", nargs="+", default=list(SCENE_FILES), choices=list(SCENE_FILES))
+    p.add_argument("--edges", nargs="+", type=float, help="edge lengths of the edge sweeps (default: 0.08 .. 0.02)")
+    p.add_argument("--csv", default=os.path.join(DOCS, "error_vs_runtime.csv"))
+    p.add_argument("--resume", action="store_true", help="keep the CSV's rows and run only the missing ones")
+    p.add_argument("--plot-only", action="store_true")
+    p.add_argument("--max-steps", type=int, default=150000, help="solver.max_steps of every run")
+    p.add_argument("--timeout", type=float, default=600, help="seconds per run before it is abandoned")
+    p.add_argument("--nice", type=int, default=10)
+    p.add_argument("--worker", help=argparse.SUPPRESS)
+    a = p.parse_args()
+    if a.worker:
+        print("RESULT " + json.dumps(run_one(json.loads(a.worker), a.max_steps)), flush=True)
+        return
+    if not a.plot_only:
+        sweep(a)
+    analyse(a)
+
+
+if __name__ == "__main__":
+    main()

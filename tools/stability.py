@@ -1,0 +1,280 @@
+"""Stability on stiff and extreme cases: run ``scenes/stability/*.yaml`` and write ``docs/stability.md``.
+
+    python tools/stability.py                 # every case but the large mesh (about 5-10 min on 2 cores)
+    python tools/stability.py --large         # also the ~200k-triangle mesh (4000 steps, a few minutes more)
+    python tools/stability.py --cases thin sliver --no-measure
+
+Each case runs in a fresh, niced subprocess through ``morphsim.run.run_scene`` (the same path as
+``morphsim scene``), into ``out/stability/<case>/`` (``summary.json``, ``final.vtu``).  Per case the table
+gives the outcome (converged, or stopped with the solver's message), steps, wall time, the final strain
+(95th percentile outside the blunted zones; over all triangles when the blunted zones cover the sheet),
+whether ``final.vtu`` holds finite positions, the mesh's minimum angle, and -- unless ``--no-measure`` --
+the **measured stability limit** of the time step against the estimate ``morphsim.solver.stable_dt``:
+the largest ``dt`` whose undamped drift-kick dynamics from an equilibrium plus a small random perturbation
+keeps its energy bounded over 300 steps (bisection, :func:`measured_dt_limit`), at the flat reference
+(``s = 0``) and at the final state (``s = 1``, when converged).  The run uses ``dt_safety`` (1.2) times the
+estimate, so a ratio ``limit / estimate`` below 1.2 means the default step is beyond the limit there.
+
+A case passes when it converges, or stops with a message that says what to change, with finite
+positions written -- never a silent NaN.
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASE_DIR = os.path.join(ROOT, "scenes", "stability")
+ORDER = ["thin", "thick", "contraction_0.5", "contraction_0.3", "elongation_1.3", "swelling_1.2", "sliver",
+         "abrupt_ramp", "large"]
+
+
+# ----------------------------------------------------------------------------------------------
+# the dynamic stability limit of the time step
+# ----------------------------------------------------------------------------------------------
+def measured_dt_limit(backend, model, x_eq, s: float, steps: int = 300, amplitude: float = 1e-6,
+                      growth: float = 100.0, rel_tol: float = 0.01, seed: int = 0, dt_guess=None) -> dict:
+    """Largest time step whose undamped dynamics stays bounded, by bisection.
+
+    From the fixed state ``x_eq + dx`` (``x_eq`` an equilibrium at actuation ``s``; ``dx`` normal random,
+    ``amplitude`` x the mean reference edge per component, seeded) with zero velocity, ``steps`` undamped
+    drift-kick steps (``backend.step(s, dt, 0)``, the solver's own integrator) are taken; ``dt`` is stable
+    when the excess energy ``kinetic + stretch + bend - E(x_eq)`` stays finite and below ``growth`` times
+    its initial value (checked every 10 steps and at the end).  The bracket starts at
+    ``[0.5, 4] x dt_guess`` (default ``stable_dt(model)``) and is widened until it brackets; bisection
+    stops at ``rel_tol``.  Returns ``{"dt_limit", "estimate", "ratio", "evaluations"}``.
+    """
+    import numpy as np
+
+    from morphsim.solver import stable_dt
+
+    est = stable_dt(model)
+    guess = est if dt_guess is None else dt_guess
+    x_eq = np.asarray(x_eq, dtype=np.float64)
+    edge = float(np.mean(model.rest0))
+    rng = np.random.default_rng(seed)
+    x_p = x_eq + amplitude * edge * rng.standard_normal(x_eq.shape)
+    zero = np.zeros_like(x_eq)
+
+    def energy():
+        return float(sum(backend.energies(s)))
+
+    backend.set_state(x_eq, zero)
+    e_eq = energy()
+    backend.set_state(x_p, zero)
+    e0 = energy() - e_eq
+    if not e0 > 0:
+        raise ValueError(f"the perturbation of amplitude {amplitude} adds no energy ({e0!r}); raise amplitude")
+    calls = [0]
+
+    def bounded(dt):
+        calls[0] += 1
+        backend.set_state(x_p, zero)
+        for k in range(1, steps + 1):
+            ke = float(backend.step(s, dt, 0.0)[0])
+            if k % 10 == 0 or k == steps:
+                e = ke + energy() - e_eq
+                if not math.isfinite(e) or e > growth * e0:
+                    return False
+        return True
+
+    lo, hi = 0.5 * guess, 4.0 * guess
+    while not bounded(lo):
+        hi, lo = lo, 0.5 * lo
+        if lo < 1e-6 * guess:
+            raise RuntimeError("no stable time step found down to 1e-6 x the estimate")
+    while bounded(hi):
+        lo, hi = hi, 2.0 * hi
+        if hi > 1e3 * guess:
+            raise RuntimeError("the dynamics stays bounded up to 1e3 x the estimate: no instability to find")
+    while (hi - lo) > rel_tol * lo:
+        mid = 0.5 * (lo + hi)
+        if bounded(mid):
+            lo = mid
+        else:
+            hi = mid
+    return {"dt_limit": lo, "estimate": est, "ratio": lo / est, "evaluations": calls[0]}
+
+
+# ----------------------------------------------------------------------------------------------
+# one case (in a subprocess)
+# ----------------------------------------------------------------------------------------------
+def run_case(path: str, out_root: str, measure: bool, max_steps=None) -> dict:
+    sys.path.insert(0, ROOT)
+    import meshio
+    import numpy as np
+
+    from morphsim.assemble import assemble
+    from morphsim.mesh import mesh_quality
+    from morphsim.run import make_backend, run_scene
+    from morphsim.scene import load_scene
+
+    scene = load_scene(path)
+    case = os.path.splitext(os.path.basename(path))[0]
+    if max_steps:
+        scene = scene.with_overrides(solver={"max_steps": int(max_steps)})
+    out_dir = os.path.join(out_root, case)
+    t = time.perf_counter()
+    asm = assemble(scene)
+    prep = time.perf_counter() - t
+    q = mesh_quality(asm.mesh)
+    res = run_scene(scene, out_dir=out_dir, record=False, asm=asm)
+    s = res.summary
+    vtu = os.path.join(out_dir, "final.vtu")
+    finite = False
+    if os.path.isfile(vtu):
+        finite = bool(np.all(np.isfinite(meshio.read(vtu).points)))
+    out_s = s["strain"]["outside"]
+    row = {"case": case, "scene": scene.name, "triangles": s["triangles"], "min_angle": q.min_angle,
+           "frac_below_10deg": None, "converged": s["converged"], "reason": s["reason"], "message": s["message"],
+           "steps": s["steps"], "solve_s": s["solve_s"], "setup_s": s["setup_s"], "prep_s": prep,
+           "strain_p95_outside": out_s["p95"], "outside_count": out_s["count"],
+           "strain_p95_all": s["strain"]["all"]["p95"], "residual": s["residual"], "dt_stable": s["dt_stable"],
+           "vtu_finite": finite, "summary_written": os.path.isfile(os.path.join(out_dir, "summary.json")),
+           "thickness": scene.material.thickness, "edge": scene.edge, "damping": scene.solver["damping"],
+           "stretch": scene.model["stretch"], "ramp_steps": scene.solver["ramp_steps"], "out_dir": out_dir}
+    X, T = asm.model.X, asm.model.T
+    u = X[np.roll(T, -1, 1)] - X[T]
+    v = X[np.roll(T, -2, 1)] - X[T]
+    ang = np.degrees(np.arctan2(np.abs(u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]), np.sum(u * v, -1))).min(1)
+    row["frac_below_10deg"] = float(np.mean(ang < 10.0))
+    if measure:
+        be, _ = make_backend(asm.model, dict(scene.solver, backend="taichi"))
+        flat = np.concatenate([X, np.zeros((len(X), 1))], axis=1)
+        m0 = measured_dt_limit(be, asm.model, flat, 0.0)
+        row["ratio_s0"] = m0["ratio"]
+        if s["converged"]:
+            m1 = measured_dt_limit(be, asm.model, res.x, 1.0)
+            row["ratio_s1"] = m1["ratio"]
+    return row
+
+
+# ----------------------------------------------------------------------------------------------
+# the table
+# ----------------------------------------------------------------------------------------------
+def verdict(r) -> str:
+    if r.get("error"):
+        return "PROBLEM: " + r["error"]
+    if not r["vtu_finite"] or not r["summary_written"]:
+        return "PROBLEM: outputs missing or not finite"
+    if r["converged"]:
+        return "ok"
+    if r["reason"] in ("blowup", "max_steps") and r["message"]:
+        return "stopped cleanly (message, finite state written)"
+    return "PROBLEM: stopped without a message"
+
+
+def fmt(v, spec=".3g"):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else format(v, spec)
+    return str(v)
+
+
+def write_markdown(rows, path):
+    from error_vs_runtime import machine
+
+    L = ["# Stability on stiff and extreme cases", "",
+         f"Generated by `tools/stability.py` on {machine()}, Taichi CPU, f64, FIRE, dt_safety 1.2 unless the "
+         "scene says otherwise (scenes: `scenes/stability/*.yaml`, each with a header comment; outputs in "
+         "`out/stability/<case>/`).", "",
+         "Columns: *outcome* -- converged, or the solver's stop reason and message; *wall* -- the solver loop "
+         "(set-up and meshing apart); *strain p95* -- 95th percentile of the strain outside the blunted "
+         "zones (10 thicknesses from the centres; marked *all* where those zones cover the whole sheet); "
+         "*finite* -- `final.vtu` holds finite positions; *limit/est* -- the measured stability limit of the "
+         "time step (bisection on undamped dynamics, energy bounded over 300 steps, from the flat state at "
+         "s = 0 / from the final state at s = 1) over the estimate `stable_dt`: the run steps at 1.2 x the "
+         "estimate, so a value below 1.2 is a step beyond the limit.", "",
+         "| case | triangles | min angle (deg) | outcome | steps | wall (s) | strain p95 | finite | "
+         "limit/est s=0 | limit/est s=1 | verdict |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r.get("error"):
+            L.append(f"| {r['case']} | | | error | | | | | | | {verdict(r)} |")
+            continue
+        outcome = "converged" if r["converged"] else f"stopped: {r['reason']} -- {r['message']}"
+        if r["outside_count"]:
+            strain = fmt(r["strain_p95_outside"])
+        else:
+            strain = f"{fmt(r['strain_p95_all'])} (all)"
+        L.append(f"| {r['case']} | {r['triangles']} | {r['min_angle']:.1f} | {outcome} | {r['steps']} | "
+                 f"{r['solve_s']:.1f} | {strain} | {'yes' if r['vtu_finite'] else 'NO'} | "
+                 f"{fmt(r.get('ratio_s0'), '.2f')} | {fmt(r.get('ratio_s1'), '.2f')} | {verdict(r)} |")
+    L += ["", NOTES_PLACEHOLDER, ""]
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(L))
+
+
+NOTES_PLACEHOLDER = "<!-- notes -->"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--large", action="store_true", help="also run the ~200k-triangle case")
+    p.add_argument("--cases", nargs="+", help="case names (file names in scenes/stability without .yaml)")
+    p.add_argument("--out", default=os.path.join(ROOT, "out", "stability"))
+    p.add_argument("--md", default=os.path.join(ROOT, "docs", "stability.md"))
+    p.add_argument("--json", default=os.path.join(ROOT, "out", "stability", "rows.json"))
+    p.add_argument("--no-measure", action="store_true", help="skip the measured stability limits")
+    p.add_argument("--timeout", type=float, default=900)
+    p.add_argument("--nice", type=int, default=10)
+    p.add_argument("--notes", help="a Markdown file whose text replaces the notes placeholder")
+    p.add_argument("--table-only", action="store_true", help="rewrite the Markdown from --json")
+    p.add_argument("--worker", help=argparse.SUPPRESS)
+    p.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
+    a = p.parse_args()
+    if a.worker:
+        print("RESULT " + json.dumps(run_case(a.worker, a.out, a.measure)), flush=True)
+        return
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    if a.table_only:
+        rows = json.load(open(a.json))
+    else:
+        names = a.cases or [c for c in ORDER if c != "large" or a.large]
+        extra = sorted(os.path.splitext(os.path.basename(f))[0] for f in glob.glob(os.path.join(CASE_DIR, "*.yaml")))
+        if not a.cases:
+            names += [c for c in extra if c not in ORDER]
+        rows = []
+        old = {r["case"]: r for r in json.load(open(a.json))} if os.path.isfile(a.json) else {}
+        for name in names:
+            path = os.path.join(CASE_DIR, name + ".yaml")
+            cmd = ["nice", "-n", str(a.nice), sys.executable, os.path.abspath(__file__), "--worker", path,
+                   "--out", a.out] + ([] if a.no_measure or name == "large" else ["--measure"])
+            t = time.perf_counter()
+            try:
+                pr = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=a.timeout)
+                line = [l for l in pr.stdout.splitlines() if l.startswith("RESULT ")]
+                if line:
+                    row = json.loads(line[-1][7:])
+                else:
+                    row = {"case": name, "error": "the run crashed: " + pr.stderr.strip().splitlines()[-1][-300:]}
+            except subprocess.TimeoutExpired:
+                row = {"case": name, "error": f"no result within {a.timeout:.0f} s"}
+            rows.append(row)
+            old[name] = row
+            print(f"{name:20s} {time.perf_counter() - t:6.1f} s  " + json.dumps(
+                {k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()
+                 if k in ("triangles", "min_angle", "converged", "reason", "steps", "solve_s", "strain_p95_outside",
+                          "strain_p95_all", "vtu_finite", "ratio_s0", "ratio_s1", "error", "message")}), flush=True)
+        os.makedirs(os.path.dirname(a.json), exist_ok=True)
+        order = {n: i for i, n in enumerate(ORDER)}
+        rows = sorted(old.values(), key=lambda r: (order.get(r["case"], 99), r["case"]))
+        json.dump(rows, open(a.json, "w"), indent=1)
+    write_markdown(rows, a.md)
+    if a.notes and os.path.isfile(a.notes):
+        text = open(a.md, encoding="utf-8").read().replace(NOTES_PLACEHOLDER, open(a.notes, encoding="utf-8").read())
+        open(a.md, "w", encoding="utf-8").write(text)
+    bad = [r["case"] for r in rows if verdict(r).startswith("PROBLEM")]
+    print(f"wrote {a.md}" + (f"; problems: {', '.join(bad)}" if bad else "; no problems"))
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
