@@ -4,7 +4,8 @@
 # from [0, 0] with towards: [x, y]).  Each 120-degree sector actuates to part of a cone (tip up); the
 # junction of the three creases has its own angle deficit (each sector's corner shrinks from 120 to
 # 111.8 degrees: deficit 24.5 degrees), so it makes a fourth, blunter tip at the origin.  Multistable
-# (each tip up or down); all buckle: up selects the all-up branch.
+# (each tip up or down); all buckle: up selects the three cone tips up, and the junction tip then points
+# down: a pit, the sheet rising from it towards the three tips.
 name: three_circles
 material: {lambda_par: 0.9, thickness: 0.01}
 domain: {disc: {radius: 1.0}}

@@ -555,6 +555,11 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
              "only; `setup_s` (backend construction and the first launch of every kernel: compilation or a "
              "cache read) is apart.  The CPU is shared: wall times are indicative to ~20 %.", "",
              f"![error against wall time]({os.path.basename(png)})", "",
+             "Scenes: " + ", ".join(f"`{sc}` ({src})" for sc, src in sorted({(r['scene'], r['source'] or '?') for r in rows}))
+             + ".  The built-in circle-circle scenes are the ones described in the tool's docstring; the "
+             "colleague's `scenes/circle_hyperbolic.yaml` is the same scene, `scenes/circle_elliptic.yaml` "
+             "differs in `buckle` (both up: the pointed-cap branch; the built-in one starts A down: the "
+             "dimple branch, cap inverted).", "",
              "Errors: `strain_p95` / `strain_rms` -- strain relative to the programmed metric outside the "
              "blunted zones (10 thicknesses from centres and interfaces); `cone_angle_err_deg` -- fitted "
              "half-angle minus the exact one (single cone); `shape_rms` -- RMS distance to the exact isometry "
@@ -576,13 +581,16 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
             if any(cells):
                 lines.append(f"| {sc}, {label} | " + " | ".join(cells) + " |")
     lines += ["", "## All runs", "",
-              "| scene | variation | edge | h | settings | triangles | steps | wall_s | setup_s | strain_p95 | "
-              "strain_rms | cone_angle_err_deg | shape_rms | crease_gc_err | converged |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "`us/tri-step`: solve time per triangle and step (microseconds) -- it shows how much of a wall-time "
+              "difference is throughput (backend, threads, background load) rather than step count.", "",
+              "| scene | variation | edge | h | settings | triangles | steps | wall_s | us/tri-step | setup_s | "
+              "strain_p95 | strain_rms | cone_angle_err_deg | shape_rms | crease_gc_err | converged |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: (r["scene"], r["variation"] != "base", r["variation"], -r["edge"])):
         lines.append(
             f"| {r['scene']} | {r['variation']} | {r['edge']:g} | {r['thickness']:g} | {label_of(r)} | "
-            f"{r['triangles']} | {r['steps']} | {fmt(r['wall_s'], '.1f')} | {fmt(r['setup_s'], '.1f')} | "
+            f"{r['triangles']} | {r['steps']} | {fmt(r['wall_s'], '.1f')} | "
+            f"{fmt(1e6 * r['wall_s'] / max(1, r['triangles'] * r['steps']), '.2f')} | {fmt(r['setup_s'], '.1f')} | "
             f"{fmt(r['strain_p95'])} | {fmt(r['strain_rms'])} | {fmt(r['cone_angle_err_deg'])} | "
             f"{fmt(r['shape_rms'])} | {fmt(r['crease_gc_err'])} | "
             f"{'yes' if r['converged'] else r['reason']} |")
@@ -654,17 +662,23 @@ def guide_text(rows, ords) -> str:
                  "cones." + (f"  On the stitched scenes it costs {ratio(nhs, s04, 'steps'):.1f} x the steps (spirals) "
                              "for the same errors: keep springs there." if nhs and s04 else ""))
     if cen and c04:
-        L.append(f"* **model.metric: centroid** is not cheaper ({cen['wall_s']:.1f} s vs {c04['wall_s']:.1f} s) and "
-                 f"its strain p95 is {cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's "
-                 f"({cen['strain_p95']:.4f}): one constant metric per triangle is not compatible across edges.  "
-                 "Its cone angle looks better because the error measure is the fitted slope far from the tip; keep "
-                 "the default `edge` metric, which also makes stitched interfaces compatible in the discrete model.")
+        L.append(f"* **model.metric: centroid** (one constant metric per triangle, from its centroid) needs fewer "
+                 f"steps on the cone ({cen['steps']} vs {c04['steps']}) and even fits the exact cone better "
+                 f"({cen['cone_angle_err_deg']:.4f} deg, shape {cen['shape_rms']:.4f}: the edge-integrated lengths "
+                 "are the lengths of the actuated images of the straight reference edges, a little longer than "
+                 "the chords, an O(edge^2) bias), but its metrics are not compatible across edges: the relaxed "
+                 f"sheet keeps a built-in strain, p95 {cen['strain_p95']:.4f} = "
+                 f"{cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's, and across a stitched "
+                 "interface the two sides no longer agree on the shared edges' lengths.  Keep the default "
+                 "`edge` metric; `centroid` only for quick single-pattern shape estimates.")
     f32 = get("cone", precision="f32")
     if f32:
         L.append(f"* **precision: f32** never reaches the default tolerance (tol_force 1e-5): the residual stalls "
                  f"at ~1e-4 and the shape drifts while the run goes on (cone: {f32['reason']} after {f32['steps']} "
                  f"steps, angle error {f32['cone_angle_err_deg']:.3f} deg against {c04['cone_angle_err_deg']:.3f}); "
-                 "on the CPU it is not faster either.  Use f64.")
+                 f"per step it is no faster on this CPU ({1e6 * f32['wall_s'] / (f32['triangles'] * f32['steps']):.2f} "
+                 f"vs {1e6 * c04['wall_s'] / (c04['triangles'] * c04['steps']):.2f} us per triangle-step, Taichi's "
+                 "CPU code is scalar).  Use f64.")
     w, t1 = get("cone", backend="warp"), get("cone", threads=1)
     ws, t1s = get("spirals", backend="warp"), get("spirals", threads=1)
     if w and t1:

@@ -144,7 +144,7 @@ def draw_surface_png(asm, x, strain, path, title=""):
 
 def _row(res):
     so = res["strain_outside"]
-    shape = res.get("two_cone", res.get("cone", {})).get("shape_rms")
+    shape = vs._exact_rms(res)
     cr = "; ".join(vs.crease_text(c) for c in res.get("crease", [])) or "–"
     return (f"| {'yes' if res.get('converged') else 'NO'} | {res.get('steps')} | {vs._fmt(res.get('wall_s'), '{:.0f}')} | "
             f"{res['triangles']} | {so['rms']:.1e} / {so['p95']:.1e} / {so['max']:.1e} | {vs._fmt(shape)} | {cr} |")

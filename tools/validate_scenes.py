@@ -229,6 +229,39 @@ def two_cone_check(asm, x, vmask) -> Optional[dict]:
     return res
 
 
+def concentric_cone_check(asm, x, vmask) -> Optional[dict]:
+    """Two concentric log-spirals of opposite angle (same cone, opposite twist) across a circular twinning
+    interface r = r0 (fig. 10c): the exact isometry is each region's own cone with the unrotated circle at
+    r0 (``cone(pattern, r0=r0)``), which agree on the interface.  RMS distance after the best rigid
+    alignment (mirror tried), and the fitted half-angle against the common exact one."""
+    from morphsim.cones import cone
+    from morphsim.patterns import LogSpiral
+    from morphsim.validate import fit_cone_half_angle, shape_rms
+
+    sc = asm.scene
+    if len(asm.names) != 2 or len(sc.interfaces) != 1 or sc.interfaces[0].family != "orthogonal":
+        return None
+    pa, pb = (asm.patterns[n] for n in asm.names)
+    if not (isinstance(pa, LogSpiral) and isinstance(pb, LogSpiral)) or pa.center != pb.center:
+        return None
+    if not math.isclose(pa.alpha_const, -pb.alpha_const) or abs(math.sin(2 * pa.alpha_const)) < 1e-9:
+        return None
+    r0 = float(np.hypot(*(np.asarray(sc.interfaces[0].through) - np.asarray(pa.center))))
+    ca, cb = cone(pa, asm.material, r0=r0), cone(pb, asm.material, r0=r0)
+    if ca.kind != "cone":
+        return None
+    X = asm.model.X
+    vr = vertex_regions(asm)
+    exact = np.where((vr == 0)[:, None], ca.map(X), cb.map(X))
+    fit = fit_cone_half_angle(X, x, center=pa.center, r_min=0.2)
+    # the same sheet against a single untwisted-across-the-interface cone (A's map everywhere): the twist
+    # jump is what the stitching adds
+    return {"shape_rms": shape_rms(x, exact, vmask), "single_cone_rms": shape_rms(x, ca.map(X), vmask),
+            "half_angle_deg": math.degrees(fit["half_angle"]), "exact_deg": math.degrees(ca.half_angle),
+            "half_angle_error_deg": math.degrees(fit["half_angle"] - ca.half_angle), "r0": r0,
+            "twist_b": [ca.twist_b, cb.twist_b]}
+
+
 def _bins_along(length: float, bin_len: float) -> np.ndarray:
     n = max(1, int(round(length / bin_len)))
     return np.linspace(0.0, length, n + 1)
@@ -328,6 +361,8 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
     vertices, binned: the discrete metric's own crease curvature, no simulation involved) and its
     L2-relative distance to ``crease_gc``; ``closed_form_max_rel`` for the fig. 9 configurations
     (eq. 4.9 / 4.10 against ``crease_gc`` along the same curve: a check of the side convention).
+    ``paper_sign_l2_rel``: the same error for eq. 4.5 with the paper's printed sign of the ``xi'`` term
+    (twinning interfaces), to show which sign the simulation supports.
     ``l2_rel`` is None when the prediction is essentially zero (rms < ZERO_GC); ``rms_abs`` is always set.
     """
     from morphsim.analysis import length_angle_deficits, profile_along_curve, vertex_angle_deficits
@@ -373,7 +408,7 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
         _, bulk = profile_along_curve(V, np.where(on_curve, np.nan, programmed_def), Pc, strip, edges, closed=closed)
         _, prog = profile_along_curve(V, np.where(on_curve, programmed_def, np.nan), Pc, strip, edges, closed=closed)
         # prediction on the pieces away from the centres
-        Ls, Fs, cf_err = [], [], []
+        Ls, Fs, Fp, cf_err = [], [], [], []
         pieces, _ = _split_at_centres(P, centres, 10 * h)
         for piece, a0 in pieces:
             try:
@@ -385,6 +420,10 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
                 continue
             Ls += [a0 + l, [np.nan]]
             Fs += [f, [np.nan]]
+            if kind == "twinning":
+                # eq. 4.5 as printed (-xi'): the xi' term with the other sign
+                _, f0 = crease_gc(pl, pr, asm.material, piece, kind="continuous")
+                Fp += [2 * f0 - f, [np.nan]]
             cf = _closed_form(asm, spec, pl, pr, piece)
             if cf is not None:
                 fin = np.isfinite(cf) & np.isfinite(f)
@@ -398,6 +437,14 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
             if np.count_nonzero(m) >= 3 and (L[m].max() - L[m].min()) > 0.8 * (b - a):
                 crease_bin[j] = _bin_average(L[m], F[m], np.array([a, b]))[0]
         pred = crease_bin + bulk
+        paper_bin = np.full(len(lc), np.nan)
+        if Fp:
+            FP = np.concatenate(Fp)
+            for j, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+                m = ok & (L >= a) & (L <= b)
+                if np.count_nonzero(m) >= 3 and (L[m].max() - L[m].min()) > 0.8 * (b - a):
+                    paper_bin[j] = _bin_average(L[m], FP[m], np.array([a, b]))[0]
+            paper_bin = paper_bin + bulk
         mid = np.stack([np.interp(lc, arc, P[:, 0]), np.interp(lc, arc, P[:, 1])], -1)
         use = np.isfinite(pred) & np.isfinite(meas)
         for c in points:
@@ -420,7 +467,11 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
                        if np.sqrt(np.mean(cg ** 2)) / g >= ZERO_GC else None)
         else:
             prog_l2 = None
+        pu = use & np.isfinite(paper_bin)
+        paper_l2 = (float(np.sqrt(np.sum((meas[pu] - paper_bin[pu]) ** 2) / np.sum(paper_bin[pu] ** 2)))
+                    if np.any(pu) and np.sqrt(np.mean(paper_bin[pu] ** 2)) >= ZERO_GC else None)
         out.append({"interface": i, "between": list(spec.between), "family": spec.family, "kind": kind,
+                    "paper_sign_l2_rel": paper_l2,
                     "left": asm.names[left], "right": asm.names[right], "side_agreement": agree,
                     "strip": strip, "bin": db, "l": lc, "measured": meas, "predicted": pred,
                     "crease_gc_bin": crease_bin, "bulk": bulk, "programmed_crease": prog, "used": use,
@@ -452,6 +503,9 @@ def analyse(asm, x, summary: Optional[dict] = None, crease: bool = True) -> dict
     t = two_cone_check(asm, x, vmask)
     if t:
         res["two_cone"] = t
+    cc = concentric_cone_check(asm, x, vmask)
+    if cc:
+        res["twisted_cone"] = cc
     if crease:
         res["crease"] = crease_profiles(asm, x)
     return res
@@ -631,6 +685,13 @@ def _jsonable(obj):
     return obj
 
 
+def _exact_rms(r):
+    for k in ("two_cone", "cone", "twisted_cone"):
+        if k in r:
+            return r[k]["shape_rms"]
+    return None
+
+
 def crease_text(c) -> str:
     if c.get("l2_rel") is not None:
         return f"{c['l2_rel']:.2f}"
@@ -652,11 +713,11 @@ def write_reports(results: List[dict], md_path: str, json_path: str, note: str =
             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         so = r["strain_outside"]
-        shape = r.get("two_cone", {}).get("shape_rms", r.get("cone", {}).get("shape_rms"))
+        shape = _exact_rms(r)
         shape_s = _fmt(shape)
         if "two_cone" in r:
             shape_s += f" ({r['two_cone']['family']}, {r['two_cone']['branch']})"
-        ang = r.get("cone", {}).get("half_angle_error_deg")
+        ang = r.get("cone", r.get("twisted_cone", {})).get("half_angle_error_deg")
         cr = "; ".join(crease_text(c) for c in r.get("crease", []))
         rows.append(f"| {r['scene']} | {'yes' if r.get('converged') else 'NO'} | {r.get('steps')} | "
                     f"{_fmt(r.get('wall_s'), '{:.0f}')} | {r['triangles']} | {_fmt(so['rms'], '{:.2e}')} | "
@@ -677,6 +738,12 @@ def write_reports(results: List[dict], md_path: str, json_path: str, note: str =
             c = r["cone"]
             text.append(f"* cone half-angle {c['half_angle_deg']:.2f} deg (exact {c['exact_deg']:.2f}), shape RMS "
                         f"{c['shape_rms']:.2e}")
+        if "twisted_cone" in r:
+            c = r["twisted_cone"]
+            text.append(f"* twisted cone (each region its own cone, unrotated circle r0 = {c['r0']:.2f}, twist constants "
+                        f"b = {c['twist_b'][0]:+.4f} / {c['twist_b'][1]:+.4f}): shape RMS {c['shape_rms']:.2e} (against "
+                        f"region A's cone everywhere, no twist jump: {c['single_cone_rms']:.2e}); half-angle "
+                        f"{c['half_angle_deg']:.2f} deg (exact {c['exact_deg']:.2f})")
         if "two_cone" in r:
             t = r["two_cone"]
             cands = ", ".join(f"{k}: {_fmt(v.get('shape_rms'))}" if "shape_rms" in v else f"{k}: invalid placement"
@@ -692,6 +759,8 @@ def write_reports(results: List[dict], md_path: str, json_path: str, note: str =
                         f"them measured {c['total_measured']:+.3f} vs predicted {c['total_predicted']:+.3f} rad; "
                         f"strip {c['strip']:.3f}; side agreement {c['side_agreement']:.2f}; programmed metric's "
                         f"crease deficits vs crease_gc L2 {_fmt(c['programmed_vs_crease_gc_l2'], '{:.3f}')}"
+                        + ("" if c.get("paper_sign_l2_rel") is None else
+                           f"; with eq. 4.5's printed -xi' sign: L2 rel {c['paper_sign_l2_rel']:.3f}")
                         + ("" if c["closed_form_max_rel"] is None else
                            f"; crease_gc vs closed form (eq. 4.9/4.10) max rel diff {c['closed_form_max_rel']:.1e}"))
         if r.get("png"):
@@ -735,7 +804,7 @@ def main(argv=None) -> int:
         done.add(res["scene"])
         so = res["strain_outside"]
         print(f"[{res['scene']}] converged={res.get('converged')} steps={res.get('steps')} "
-              f"strain p95={so['p95']:.2e} shape={res.get('two_cone', res.get('cone', {})).get('shape_rms')} "
+              f"strain p95={so['p95']:.2e} shape={_exact_rms(res)} "
               f"crease={[crease_text(c) for c in res.get('crease', [])]} ({time.perf_counter() - t:.0f} s)",
               flush=True)
     merged = results + [r for n, r in old.items() if n not in done]
