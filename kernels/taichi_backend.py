@@ -409,18 +409,7 @@ class TaichiBackend:
 
 
 # ---------------------------------------------------------------------- benchmark (python -m ...)
-def _disc_model(spacing=0.02, opts="pq30a0.00025", stretch="springs"):
-    import triangle
-
-    from morphsim.domain import Disc
-    from morphsim.model import build_model
-    b = Disc(1.0).boundary(spacing)
-    k = len(b)
-    seg = np.stack([np.arange(k), (np.arange(k) + 1) % k], 1)
-    mesh = triangle.triangulate({"vertices": b, "segments": seg}, opts)
-    X, T = mesh["vertices"], mesh["triangles"]
-    rest0 = np.linalg.norm(X[np.roll(T, -1, 1)] - X[T], axis=-1)
-    return build_model(X, T, 1.1 * rest0, thickness=0.02, stretch=stretch)
+from kernels import benchmark_model  # noqa: E402
 
 
 def _benchmark(device="cpu", threads=None, steps=40, repeats=15):
@@ -428,7 +417,7 @@ def _benchmark(device="cpu", threads=None, steps=40, repeats=15):
     the best-of-``repeats`` time of ``steps`` steps, for the ~20k-triangle disc."""
     import time
     for stretch in ("springs", "neo_hookean"):
-        model = _disc_model(stretch=stretch)
+        model = benchmark_model(stretch=stretch)
         for precision in ("f64", "f32"):
             t0 = time.perf_counter()
             B = TaichiBackend(model, device=device, precision=precision, threads=threads)

@@ -422,29 +422,14 @@ class WarpBackend:
 
 
 # ---------------------------------------------------------------------- benchmark (python -m ...)
-def _disc_model(spacing=0.02, opts="pq30a0.00017", stretch="springs"):
-    import triangle
-    from morphsim.domain import Disc
-    from morphsim.model import build_model
-    b = Disc(1.0).boundary(spacing)
-    k = len(b)
-    seg = np.stack([np.arange(k), (np.arange(k) + 1) % k], 1)
-    mesh = triangle.triangulate({"vertices": b, "segments": seg}, opts)
-    X, T = mesh["vertices"], mesh["triangles"]
-    # counterclockwise
-    a = X[T[:, 1]] - X[T[:, 0]]
-    c = X[T[:, 2]] - X[T[:, 0]]
-    flip = a[:, 0] * c[:, 1] - a[:, 1] * c[:, 0] < 0
-    T[flip] = T[flip][:, [0, 2, 1]]
-    rest0 = np.linalg.norm(X[np.roll(T, -1, 1)] - X[T], axis=-1)
-    return build_model(X, T, 1.1 * rest0, thickness=0.02, stretch=stretch)
+from kernels import benchmark_model  # noqa: E402
 
 
 def _benchmark(device="cpu", steps=200):
     """Construction (= kernel load: compile on a cold Warp cache, else cache read) and step throughput."""
     import time
     for stretch in ("springs", "neo_hookean"):
-        model = _disc_model(stretch=stretch)
+        model = benchmark_model(stretch=stretch)
         for precision in ("f64", "f32"):
             t0 = time.perf_counter()
             B = WarpBackend(model, device=device, precision=precision)
