@@ -5,7 +5,9 @@ Bounds are set from measurement (edge 0.05, taichi, f64), with a margin of at mo
 
 * circle_hyperbolic: RMS distance to two_cone_isometry 0.0248 (the other placement of cone 2: 0.258);
 * circle_elliptic: 0.0261 (landed on the up2 = up1 placement, a pointed tip; the inverted cap: 0.095);
-* flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.092;
+* flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.092 (with eq. 4.5's
+  printed sign of the xi' term: 1.01);
+* twisting_cone: RMS distance to the exact twisted two-cone isometry 6.9e-4 (to the untwisted cone 0.029);
 * strain outside the blunted zones p95: 1.5e-3 - 1.7e-3 for these three (paper: <~ 0.003).
 
 The RMS distance to the exact two-cone isometry does not shrink with the mesh (0.0248 at edge 0.05 and
@@ -25,6 +27,8 @@ from tools.validate_scenes import analyse, load
 
 SCENES = sorted(glob.glob(os.path.join("scenes", "*.yaml")))
 COARSE = 0.05
+#: scenes shipped coarser than edge 0.02, with the reason in their header
+SHIPPED_EDGE = {"spiral_circle_bisector": 0.04}
 
 
 def test_the_scene_set_is_complete():
@@ -46,7 +50,7 @@ def test_scene_parses_and_assembles(path):
     assert len(head) >= 3, "each scene starts with a header comment (figure, expected surface, branch)"
     scene = load(path)                                   # shipped resolution parses
     assert scene.name == os.path.splitext(os.path.basename(path))[0]
-    assert scene.edge == 0.02 and scene.material.thickness == 0.01
+    assert scene.edge == SHIPPED_EDGE.get(scene.name, 0.02) and scene.material.thickness == 0.01
     asm = assemble(load(path, edge=COARSE))
     mesh = asm.mesh
     assert len(mesh.T) > 1000
@@ -75,7 +79,7 @@ def coarse_runs(tmp_path_factory):
     from morphsim.run import run_scene
 
     out = {}
-    for name in ("circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning"):
+    for name in ("circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning", "twisting_cone"):
         d = tmp_path_factory.mktemp(name)
         scene = load(os.path.join("scenes", name + ".yaml"), edge=COARSE, out_dir=str(d))
         r = run_scene(scene, out_dir=str(d), record=False)
@@ -83,7 +87,7 @@ def coarse_runs(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("name", ["circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning"])
+@pytest.mark.parametrize("name", ["circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning", "twisting_cone"])
 def test_coarse_run_converges_near_isometrically(coarse_runs, name):
     r, res = coarse_runs[name]
     assert r.summary["converged"], r.summary["message"]
@@ -125,3 +129,17 @@ def test_flat_spiral_crease_curvature_matches_crease_gc(coarse_runs):
     assert np.mean(meas[used & (y < -0.2)]) > 0.2 and np.mean(meas[used & (y > 0.2)]) < -0.2
     # the flat spirals carry no other curvature: total over the used bins matches the prediction
     assert math.isclose(c["total_measured"], c["total_predicted"], abs_tol=0.1)
+    # the sign of the xi' term: the paper's printed eq. 4.5 (-xi') does not describe the simulation
+    assert c["paper_sign_l2_rel"] > 0.5
+
+
+def test_twisting_cone_is_the_exact_twisted_cone(coarse_runs):
+    _, res = coarse_runs["twisting_cone"]
+    tc = res["twisted_cone"]
+    assert tc["shape_rms"] < 1.4e-3                 # measured 6.9e-4
+    assert tc["single_cone_rms"] > 0.015            # the twist jump across r = 0.5 is really there
+    assert abs(tc["half_angle_error_deg"]) < 0.3    # measured +0.01
+    # the circular crease carries no concentrated curvature (all terms of eq. 4.5 vanish)
+    (c,) = res["crease"]
+    assert np.nanmax(np.abs(c["crease_gc_bin"])) < 1e-9
+    assert c["l2_rel"] is None and c["rms_abs"] < 0.03          # measured 0.009

@@ -31,7 +31,7 @@ import math
 import os
 import sys
 import time
-from typing import Dict, List, Optional
+from typing import List, Optional
 
 import numpy as np
 
@@ -318,8 +318,11 @@ def _closed_form(asm, spec, pl, pr, P):
         return sign * spiral_continuous_gc_example(P[:, 0], pa.alpha_const, c, asm.material)
     if spec.family != "continuous" and pa.alpha_const == -pb.alpha_const and np.allclose(P[:, 0], 0, atol=1e-9):
         # eq. 4.9: the spiral at (-c, 0) with +alpha fills x < 0, on the left of the upward traversal;
-        # invariant under reversing the traversal together with swapping the sides
-        return spiral_twinning_gc_example(P[:, 1], pa.alpha_const, c, asm.material)
+        # crease_gc is invariant under reversing the traversal together with swapping the sides, and
+        # changes sign when the patterns swap sides (the tip-free complement)
+        sign = 1.0 if pl is pa else -1.0
+        sign *= np.sign(np.median(np.diff(P[:, 1])))
+        return sign * spiral_twinning_gc_example(P[:, 1], pa.alpha_const, c, asm.material)
     return None
 
 
@@ -365,7 +368,7 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
     (twinning interfaces), to show which sign the simulation supports.
     ``l2_rel`` is None when the prediction is essentially zero (rms < ZERO_GC); ``rms_abs`` is always set.
     """
-    from morphsim.analysis import length_angle_deficits, profile_along_curve, vertex_angle_deficits
+    from morphsim.analysis import crease_curvature_profile, length_angle_deficits, profile_along_curve
     from morphsim.curvature import crease_gc
 
     h = asm.scene.material.thickness
@@ -376,7 +379,6 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
     T = asm.model.T
     centres = [np.asarray(c) for c in asm.centers]
     points = centres + junctions(asm)              # blunted tips: centres and junctions of interfaces
-    measured_def = vertex_angle_deficits(x, T)
     programmed_def = length_angle_deficits(asm.programmed.rest1, T, len(V))
     on_curve = np.zeros(len(V), bool)
     on_curve[np.unique(mesh.interface_edges.reshape(-1))] = True
@@ -404,7 +406,7 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))])
         edges = _bins_along(arc[-1], bin_len)
         db = float(edges[1] - edges[0])
-        lc, meas = profile_along_curve(V, measured_def, Pc, strip, edges, closed=closed)
+        lc, meas = crease_curvature_profile(V, x, T, Pc, strip, edges, closed=closed)
         _, bulk = profile_along_curve(V, np.where(on_curve, np.nan, programmed_def), Pc, strip, edges, closed=closed)
         _, prog = profile_along_curve(V, np.where(on_curve, programmed_def, np.nan), Pc, strip, edges, closed=closed)
         # prediction on the pieces away from the centres
