@@ -1,7 +1,8 @@
 """Stability of the dynamic relaxation (issue: stability on stiff and extreme cases), on coarse meshes.
 
 * the blow-up guard seen through ``run_scene``: an injected instability (``dt_safety`` 5, passed straight
-  to the solver past the scene validation, which allows at most 2) stops within a bounded number of steps
+  to the solver past the scene validation, which allows at most 2; undamped and FIRE; the solver-level
+  check is in ``tests/test_simulation.py``) stops within a bounded number of steps
   with reason "blowup", a message saying what to change, and finite outputs (``summary.json``,
   ``final.vtu`` with the last good state);
 * an abrupt ramp (``ramp_steps`` 0) and a strong contraction (lambda_par 0.5) converge to their cones;
@@ -9,8 +10,9 @@
   drift-kick dynamics from a fixed perturbed equilibrium (``tools/stability.py: measured_dt_limit``; the
   eigenvalue check by power iteration is in ``tests/test_simulation.py``).
 
-The measured ratios limit / estimate (coarse cone mesh, spirals mesh) are 1.3-1.7; they must exceed the
-default ``dt_safety`` 1.2 with a margin, and stay below 2.5 (an estimate that is not needlessly small).
+The measured ratios limit / estimate are 1.66 / 1.59 (coarse cone, s = 0 / s = 1) and 1.61 (spirals mesh,
+s = 0); the test asks for 1.25-2.5: above the default ``dt_safety`` 1.2 with a margin (the run is stable),
+below 2.5 (the estimate is not needlessly small).
 """
 import dataclasses
 import importlib.util
@@ -55,15 +57,17 @@ def cone_angle_error_deg(asm, x):
     return abs(math.degrees(fit["half_angle"] - exact.half_angle)), math.degrees(exact.half_angle)
 
 
-def test_guard_through_run_scene_writes_blowup_and_finite_state(tmp_path):
+@pytest.mark.parametrize("damping", [{"damping": "viscous", "viscous": 0.0}, {"damping": "fire"}],
+                         ids=["undamped", "fire"])
+def test_guard_through_run_scene_writes_blowup_and_finite_state(tmp_path, damping):
     scene = coarse(edge=0.1)
-    # past the validation (dt_safety <= 2): the solver gets 5 x the estimated stable step; undamped, so
-    # nothing but the guard can stop it
-    scene = dataclasses.replace(scene, solver=dict(scene.solver, dt_safety=5.0, damping="viscous", viscous=0.0))
+    # past the validation (dt_safety <= 2): the solver gets 5 x the estimated stable step (undamped: nothing
+    # but the guard can stop it; FIRE: its step halving must not hide the instability)
+    scene = dataclasses.replace(scene, solver=dict(scene.solver, dt_safety=5.0, **damping))
     res = run_scene(scene, out_dir=str(tmp_path), record=False)
     s = json.load(open(tmp_path / "summary.json"))
     assert s["reason"] == "blowup" and not s["converged"]
-    assert s["steps"] < 200                                    # measured: ~30
+    assert s["steps"] < 50                                     # measured: 3 (undamped), 6 (FIRE)
     assert "unstable at step" in s["message"] and "dt_safety" in s["message"] and "last good state" in s["message"]
     import meshio
 
