@@ -125,7 +125,13 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                        progress=progress_with_strain if progress is not None else None)
     finally:
         x = result.x if result is not None else backend.get_state()[0]
-        ev = evaluate(asm, x, 1.0)
+        try:
+            ev = evaluate(asm, x, 1.0)
+        except ValueError:          # e.g. a crumpled state: still write what was computed
+            nan = float("nan")
+            stats = {"rms": nan, "p95": nan, "max": nan}
+            ev = {"strain": np.full(model.n_triangles, np.nan), "mask": np.ones(model.n_triangles, bool),
+                  "summary": {"all": dict(stats), "outside": dict(stats, count=0)}}
         es, eb = element_energies(model, x, 1.0)
         from kernels.reference import bend_energy_per_triangle
 

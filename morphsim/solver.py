@@ -131,6 +131,10 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     sc = scales(model)
     dt_stable = stable_dt(model)
     dt_max = settings["dt_safety"] * dt_stable
+    if settings["damping"] == "kinetic":
+        # after each velocity reset the next step is gradient descent, stable only below sqrt(2)/omega_max
+        # (measured: kinetic damping flip-flops at dt_safety 1.2 and converges at 0.7)
+        dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
     damping = settings["damping"]
     ramp = int(settings["ramp_steps"])
     max_steps = int(settings["max_steps"])
