@@ -1,7 +1,9 @@
 """Error against run time: how accurate is a run for the time it takes, and which settings are worth it.
 
-    python tools/error_vs_runtime.py                 # the full sweep (about 30 min on a 2-core CPU)
-    python tools/error_vs_runtime.py --quick         # the reduced sweep (about 10-15 min)
+    python tools/error_vs_runtime.py                 # the full sweep (79 runs, ~30 min on a shared 2-core CPU)
+    python tools/error_vs_runtime.py --fine          # ... plus the cone at edge 0.01 (~6 min more)
+    python tools/error_vs_runtime.py --quick         # the reduced sweep (62 runs, ~20 min)
+    python tools/error_vs_runtime.py --resume        # only the configurations missing from the CSV
     python tools/error_vs_runtime.py --plot-only     # redo the figure, orders and Markdown from the CSV
     python tools/error_vs_runtime.py --edges 0.08 0.04 0.02 0.01 --scenes cone   # a custom edge sweep
 
@@ -292,10 +294,10 @@ def run_one(cfg: dict, max_steps: int) -> dict:
 # ----------------------------------------------------------------------------------------------
 # the sweep
 # ----------------------------------------------------------------------------------------------
-def plan(quick: bool, scenes, edges=None):
+def plan(quick: bool, scenes, edges=None, fine: bool = False):
     """(variation label, config) pairs: edge sweeps of the base settings plus one-at-a-time variations.
 
-    Full: edges 0.08 .. 0.02 on every scene (the cone down to 0.01), thickness 0.03 .. 0.003, the other
+    Full: edges 0.08 .. 0.02 on every scene (the cone down to 0.014; ``fine``: also 0.01), thickness 0.03 .. 0.003, the other
     settings once each at the base edge 0.04, the thin sheet (h 0.003) also at edges 0.028 and 0.02, and the
     cone's cheap alternatives (f32, centroid metric, neo-Hookean) at edges 0.08 and 0.028.  Quick: edges
     down to 0.028, three thicknesses, backend and threads only on the cone and the spirals.  Runs that
@@ -315,7 +317,8 @@ def plan(quick: bool, scenes, edges=None):
             add("base" if e == BASE["edge"] else "edge", sc, edge=e)
         if sc == "cone" and not quick and default_edges:
             add("edge", sc, edge=0.014)
-            add("edge", sc, edge=0.01)
+            if fine:
+                add("edge", sc, edge=0.01)           # 80k triangles, ~6 min here
         thick = [0.03, 0.005, 0.003] if quick else [0.03, 0.02, 0.005, 0.003]
         for h in thick:
             add("thickness", sc, thickness=h)
@@ -393,7 +396,7 @@ def append_csv(path, row):
 
 
 def sweep(args):
-    runs = plan(args.quick, args.scenes, args.edges)
+    runs = plan(args.quick, args.scenes, args.edges, args.fine)
     done = {key_of(r) for r in read_csv(args.csv)} if args.resume else set()
     if not args.resume and os.path.isfile(args.csv):
         os.remove(args.csv)
@@ -745,6 +748,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--quick", action="store_true", help="the reduced sweep (edges down to 0.028, fewer variations)")
     p.add_argument("--scenes", nargs="+", default=list(SCENE_FILES), choices=list(SCENE_FILES))
+    p.add_argument("--fine", action="store_true", help="also the cone at edge 0.01 (80k triangles, ~6 min more)")
     p.add_argument("--edges", nargs="+", type=float, help="edge lengths of the edge sweeps (default: 0.08 .. 0.02)")
     p.add_argument("--csv", default=os.path.join(DOCS, "error_vs_runtime.csv"))
     p.add_argument("--resume", action="store_true", help="keep the CSV's rows and run only the missing ones")
