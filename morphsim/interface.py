@@ -763,7 +763,12 @@ def _alpha_fn(alpha, name) -> Callable[[np.ndarray], np.ndarray]:
     if callable(alpha):
         return lambda r: np.broadcast_to(np.asarray(alpha(np.asarray(r, dtype=np.float64)), dtype=np.float64),
                                          np.shape(r))
-    a = _const_alpha(alpha, name)
+    try:
+        a = float(alpha)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {alpha!r}: expected an angle in radians or a function of r") from None
+    if not math.isfinite(a):
+        raise ValueError(f"{name} = {alpha!r}: must be finite")
     return lambda r: np.full(np.shape(r), a)
 
 
@@ -771,7 +776,7 @@ def _const_alpha(alpha, name) -> float:
     try:
         a = float(alpha)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {alpha!r}: expected an angle in radians (a function of r where allowed)") from None
+        raise ValueError(f"{name} = {alpha!r}: expected a constant angle in radians (log-spiral)") from None
     if not math.isfinite(a):
         raise ValueError(f"{name} = {alpha!r}: must be finite")
     return a
