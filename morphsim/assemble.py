@@ -12,7 +12,7 @@ import numpy as np
 
 from .scene import Scene, SceneError, make_domain, make_material, make_pattern
 
-__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "initial_shape"]
+__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "initial_shape"]
 
 
 @dataclass
@@ -26,8 +26,9 @@ class Assembly:
     mesh: object
     programmed: object
     model: object
-    centers: List[np.ndarray]             # pattern centres inside the domain
+    centers: List[np.ndarray]             # pattern centres inside the domain (mesh vertices)
     timings: Dict[str, float] = field(default_factory=dict)
+    warnings: List[str] = field(default_factory=list)   # set-up advice (logged and in summary.json)
 
     def region_pattern(self, region: int):
         return self.patterns[self.names[region]]
@@ -65,6 +66,42 @@ def _continue_through_centres(itf, trace, centres, size, max_pieces=4):
                             length=float(arc[-1]), closed=False, s=arc - arc[start_index],
                             start_index=start_index)
     return itf
+
+
+def straight_into_centres(points: np.ndarray, centres, radius: float, tol: Optional[float] = None) -> np.ndarray:
+    """The polyline ``points`` with every run of samples within ``radius`` of a pattern centre that the
+    curve passes through (or ends at, within ``tol``) replaced by the centre itself, so that the curve
+    meets the centre along straight chords of length >= ``radius``.
+
+    A traced interface into a centre keeps integrator samples down to ~1e-6 from it, where a log-spiral
+    family still winds; the mesher would keep those corners and make edges far shorter than the mesh
+    edge (and a tiny stable time step).  Curves that only pass near a centre (closest sample farther than
+    ``tol``, default ``radius / 20``) are left alone.  Units: scene length.
+    """
+    pts = np.asarray(points, dtype=float)
+    tol = radius / 20.0 if tol is None else tol
+    for c in centres:
+        c = np.asarray(c, dtype=float)
+        d = np.linalg.norm(pts - c, axis=1)
+        near = d < radius
+        if not near.any():
+            continue
+        keep, i, n = [], 0, len(pts)
+        while i < n:
+            if not near[i]:
+                keep.append(pts[i])
+                i += 1
+                continue
+            j = i
+            while j < n and near[j]:
+                j += 1
+            if d[i:j].min() <= tol:
+                keep.append(c)                       # the run goes through (or ends at) the centre
+            else:
+                keep.extend(pts[i:j])
+            i = j
+        pts = np.asarray(keep)
+    return pts
 
 
 def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
@@ -129,11 +166,21 @@ def assemble(scene: Scene) -> Assembly:
     interfaces = trace_scene_interfaces(scene, domain, material, patterns)
     timings["trace_s"] = time.perf_counter() - t
 
+    centers = []
+    for n in names:
+        for c in getattr(patterns[n], "centers", []):
+            c = np.asarray(c, dtype=float)
+            if domain.contains(c[None])[0] and not any(np.allclose(c, k) for k in centers):
+                centers.append(c)
+
     t = time.perf_counter()
     seeds = [scene.regions[n] for n in names]
+    # pattern centres are mesh vertices (a tip is a vertex, not inside a triangle); curves into a centre
+    # end in a straight chord of one mesh edge
+    curves = [straight_into_centres(itf.points, centers, scene.edge) for itf in interfaces]
     try:
-        mesh = conforming_mesh(domain, scene.edge, curves=[itf.points for itf in interfaces], seeds=seeds,
-                               min_angle=scene.min_angle)
+        mesh = conforming_mesh(domain, scene.edge, curves=curves, seeds=seeds,
+                               min_angle=scene.min_angle, points=centers)
     except ValueError as exc:
         raise SceneError(f"mesh: {exc}") from None
     if np.any(mesh.region < 0):
@@ -150,14 +197,24 @@ def assemble(scene: Scene) -> Assembly:
                         density=scene.material.density, stretch=scene.model["stretch"])
     timings["model_s"] = time.perf_counter() - t
 
-    centers = []
-    for n in names:
-        for c in getattr(patterns[n], "centers", []):
-            if domain.contains(np.asarray(c)[None])[0]:
-                centers.append(np.asarray(c, dtype=float))
-    return Assembly(scene=scene, domain=domain, material=material, patterns=patterns, names=names,
+    return Assembly(warnings=assembly_warnings(scene, model), scene=scene, domain=domain, material=material, patterns=patterns, names=names,
                     interfaces=interfaces, mesh=mesh, programmed=programmed, model=model, centers=centers,
                     timings=timings)
+
+
+# Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in
+# the stability suite (lambda_par = 0.3); neo-Hookean stretching relaxes it (docs/stability.md).
+SPRINGS_MIN_RATIO = 0.6
+
+
+def assembly_warnings(scene: Scene, model) -> List[str]:
+    """Advice on a set-up that is valid but known to be risky."""
+    out = []
+    ratio = float(np.min(model.rest1 / model.rest0))
+    if scene.model["stretch"] == "springs" and ratio < SPRINGS_MIN_RATIO:
+        out.append(f"programmed edges shrink to {ratio:.2f} of their reference length (< {SPRINGS_MIN_RATIO}); "
+                   "spring stretching tends to crumple at such contraction, consider model.stretch: neo_hookean")
+    return out
 
 
 def scene_initial_shape(asm: Assembly) -> np.ndarray:

@@ -91,6 +91,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     log(f"mesh: {model.n_vertices} vertices, {model.n_triangles} triangles, {len(asm.interfaces)} interfaces"
         f" (trace {asm.timings['trace_s']:.2f} s, mesh {asm.timings['mesh_s']:.2f} s, "
         f"model {asm.timings['model_s']:.2f} s)")
+    for w in asm.warnings:
+        log(f"warning: {w}")
     backend, compile_s = make_backend(model, scene.solver)
     log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
 
@@ -159,13 +161,14 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "reason": result.reason if result else "error", "message": result.message if result else "",
             "residual": result.residual if result else None, "kinetic": result.kinetic if result else None,
             "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
-            "dt_stable": result.dt_stable if result else None, "simulated_time": result.time if result else None,
+            "dt_stable": result.dt_stable if result else None,
+            "ramp_steps": result.ramp_steps if result else None, "simulated_time": result.time if result else None,
             "strain": ev["summary"], "thickness": model.thickness, "edge": scene.edge,
             "metric": scene.model["metric"], "stretch": scene.model["stretch"],
             "damping": scene.solver["damping"],
             "interface_mismatch": {"max": asm.programmed.interface.max, "rms": asm.programmed.interface.rms},
             "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
-            "timings": asm.timings,
+            "timings": asm.timings, "warnings": list(asm.warnings),
         }
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:

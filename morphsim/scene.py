@@ -34,7 +34,7 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "solver": {
         "backend": "taichi", "device": "cpu", "precision": "f64", "threads": None,
         "damping": "fire",          # fire | viscous | kinetic
-        "ramp_steps": 2000,         # steps of the actuation ramp s: 0 -> 1
+        "ramp_steps": "auto",       # steps of the actuation ramp s: 0 -> 1; auto: solver.auto_ramp_steps
         "max_steps": 200000,
         "dt_safety": 1.2,           # multiple of the Gershgorin stable-step bound (measured limit: 1.5-1.8x it)
         "tol_force": 1e-5,          # max vertex force / (mu h edge)
@@ -200,7 +200,11 @@ def _check_solver(s, path):
     _choice(s["precision"], f"{path}.precision", ("f64", "f32"))
     _choice(s["damping"], f"{path}.damping", ("fire", "viscous", "kinetic"))
     _number(s["threads"], f"{path}.threads", lo=1, integer=True, allow_none=True)
-    _number(s["ramp_steps"], f"{path}.ramp_steps", lo=0, integer=True)
+    if s["ramp_steps"] != "auto":
+        try:
+            _number(s["ramp_steps"], f"{path}.ramp_steps", lo=0, integer=True)
+        except SceneError as exc:
+            raise SceneError(f"{exc}, or auto") from None
     _number(s["max_steps"], f"{path}.max_steps", lo=1, integer=True)
     _number(s["dt_safety"], f"{path}.dt_safety", lo=0, lo_open=True, hi=2.0)
     _number(s["tol_force"], f"{path}.tol_force", lo=0, lo_open=True)

@@ -5,6 +5,12 @@ decides everything else from the five scalars each step returns.
 
 * **Ramp.**  ``s = min(1, step / ramp_steps)``: the programmed rest lengths go linearly from the flat
   reference (s = 0) to the programmed state (s = 1), then hold.
+* **Ramp length.**  ``ramp_steps: auto`` (default) ramps over ``max(MIN_RAMP_STEPS, RAMP_PERIODS *
+  T_bend / dt)`` steps, with ``T_bend`` the period of the slowest bending mode of a free plate of the
+  domain's size (``bending_period``): the sheet must have time to lift out of plane while the
+  actuation compresses it, or it wrinkles at the mesh scale and stalls.  Measured (FIRE, dt_safety
+  1.2): ramps of 0.022-0.032 periods stall (h = 0.001 at edge 0.04, h = 0.005 at edge 0.02), 0.056-0.097
+  converge (h = 0.01 and 0.005 at edge 0.02); thinner sheets have longer periods (``T_bend ~ 1 / h``).
 * **Time step.**  ``stable_dt(model)`` bounds the largest eigenvalue of ``M^-1 K`` per vertex by
   Gershgorin's theorem (spring axial stiffness ``spring_c / L^2``; hinge stiffness ``2 w grad(theta)
   grad(theta)^T`` with ``|grad theta|`` from the triangle heights) and returns ``2 / omega_max``;
@@ -32,7 +38,8 @@ import numpy as np
 
 from .model import Model, triangle_areas_from_lengths
 
-__all__ = ["stable_dt", "SolveResult", "Frame", "solve", "scales"]
+__all__ = ["stable_dt", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
+           "bending_period", "auto_ramp_steps"]
 
 # FIRE parameters (Bitzek et al. 2006)
 FIRE_NMIN = 5
@@ -114,14 +121,64 @@ class SolveResult:
     kinetic: float
     dt_stable: float
     wall_s: float
+    ramp_steps: int = 0
     message: str = ""
     history: List[dict] = field(default_factory=list)
 
 
-def _bending_gamma(model: Model) -> float:
+MIN_RAMP_STEPS = 2000
+RAMP_PERIODS = 0.1
+
+
+def _bending_omega(model: Model) -> float:
+    """Angular frequency of the slowest bending mode of a free plate of the domain's size (wavelength
+    sqrt(area)): ``omega = sqrt(D / (rho h)) k^2`` with ``D / (rho h) = mu h^2 / (3 rho)``."""
     size = float(np.sqrt(np.sum(model.area_ref)))
     c = math.sqrt(model.mu * model.thickness ** 2 / (3 * model.density))   # sqrt(D / (rho h))
-    return 2.0 * c * (2 * math.pi / size) ** 2
+    return c * (2 * math.pi / size) ** 2
+
+
+def bending_period(model: Model) -> float:
+    """Period (model time units) of the slowest bending mode, ``2 pi / omega``."""
+    return 2 * math.pi / _bending_omega(model)
+
+
+def _bending_gamma(model: Model) -> float:
+    return 2.0 * _bending_omega(model)
+
+
+def auto_ramp_steps(model: Model, dt: float) -> int:
+    """Ramp length for ``ramp_steps: auto``: ``RAMP_PERIODS`` slowest bending periods at step ``dt``, at
+    least ``MIN_RAMP_STEPS``."""
+    return max(MIN_RAMP_STEPS, int(math.ceil(RAMP_PERIODS * bending_period(model) / dt)))
+
+
+def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.5) -> Optional[tuple]:
+    """``(best before, best in the last window)`` of the residual at full actuation when the last
+    ``window`` of the logged history did not bring it below ``factor`` times the best before it (the run
+    is stalled, not slow); ``None`` when it is still falling or there is too little history."""
+    res = [h["residual"] for h in history if h["s"] >= 1.0]
+    if len(res) < 8:
+        return None
+    k = max(2, int(round(window * len(res))))
+    before, recent = min(res[:-k]), min(res[-k:])
+    return (before, recent) if recent > factor * before else None
+
+
+def max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp=None) -> str:
+    """What to tell the user when the step limit is reached: stalled (more steps will not help) or
+    still falling (raise the limit)."""
+    head = (f"not converged after {max_steps} steps (residual {residual:.3g} vs tol_force {tol_f:g}, kinetic "
+            f"{kinetic:.3g} vs tol_kinetic {tol_k:g})")
+    st = stalled(history)
+    if st is not None:
+        return (f"{head}: stalled, the residual has not fallen below {st[0]:.3g} over the last quarter of the "
+                "run, so more steps will not help; try "
+                + (f"a longer solver.ramp_steps (now {ramp}: a thin sheet wrinkles when actuated too fast), "
+                   if ramp is not None else "")
+                + "precision f64, model.stretch: neo_hookean for strong contraction, a finer mesh.edge, "
+                "or a larger solver.tol_force if this residual is acceptable")
+    return f"{head}: the residual is still falling; raise solver.max_steps or --steps"
 
 
 def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 100,
@@ -136,7 +193,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         # (measured: kinetic damping flip-flops at dt_safety 1.2 and converges at 0.7)
         dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
     damping = settings["damping"]
-    ramp = int(settings["ramp_steps"])
+    ramp = auto_ramp_steps(model, dt_max) if settings["ramp_steps"] == "auto" else int(settings["ramp_steps"])
     max_steps = int(settings["max_steps"])
     tol_f = settings["tol_force"]
     tol_k = settings["tol_kinetic"]
@@ -218,11 +275,10 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     if reason == "blowup":
         xs, vs = good_x, np.zeros_like(good_x)
     elif reason == "max_steps":
-        message = (f"not converged after {max_steps} steps (residual {residual:.3g} > {tol_f:g} or kinetic "
-                   f"{kinetic:.3g} > {tol_k:g}); raise solver.max_steps or --steps")
+        message = max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp)
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=dt_stable,
-                         wall_s=time.perf_counter() - t0, message=message, history=history)
+                         wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp)
     fr = Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True)
     for ob in observers:
         ob(fr)

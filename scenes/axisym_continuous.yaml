@@ -8,8 +8,12 @@
 # A fills the inside of the loop, B the outside; both centres lie on the interface.  The director and
 # the metric are continuous across it, yet the crease carries Gaussian curvature (eq. 4.7).
 # Multistable; both buckle: up.
+# THICKNESS 0.005 (not 0.01 like the other scenes): the programmed metric is curved (smooth Gaussian
+# curvature off the interface), so the sheet trades some stretching for bending and the residual strain
+# grows with the thickness.  Measured strain p95 outside the blunted zones: 3.8e-3 at h = 0.01, 2.3e-3 at
+# h = 0.005 (edge 0.02, taichi f64).
 name: axisym_continuous
-material: {lambda_par: 0.9, thickness: 0.01}
+material: {lambda_par: 0.9, thickness: 0.005}
 domain: {rectangle: {width: 2.0, height: 1.2, center: [0.0, 0.25]}}
 mesh: {edge: 0.02}
 patterns:

@@ -7,11 +7,9 @@
 # regions are a 46-degree spiral wedge A (spiral) and the 314-degree rest B (circle).  Each region alone
 # would be a piece of its own cone (different cone angles, A twisted); the centre is one tip shared by
 # both.  buckle: up selects the tip up.
-# KNOWN LIMITATION (mesh/assembly, not this scene): the traced arm keeps its last samples down to 1e-6
-# from the centre, where it winds 2.7 rad (log-spiral 16 deg off the radius); the mesher keeps those
-# corners, so the mesh has edges of 1e-4 next to the centre, a stable time step of 6e-7 and the run does
-# not converge in any reasonable time.  max_steps is capped so that it fails fast; remove the cap once
-# curves are trimmed to a straight last segment into a centre.
+# The traced arms keep integrator samples down to 1e-6 from the centre, where they still wind; the
+# assembly replaces the samples within one mesh edge of the centre by a straight chord into it (and the
+# centre is a mesh vertex), so the mesh has no edges shorter than about edge / 2 there.
 name: concentric_spirals
 material: {lambda_par: 0.9, thickness: 0.01}
 domain: {disc: {radius: 1.0}}
@@ -22,5 +20,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: orthogonal, through: [0.5, 0.0]}
 regions: {A: [0.614, -0.335], B: [-0.5, 0.0]}
-solver: {backend: taichi, precision: f64, max_steps: 30000}
+solver: {backend: taichi, precision: f64}
 output: {every: 200, record: true}

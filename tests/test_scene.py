@@ -55,6 +55,8 @@ def test_shipped_scenes_are_valid():
     ("solver.backend", "cuda", r"solver.backend = 'cuda': allowed: taichi, warp"),
     ("solver.precision", "f16", r"solver.precision = 'f16': allowed: f64, f32"),
     ("solver.max_steps", 1.5, r"solver.max_steps = 1.5: expected an integer"),
+    ("solver.ramp_steps", "fast", r"solver.ramp_steps = 'fast': expected an integer, or auto"),
+    ("solver.ramp_steps", -1, r"solver.ramp_steps = -1: must be >= 0, or auto"),
     ("output.every", 0, r"output.every = 0: must be >= 1"),
     ("output.record", "yes", r"output.record = 'yes': expected true or false"),
     ("model.metric", "vertex", r"model.metric = 'vertex': allowed: edge, centroid"),

@@ -7,13 +7,19 @@ Bounds are set from measurement (edge 0.05, taichi, f64), with a margin of at mo
 * circle_elliptic: 0.0261 (landed on the up2 = up1 placement, a pointed tip; the inverted cap: 0.095);
 * flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.092 (with eq. 4.5's
   printed sign of the xi' term: 1.01);
-* twisting_cone: RMS distance to the exact twisted two-cone isometry 6.9e-4 (to the untwisted cone 0.029);
+* twisting_cone (run at edge 0.04, see below): RMS distance to the exact twisted two-cone isometry 5.7e-4
+  (to the untwisted cone 0.029);
 * strain outside the blunted zones p95: 1.5e-3 - 1.7e-3 for these three (paper: <~ 0.003).
 
 The RMS distance to the exact two-cone isometry does not shrink with the mesh (0.0248 at edge 0.05 and
 at 0.02) nor with the thickness (0.026 at h = 0.02): the simulated sheet is another isometry (strain
 p95 1.4e-3) of lower bending energy; started exactly on the analytic two-cone surface it relaxes to the
-same distance.  Hence a bound of 0.04, not a convergence test.  The whole file takes about a minute on
+same distance.  Hence a bound of 0.04, not a convergence test.
+
+The twisting cone runs at edge 0.04, not 0.05: with its centre as a mesh vertex, the edge-0.05 mesh
+settles in a neighbouring near-isometric state (strain p95 3.7e-4, distance to the exact twisted cone
+3.9e-3 growing linearly with the radius, unchanged at tol_force 1e-7), while edges 0.045 / 0.04 / 0.02
+give 7.6e-4 / 5.7e-4 / 4.6e-4 (6.9e-4 at 0.05 before the centre was a vertex).  The whole file takes about a minute on
 two cores.
 """
 import glob
@@ -27,8 +33,12 @@ from tools.validate_scenes import analyse, load
 
 SCENES = sorted(glob.glob(os.path.join("scenes", "*.yaml")))
 COARSE = 0.05
+COARSE_EDGE = {"twisting_cone": 0.04}           # see the module docstring
 #: scenes shipped coarser than edge 0.02, with the reason in their header
 SHIPPED_EDGE = {"spiral_circle_bisector": 0.04}
+#: scenes shipped thinner than h = 0.01 (curved programmed metrics: the strain outside the blunted zones
+#: grows with the thickness, measured in their headers)
+SHIPPED_THICKNESS = {"axisym_twinning": 0.005, "axisym_continuous": 0.005, "spirals_pm125_twinning": 0.005}
 
 
 def test_the_scene_set_is_complete():
@@ -50,7 +60,8 @@ def test_scene_parses_and_assembles(path):
     assert len(head) >= 3, "each scene starts with a header comment (figure, expected surface, branch)"
     scene = load(path)                                   # shipped resolution parses
     assert scene.name == os.path.splitext(os.path.basename(path))[0]
-    assert scene.edge == SHIPPED_EDGE.get(scene.name, 0.02) and scene.material.thickness == 0.01
+    assert scene.edge == SHIPPED_EDGE.get(scene.name, 0.02)
+    assert scene.material.thickness == SHIPPED_THICKNESS.get(scene.name, 0.01)
     asm = assemble(load(path, edge=COARSE))
     mesh = asm.mesh
     assert len(mesh.T) > 1000
@@ -61,6 +72,9 @@ def test_scene_parses_and_assembles(path):
     assert len(np.unique(mesh.component)) == len(asm.names)
     for itf in asm.interfaces:
         assert len(itf.points) >= 10 and itf.length > 0.5
+    # every pattern centre inside the domain is a mesh vertex (a tip is a vertex, not inside a triangle)
+    assert len(mesh.point_vertex) == len(asm.centers) and np.all(mesh.point_vertex >= 0)
+    assert np.allclose(mesh.V[mesh.point_vertex], np.asarray(asm.centers).reshape(-1, 2))
     if asm.interfaces:
         # compatible interfaces: the programmed lengths of the two sides of every interface edge agree,
         # away from the centres (there the chords of a coarse mesh see the singular director); measured
@@ -81,7 +95,7 @@ def coarse_runs(tmp_path_factory):
     out = {}
     for name in ("circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning", "twisting_cone"):
         d = tmp_path_factory.mktemp(name)
-        scene = load(os.path.join("scenes", name + ".yaml"), edge=COARSE, out_dir=str(d))
+        scene = load(os.path.join("scenes", name + ".yaml"), edge=COARSE_EDGE.get(name, COARSE), out_dir=str(d))
         r = run_scene(scene, out_dir=str(d), record=False)
         out[name] = (r, analyse(r.assembly, r.x, r.summary))
     return out
@@ -136,7 +150,7 @@ def test_flat_spiral_crease_curvature_matches_crease_gc(coarse_runs):
 def test_twisting_cone_is_the_exact_twisted_cone(coarse_runs):
     _, res = coarse_runs["twisting_cone"]
     tc = res["twisted_cone"]
-    assert tc["shape_rms"] < 1.4e-3                 # measured 6.9e-4
+    assert tc["shape_rms"] < 1.4e-3                 # measured 5.7e-4 (edge 0.04)
     assert tc["single_cone_rms"] > 0.015            # the twist jump across r = 0.5 is really there
     assert abs(tc["half_angle_error_deg"]) < 0.3    # measured +0.01
     # the circular crease carries no concentrated curvature (all terms of eq. 4.5 vanish)

@@ -780,6 +780,7 @@ def main(argv=None) -> int:
     ap.add_argument("--backend", choices=("taichi", "warp"), default=None)
     ap.add_argument("--reuse", action="store_true", help="analyse out/<name>/final.vtu when it matches")
     ap.add_argument("--record", action="store_true", help="also write the Rerun recording")
+    ap.add_argument("--threads", type=int, default=None, help="solver.threads (e.g. 1 to run two lists side by side)")
     ap.add_argument("--md", default=None, help="default docs/validation.md (coarse: out/coarse-EDGE/)")
     ap.add_argument("--json", default=None, help="default docs/validation.json (coarse: out/coarse-EDGE/)")
     args = ap.parse_args(argv)
@@ -797,7 +798,8 @@ def main(argv=None) -> int:
     done = set()
     for p in paths:
         t = time.perf_counter()
-        res, asm, x = run_one(p, edge=args.edge, backend=args.backend, record=args.record, reuse=args.reuse)
+        res, asm, x = run_one(p, edge=args.edge, backend=args.backend, record=args.record, reuse=args.reuse,
+                              solver=None if args.threads is None else {"threads": args.threads})
         if res["scene"] in FIG9 and res.get("crease"):
             png = os.path.join(os.path.dirname(args.md), f"crease_{res['scene']}.png")
             fig9_plot(res, asm, x, png)

@@ -1,0 +1,99 @@
+"""Assembly details: curves meet pattern centres along straight chords, centres are mesh vertices,
+set-up warnings, and the step-limit message (stalled vs still falling)."""
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+
+from morphsim.assemble import assemble, assembly_warnings, straight_into_centres
+from morphsim.scene import load_scene, parse_scene
+from morphsim.solver import auto_ramp_steps, bending_period, max_steps_message, stable_dt, stalled
+
+
+def _log_spiral_into(c, beta=0.28, r0=0.5, r1=1e-6, n=4000):
+    """A log-spiral arm at angle ``beta`` from the radius, from radius r0 down to r1 around ``c``."""
+    r = np.geomspace(r0, r1, n)
+    phi = np.log(r / r0) / math.tan(beta)
+    return np.asarray(c) + np.c_[r * np.cos(phi), r * np.sin(phi)]
+
+
+def test_spiral_end_into_a_centre_becomes_one_straight_chord():
+    c = np.array([0.1, -0.2])
+    p = _log_spiral_into(c)
+    q = straight_into_centres(p, [c], radius=0.02)
+    assert np.allclose(q[-1], c)
+    d = np.linalg.norm(q[:-1] - c, axis=1)
+    assert d.min() >= 0.02                      # nothing left inside the radius but the centre
+    assert len(q) < len(p)
+    assert np.array_equal(q[:-1], p[: len(q) - 1])   # the samples outside are kept exactly
+
+
+def test_curve_through_a_centre_and_curve_passing_near_it():
+    c = np.array([0.0, 0.0])
+    t = np.linspace(-1, 1, 2001)
+    through = np.c_[t, 0.3 * t ** 3]
+    q = straight_into_centres(through, [c], radius=0.05)
+    assert sum(np.allclose(v, c) for v in q) == 1
+    assert np.sort(np.linalg.norm(q - c, axis=1))[1] >= 0.05
+    near = np.c_[t, np.full_like(t, 0.01)]       # passes 0.01 from the centre: more than radius / 20
+    assert np.array_equal(straight_into_centres(near, [c], radius=0.05), near)
+
+
+def test_concentric_spirals_mesh_has_no_tiny_edges_and_the_centre_is_a_vertex():
+    """The traced arm winds down to 1e-6 from the shared centre; before the chords the mesh had
+    edges of 1e-4 there (stable step 6e-7, no convergence)."""
+    scene = load_scene(os.path.join("scenes", "concentric_spirals.yaml"))
+    asm = assemble(scene)
+    m = asm.mesh
+    E = np.vstack([m.T[:, [0, 1]], m.T[:, [1, 2]], m.T[:, [2, 0]]])
+    L = np.linalg.norm(m.V[E[:, 0]] - m.V[E[:, 1]], axis=1)
+    assert L.min() > scene.edge / 4
+    assert len(asm.centers) == 1                 # both patterns share the centre: one vertex
+    assert np.allclose(m.V[m.point_vertex[0]], asm.centers[0])
+
+
+def _coarse_cone(lambda_par, stretch):
+    raw = yaml.safe_load(open(os.path.join("scenes", "cone.yaml")))
+    raw["mesh"]["edge"] = 0.1
+    raw["material"]["lambda_par"] = lambda_par
+    raw["model"] = {"stretch": stretch}
+    return parse_scene(raw)
+
+
+def test_strong_contraction_with_springs_warns():
+    asm = assemble(_coarse_cone(0.3, "springs"))
+    assert len(asm.warnings) == 1 and "neo_hookean" in asm.warnings[0]
+    assert assembly_warnings(_coarse_cone(0.3, "neo_hookean"), asm.model) == []
+    assert assemble(_coarse_cone(0.9, "springs")).warnings == []
+
+
+def _history(res):
+    return [{"step": i, "s": 1.0, "residual": r} for i, r in enumerate(res)]
+
+
+def test_step_limit_message_tells_stalled_from_slow():
+    falling = _history(np.geomspace(1.0, 1e-4, 40))
+    flat = _history(list(np.geomspace(1.0, 1e-3, 20)) + [1.2e-3, 0.9e-3] * 10)
+    assert stalled(falling) is None
+    assert stalled(flat) is not None
+    assert stalled(_history([1.0, 0.5])) is None            # too little history to judge
+    assert "still falling" in max_steps_message(falling, 100, 1e-4, 1e-12, 1e-5, 1e-10)
+    msg = max_steps_message(flat, 100, 1e-3, 1e-12, 1e-5, 1e-10)
+    assert "stalled" in msg and "tol_force 1e-05" in msg
+
+
+def test_auto_ramp_follows_the_slowest_bending_period():
+    """ramp_steps: auto is RAMP_PERIODS bending periods (T ~ 1 / h) at the run's step, at least 2000."""
+    thick = assemble(_coarse_cone(0.9, "springs"))
+    raw = yaml.safe_load(open(os.path.join("scenes", "cone.yaml")))
+    raw["mesh"]["edge"] = 0.1
+    raw["material"]["thickness"] = 0.001
+    thin = assemble(parse_scene(raw))
+    assert thin.scene.solver["ramp_steps"] == "auto"
+    assert bending_period(thin.model) == pytest.approx(10 * bending_period(thick.model), rel=1e-9)
+    dt = 1.2 * stable_dt(thin.model)
+    n = auto_ramp_steps(thin.model, dt)
+    assert n == math.ceil(0.1 * bending_period(thin.model) / dt) and n > 2000
+    assert auto_ramp_steps(thick.model, 1.0) == 2000             # floor
