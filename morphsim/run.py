@@ -73,6 +73,14 @@ def make_backend(model, solver: dict):
     return be, time.perf_counter() - t
 
 
+def _message(result, asm: Assembly) -> str:
+    """The solver's stop message, plus the assembly's set-up warnings when the run did not converge."""
+    msg = result.message if result else ""
+    if (result is None or not result.converged) and asm.warnings:
+        msg = (msg + " " if msg else "") + "Set-up warning: " + "; ".join(asm.warnings)
+    return msg
+
+
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
@@ -158,7 +166,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "steps": result.steps if result else None, "wall_s": time.perf_counter() - t_all,
             "solve_s": result.wall_s if result else None, "setup_s": compile_s,
             "converged": bool(result.converged) if result else False,
-            "reason": result.reason if result else "error", "message": result.message if result else "",
+            "reason": result.reason if result else "error", "message": _message(result, asm),
             "residual": result.residual if result else None, "kinetic": result.kinetic if result else None,
             "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
             "dt_stable": result.dt_stable if result else None,

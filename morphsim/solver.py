@@ -153,15 +153,16 @@ def auto_ramp_steps(model: Model, dt: float) -> int:
     return max(MIN_RAMP_STEPS, int(math.ceil(RAMP_PERIODS * bending_period(model) / dt)))
 
 
-def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.5) -> Optional[tuple]:
-    """``(best before, best in the last window)`` of the residual at full actuation when the last
-    ``window`` of the logged history did not bring it below ``factor`` times the best before it (the run
-    is stalled, not slow); ``None`` when it is still falling or there is too little history."""
-    res = [h["residual"] for h in history if h["s"] >= 1.0]
+def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7) -> Optional[tuple]:
+    """``(median before, median in the last window)`` of the residual at full actuation when the median
+    over the last ``window`` of the logged s = 1 history is above ``factor`` times the median over the
+    window before it (stalled, not slow: FIRE restarts make the residual noisy, hence medians); ``None``
+    when it is still falling or there are fewer than 8 logged entries."""
+    res = np.array([h["residual"] for h in history if h["s"] >= 1.0])
     if len(res) < 8:
         return None
     k = max(2, int(round(window * len(res))))
-    before, recent = min(res[:-k]), min(res[-k:])
+    before, recent = float(np.median(res[-2 * k:-k])), float(np.median(res[-k:]))
     return (before, recent) if recent > factor * before else None
 
 
@@ -172,8 +173,8 @@ def max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp=
             f"{kinetic:.3g} vs tol_kinetic {tol_k:g})")
     st = stalled(history)
     if st is not None:
-        return (f"{head}: stalled, the residual has not fallen below {st[0]:.3g} over the last quarter of the "
-                "run, so more steps will not help; try "
+        return (f"{head}: stalled, the residual's median went from {st[0]:.3g} to {st[1]:.3g} over the last "
+                "quarter of the run, so more steps will not help; try "
                 + (f"a longer solver.ramp_steps (now {ramp}: a thin sheet wrinkles when actuated too fast), "
                    if ramp is not None else "")
                 + "precision f64, model.stretch: neo_hookean for strong contraction, a finer mesh.edge, "

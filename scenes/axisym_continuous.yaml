@@ -11,7 +11,10 @@
 # THICKNESS 0.005 (not 0.01 like the other scenes): the programmed metric is curved (smooth Gaussian
 # curvature off the interface), so the sheet trades some stretching for bending and the residual strain
 # grows with the thickness.  Measured strain p95 outside the blunted zones: 3.8e-3 at h = 0.01, 2.3e-3 at
-# h = 0.005 (edge 0.02, taichi f64).
+# h = 0.005 (edge 0.02, taichi f64).  RAMP 2000 SELECTS THE BRANCH (multistable; the near-radial centre
+# of B is anticone-like): ramp 2000 -> both tips peaks, energy 6.25e-7 mu, strain p95 2.3e-3; the auto ramp
+# (4907 steps) -> tip B a shallow pit, energy 7.49e-7 (metastable), p95 3.3e-3; auto with
+# initial_amplitude 0.2 lands there too (p95 3.2e-3).
 name: axisym_continuous
 material: {lambda_par: 0.9, thickness: 0.005}
 domain: {rectangle: {width: 2.0, height: 1.2, center: [0.0, 0.25]}}
@@ -22,5 +25,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.12224771143574091]}
 regions: {A: [0.0, -0.2], B: [0.0, 0.6]}
-solver: {backend: taichi, precision: f64}
+solver: {backend: taichi, precision: f64, ramp_steps: 2000}
 output: {every: 200, record: true}

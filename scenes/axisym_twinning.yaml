@@ -10,7 +10,12 @@
 # the thickness.  Measured strain p95 outside the blunted zones (edge 0.02, taichi f64): 7.1e-3 at
 # h = 0.02, 4.2e-3 at 0.01, 3.2e-3 at 0.007, 2.5e-3 at 0.005 (about h^0.75).  At h = 0.005 a 2000-step
 # ramp wrinkles the sheet at the mesh scale and stalls (strain 2e-2 everywhere after 200000 steps); the
-# default ramp_steps: auto (0.1 bending periods, about 6200 steps here) converges.
+# ramp of 6000 steps converges.  RAMP 6000 SELECTS THE BRANCH: the sheet is multistable (the near-radial
+# centres are anticone-like), and the ramp decides which state it lands in.  Measured (h 0.005, edge
+# 0.02): ramp 6000 -> both tips peaks, energy 1.400e-6 mu, strain p95 2.5e-3, crease L2 0.14; the auto
+# ramp (6215 steps) -> tip A a shallow pit, energy 1.612e-6 (a metastable state), p95 3.7e-3, crease 0.44.
+# Not robust: the auto ramp with initial_amplitude 0.2 falls into the mesh-scale wrinkled state (stalled,
+# strain 2e-2); dt_safety 0.8 with ramp 6000 lands on the same both-peaks branch (p95 2.5e-3, 106910 steps).
 name: axisym_twinning
 material: {lambda_par: 0.9, thickness: 0.005}
 domain: {disc: {radius: 1.0}}
@@ -21,5 +26,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: bisector, through: [0.0, 0.0]}
 regions: {A: [0.8, 0.0], B: [-0.8, 0.0]}
-solver: {backend: taichi, precision: f64}
+solver: {backend: taichi, precision: f64, ramp_steps: 6000}
 output: {every: 200, record: true}

@@ -140,7 +140,7 @@ def run_case(path: str, out_root: str, measure: bool, max_steps=None) -> dict:
            "strain_p95_all": s["strain"]["all"]["p95"], "residual": s["residual"], "dt_stable": s["dt_stable"],
            "vtu_finite": finite, "summary_written": os.path.isfile(os.path.join(out_dir, "summary.json")),
            "thickness": scene.material.thickness, "edge": scene.edge, "damping": scene.solver["damping"],
-           "stretch": scene.model["stretch"], "ramp_steps": scene.solver["ramp_steps"], "out_dir": out_dir}
+           "stretch": scene.model["stretch"], "ramp_steps": s.get("ramp_steps"), "out_dir": out_dir}
     # is a run that hit its step limit still progressing?  residual at the end over the residual half-way
     # through the s = 1 phase (the history is kept every output.every steps)
     hist = [h for h in (res.solve.history if res.solve else []) if h["s"] >= 1.0]
@@ -174,9 +174,14 @@ def verdict(r) -> str:
     if r["converged"]:
         return "ok"
     trend = r.get("residual_trend")
+    if r["reason"] == "max_steps" and trend is not None and trend > 0.5 and "stalled" in r["message"]:
+        return (f"stopped cleanly: stalled (residual x{trend:.2g} over the second half of the s = 1 phase), "
+                "and the message says so")
     if r["reason"] == "max_steps" and trend is not None and trend > 0.5:
         return (f"PROBLEM: stalled (residual x{trend:.2g} over the second half of the s = 1 phase): the "
                 "message's advice, more steps, does not help")
+    if r["reason"] == "max_steps" and trend is not None and "stalled" in r["message"]:
+        return f"PROBLEM: the message says stalled, but the residual fell x{trend:.2g} over the second half"
     if r["reason"] == "max_steps" and trend is not None:
         return f"slow: residual still falling (x{trend:.2g} over the second half); more steps help"
     if r["reason"] in ("blowup", "max_steps") and r["message"]:
@@ -231,63 +236,44 @@ NOTES = """## Findings
 **No silent NaN anywhere**: every case either converged or stopped with its reason and message, with
 `summary.json` and a finite `final.vtu` written (the guard keeps the last checked state).  The time-step
 estimate is a safe lower bound of the measured limit on every mesh here, thick (bending-dominated), thin,
-sliver (3-degree triangles, springs and neo-Hookean) and strongly actuated: limit / estimate 1.57-1.94
-(contractions: 2.7-7.3 at s = 0, because the estimate is the stiffer s = 1 bound), so the default
-`dt_safety` 1.2 is 25-40 % below the limit.  Forcing the step instead (`dt_safety` 5 straight into the
-solver, `tests/test_stability.py`) is caught at step 3 (undamped) or 6 (FIRE).
+sliver (3-degree triangles, springs and neo-Hookean) and strongly actuated: limit / estimate 1.43-1.94
+(contractions: 2.7-7.1 at s = 0, because the estimate is the stiffer s = 1 bound).  Forcing the step
+instead (`dt_safety` 5 straight into the solver, `tests/test_stability.py`) is caught at step 3
+(undamped) or 6 (FIRE).
 
-But seven cases do not converge (the large one stops at its step limit by design).  Three **stall** -- the
-residual stops falling, so the message's advice (raise `solver.max_steps`) does not help; the tool flags
-them: *kinetic_damping*, *contraction_0.5*, *thin*.  *contraction_0.3* blows up (caught; its advice --
-dt_safety, ramp, edge -- does not help either, neo_hookean does); *abrupt_contraction_0.3* blows up at step 8
-(caught; its advice, a ramp, is right); the two *sliver* cases are slow but progressing (advice right).
-Side runs below are one-off experiments (not in the table), same machine.
+**What changed since the first run of this suite** (the fixes it asked for, all applied):
 
-1. **kinetic_damping -- a silent lock-up** (residual stays at 3.0, a crumpled spot with strain 0.39, velocities
-   reset on exactly every other step after the ramp -- measured).  Every reset makes the next step a
-   gradient-descent step `x += dt^2 f / m`, stable only for `dt < sqrt(2) / omega_max`; the default step is
-   1.2 x the estimate = 0.75 x `2 / omega_max` (measured limit 1.6 x the estimate) > 0.707.  Side runs:
-   `dt_safety` 1.0, 0.85, 0.7, 0.5 converge (edge 0.08); 0.7 converges on all four sweep scenes
-   (docs/error_vs_runtime.md).  **Fix (solver.py, `solve`)**: after `dt_max = settings["dt_safety"] *
-   dt_stable` add `if damping == "kinetic": dt_max = min(dt_max, dt_stable / math.sqrt(2.0))`.
-2. **contraction_0.5 -- stuck at residual 0.86**, from the cone tip lying inside a triangle: `assemble` does
-   not pass the pattern centres to `conforming_mesh(points=...)`, so the triangle around the tip (r = 0.013)
-   gets edge-integrated lengths with half its programmed area (for lambda_par <= 0.4 no triangle at all --
-   that case now falls back to the centroid metric, commit d11410e).  Side run with the centre as a mesh
-   vertex: converges in 3243 steps, strain p95 0.0046.  **Fix (assemble.py)**: `conforming_mesh(domain,
-   scene.edge, curves=..., seeds=seeds, min_angle=scene.min_angle, points=[c for c in pattern centres inside
-   the domain])` (mesh.py already supports it: "so that a cone tip is a vertex").
-3. **contraction_0.3 -- blow-up at step 24602, caught**, with the springs membrane: the 70 % circumferential
-   misfit crumples the sheet (side run, edge 0.02: 127 hinges folded beyond 1.5 rad, 38 % of the triangles
-   facing inwards); springs let triangles invert at no cost.  Not a time-step problem: `dt_safety` 0.6 and a
-   centre vertex at edge 0.02 fail too, a 20000-step ramp tracks the ramp (residual 1e-3) but wanders at
-   s = 1.  Side run with `model.stretch: neo_hookean` (its 1 / det term resists inversion): **converges in
-   10177 steps**, strain p95 0.0073.  The stop message should name neo_hookean; better, **fix**: warn at
-   assembly when the programmed edge lengths change by more than ~40 % (min rest1 / rest0 < 0.6) with
-   `stretch: springs` and suggest `model.stretch: neo_hookean`.  *abrupt_contraction_0.3* (the same, switched
-   on at once) is caught at step 8 (kinetic 21 from an elastic energy of 4.0 mu h area: a real blow-up);
-   its message (lengthen `ramp_steps`) is right.
-4. **thin (h = 0.001) -- wanders for 100000 steps** (kinetic energy constant at 5.8e-5, residual 0.02-0.05, not
-   rigid motion: measured): the 2000-step ramp compresses the sheet faster than its slow bending modes can
-   lift it, so it wrinkles at the mesh scale and FIRE does not unfold it.  Same for h = 0.003 at edge 0.028
-   (150000 steps, error_vs_runtime).  Side runs: a 20000-step ramp converges in 28773 steps (strain p95
-   0.00076); h = 0.003 with 12000 ramp steps converges at edges 0.028 and 0.02.  The default 2000 steps equals
-   0.2 periods of the slowest plate bending mode at the base point (h 0.01, edge 0.04), which scales as 1 / h.
-   **Fix (solver.py)**: `ramp = max(ramp, math.ceil(0.2 * 2 * math.pi / (0.5 * _bending_gamma(model)) /
-   dt_max))` (or a `ramp_steps: auto` default doing this): 18000 steps for the thin case, ~2000 at the base
-   point; and the max_steps message should say "lengthen solver.ramp_steps" when the kinetic energy has not
-   decreased over the last half of the run.
-5. **sliver -- slow, not stuck**: the residual falls steadily (0.23 -> 0.001 over 100000 steps, x2 per ~20000
-   steps); the needle triangles at the 3-degree spike tips set a step 100 x smaller than the disc's
-   (simulated time 8.9 after 100000 steps).  The message (raise max_steps) is right; the estimate holds for
-   needles, also neo-Hookean (limit / estimate 1.80).
+1. *kinetic_damping* locked into a flip-flop (velocity reset every other step): kinetic damping now caps the
+   step at `sqrt(2) / omega_max`; it converges in about 5000 steps.
+2. *contraction_0.5* stalled at residual 0.86 because the cone tip lay inside a triangle: the pattern centres
+   are now mesh vertices (`assemble`, `conforming_mesh(points=...)`); it converges in 3243 steps.
+3. *thin* (h = 0.001) wrinkled at the mesh scale under the 2000-step ramp and wandered for 100000 steps:
+   `ramp_steps: auto` (0.1 periods of the slowest bending mode, about 9000 steps here) converges in 36897
+   steps, strain p95 7e-4.
+4. *contraction_0.3* (springs, 70 % circumferential misfit) still crumples and is caught by the guard; the
+   assembly now warns that the programmed edges shrink to 0.30 of their length and names
+   `model.stretch: neo_hookean` (a side run with it converged in 10177 steps, strain p95 0.0073), and the
+   stop message carries that warning.
+5. The step-limit message now tells a stalled run (median residual of the last quarter above 0.7 times the
+   quarter before: more steps will not help, with what to try) from a slow one (raise `max_steps`): the
+   two *sliver* cases are slow and say so (residual falling about x2 per 20000 steps; the 3-degree needles
+   set a step 100 x smaller than the disc's).
 
-**Large mesh** (198868 triangles): 4000 steps (ramp and 2000 at s = 1) stable at 36 ms a step, stopped by its
-step limit with the state written, as designed; a converged run would need ~10^5 steps (about an hour here).
+**Still open: *abrupt_ramp* (actuation switched on at once) now stalls**, where it converged (4139 steps) while
+the tip lay inside a triangle.  With the tip a vertex and the default bump (amplitude 0.1) the sheet reaches
+the cone but keeps a mesh-scale crumple (dihedral angles up to 0.7 rad, p99 0.2) that never settles:
+residual 0.28, kinetic energy 8e-4 mu h area, strain 1-2 % everywhere, unchanged over 100000 steps and at
+`dt_safety` 1.0 and 0.8 (side runs, 30000 steps) -- so not a time-step instability.  Side runs: the same with
+`initial_amplitude` 0.2 converges in 2110 steps (strain p95 3.1e-4); without the centre vertex in 4139.  The
+message says "stalled" and names a longer ramp, which is right (every ramped case converges).  The same
+signature (persistent mesh-scale crumple, strain ~2e-2, kinetic ~6e-4) was met on `scenes/axisym_twinning.yaml`
+at h = 0.005 with a 2000-step ramp, and with the auto ramp plus `initial_amplitude` 0.2; its shipped ramp of
+6000 steps avoids it.  A solver-side cure (detect the stall and restart from a smoothed state, or back off
+the step) is not in yet.
 
-Also found: `run_scene`'s `finally` block evaluates the strain, which raises on a non-positive-definite
-programmed metric -- before d11410e that crashed contraction_0.3 with no `summary.json`; wrapping that
-evaluation in a try/except (strain NaN) would keep the outputs for any future degenerate metric.
+**Large mesh** (198868 triangles, `--large`): 4000 steps stable at 36 ms a step, stopped by its step limit
+with the state written, as designed (row from the first run of this suite); a converged run would need
+~10^5 steps (about an hour here).
 """
 
 NOTES_PLACEHOLDER = "<!-- notes -->"

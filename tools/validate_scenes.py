@@ -781,6 +781,7 @@ def main(argv=None) -> int:
     ap.add_argument("--reuse", action="store_true", help="analyse out/<name>/final.vtu when it matches")
     ap.add_argument("--record", action="store_true", help="also write the Rerun recording")
     ap.add_argument("--threads", type=int, default=None, help="solver.threads (e.g. 1 to run two lists side by side)")
+    ap.add_argument("--note", default=None, help="how the runs were made (machine, threads), added to the report's note")
     ap.add_argument("--md", default=None, help="default docs/validation.md (coarse: out/coarse-EDGE/)")
     ap.add_argument("--json", default=None, help="default docs/validation.json (coarse: out/coarse-EDGE/)")
     args = ap.parse_args(argv)
@@ -815,6 +816,8 @@ def main(argv=None) -> int:
     order = {os.path.splitext(os.path.basename(p))[0]: i for i, p in enumerate(scene_paths())}
     merged.sort(key=lambda r: order.get(r["scene"], 1e9))
     note = f"mesh.edge overridden to {args.edge}" if args.edge else "shipped resolution"
+    if args.note:
+        note += "; " + args.note
     write_reports(merged, args.md, args.json, note)
     return 0 if all(r.get("converged") for r in results) else 1
 
