@@ -122,11 +122,20 @@ class SolveResult:
     dt_stable: float
     wall_s: float
     ramp_steps: int = 0
+    rescue: Optional[dict] = None      # set when FIRE stalled in a limit cycle and viscous damping took over
     message: str = ""
     history: List[dict] = field(default_factory=list)
 
 
 MIN_RAMP_STEPS = 2000
+#: FIRE hands over to viscous damping when the residual stalls at full actuation above RESCUE_RESIDUAL while
+#: the kinetic energy (units mu h area) stays above RESCUE_KINETIC: a limit cycle around a crumple, not a
+#: plateau of a slow approach.  Measured: crumpled cycles at residual 0.16-0.3 with kinetic 6e-4 - 8.5e-4;
+#: plateaus of converging scenes (spirals, anticone_spirals, spiral_circle_bisector) at residual 2e-4 -
+#: 4e-3 with kinetic 1e-5 - 4.5e-5, where handing over made them slower (51567 -> 108221 steps).
+RESCUE_KINETIC = 2e-4
+RESCUE_RESIDUAL = 1e-2
+RESCUE_MIN_LOGS = 20            # logged frames at s = 1 before a stall is judged
 RAMP_PERIODS = 0.1
 
 
@@ -202,6 +211,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     if damping == "viscous":
         gamma = settings["viscous"] if settings["viscous"] is not None else _bending_gamma(model)
     dt = 0.5 * dt_max if damping == "fire" else dt_max
+    rescue = None
     alpha = FIRE_ALPHA0
     npos = 0
     ke_prev = 0.0
@@ -263,6 +273,17 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
                 for ob in observers:
                     ob(fr)
+                if damping == "fire" and s >= 1.0 and rescue is None and \
+                        sum(h["s"] >= 1.0 for h in history) >= RESCUE_MIN_LOGS:
+                    st = stalled(history)
+                    ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))
+                    if st is not None and ke_med > RESCUE_KINETIC and st[1] > RESCUE_RESIDUAL:
+                        # FIRE in a limit cycle: the sheet keeps moving (kinetic ~1e-3) but the residual
+                        # no longer falls; fixed viscous damping relaxes such states (measured)
+                        rescue = {"step": step, "residual": residual, "kinetic": ke_med}
+                        damping = "viscous"
+                        gamma = settings["viscous"] if settings["viscous"] is not None else _bending_gamma(model)
+                        dt = dt_max
             if progress is not None:
                 now = time.perf_counter()
                 if now - last_progress > 0.5:
@@ -277,9 +298,14 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         xs, vs = good_x, np.zeros_like(good_x)
     elif reason == "max_steps":
         message = max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp)
+    if rescue is not None:
+        note = (f"FIRE stalled in a limit cycle at step {rescue['step']} (residual {rescue['residual']:.3g}, "
+                f"kinetic {rescue['kinetic']:.3g}); switched to viscous damping (gamma {gamma:.3g})")
+        message = f"{note}; {message}" if message else note
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=dt_stable,
-                         wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp)
+                         wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp,
+                         rescue=rescue)
     fr = Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True)
     for ob in observers:
         ob(fr)

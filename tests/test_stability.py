@@ -119,3 +119,21 @@ def test_stable_step_estimate_against_dynamic_limit(scene, edge):
         assert m["estimate"] == pytest.approx(stable_dt(M))
         # a limit on undamped dynamics: the run's dt_safety 1.2 must stay below it, with a margin
         assert 1.25 < m["ratio"] < 2.5, (scene, s, m)
+
+
+def test_fire_limit_cycle_is_rescued_by_viscous_damping(tmp_path):
+    """scenes/stability/abrupt_ramp.yaml (actuation switched on at once, tip a mesh vertex): FIRE reaches
+    the cone but keeps a mesh-scale crumple (residual ~0.3, kinetic ~8e-4 mu h area, unchanged over
+    100000 steps at dt_safety 1.2, 1.0 and 0.8).  The driver detects the stall with a moving sheet and
+    hands over to viscous damping, which converges (measured: switch at step 10000, converged at ~24000)."""
+    from morphsim.run import run_scene
+    from morphsim.scene import load_scene
+
+    scene = load_scene(os.path.join(ROOT, "scenes", "stability", "abrupt_ramp.yaml"))
+    scene = scene.with_overrides(solver={"max_steps": 40000})
+    res = run_scene(scene, out_dir=str(tmp_path), record=False)
+    s = res.summary
+    assert s["fire_rescue"] is not None and s["fire_rescue"]["kinetic"] > 2e-4
+    assert "switched to viscous damping" in s["message"]
+    assert s["converged"], s["message"]
+    assert s["strain"]["outside"]["p95"] < 1e-3

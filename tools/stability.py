@@ -259,17 +259,20 @@ instead (`dt_safety` 5 straight into the solver, `tests/test_stability.py`) is c
    two *sliver* cases are slow and say so (residual falling about x2 per 20000 steps; the 3-degree needles
    set a step 100 x smaller than the disc's).
 
-**Still open: *abrupt_ramp* (actuation switched on at once) now stalls**, where it converged (4139 steps) while
-the tip lay inside a triangle.  With the tip a vertex and the default bump (amplitude 0.1) the sheet reaches
-the cone but keeps a mesh-scale crumple (dihedral angles up to 0.7 rad, p99 0.2) that never settles:
-residual 0.28, kinetic energy 8e-4 mu h area, strain 1-2 % everywhere, unchanged over 100000 steps and at
-`dt_safety` 1.0 and 0.8 (side runs, 30000 steps) -- so not a time-step instability.  Side runs: the same with
-`initial_amplitude` 0.2 converges in 2110 steps (strain p95 3.1e-4); without the centre vertex in 4139.  The
-message says "stalled" and names a longer ramp, which is right (every ramped case converges).  The same
-signature (persistent mesh-scale crumple, strain ~2e-2, kinetic ~6e-4) was met on `scenes/axisym_twinning.yaml`
-at h = 0.005 with a 2000-step ramp, and with the auto ramp plus `initial_amplitude` 0.2; its shipped ramp of
-6000 steps avoids it.  A solver-side cure (detect the stall and restart from a smoothed state, or back off
-the step) is not in yet.
+6. ***abrupt_ramp*** (actuation switched on at once) **stalled** once the tip became a mesh vertex (it had
+   converged in 4139 steps while the tip lay inside a triangle).  With the default bump (amplitude 0.1) the
+   sheet reaches the cone but keeps a mesh-scale crumple (dihedral angles up to 0.7 rad, p99 0.2) in a FIRE
+   limit cycle: residual 0.28, kinetic energy 8e-4 mu h area, strain 1-2 % everywhere, unchanged over
+   100000 steps and at `dt_safety` 1.0 and 0.8 -- so not a time-step instability.  Side runs (30000 steps):
+   FIRE at `dt_safety` 0.3 converges in 18589 steps, viscous damping in 16765, `initial_amplitude` 0.2 in
+   2110.  **Fix (solver.py)**: when FIRE stalls at s = 1 with median residual above 1e-2 and kinetic energy
+   above 2e-4 (after 20 logged frames), the driver hands over to viscous damping and says so; here the switch
+   comes at step 10000 and the run converges at 24754 steps, strain p95 3.1e-4 (row above;
+   `tests/test_stability.py`).  The thresholds keep clear of the plateaus of converging scenes (residual
+   2e-4 - 4e-3, kinetic 1e-5 - 4.5e-5: a first version that switched at kinetic 1e-5 made `spirals` take
+   108221 steps instead of 51567).  The same crumple signature (strain ~2e-2, kinetic ~6e-4, residual 0.27)
+   was met on `scenes/axisym_twinning.yaml` at h = 0.005 with a 2000-step ramp; its shipped ramp of 6000
+   steps avoids it.
 
 **Large mesh** (198868 triangles, `--large`): 4000 steps stable at 36 ms a step, stopped by its step limit
 with the state written, as designed (row from the first run of this suite); a converged run would need
