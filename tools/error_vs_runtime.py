@@ -12,9 +12,9 @@ Scenes with exact references:
 * ``cone`` (``scenes/cone.yaml``): one circle pattern -> the exact cone ``morphsim.cone``; errors: the
   fitted half-angle (``morphsim.validate.fit_cone_half_angle``) and the RMS distance to the exact cone
   after the best rigid alignment (``shape_rms``).
-* ``circles_hyperbolic`` / ``circles_elliptic`` (``scenes/circles_*.yaml`` when present, else the
-  equivalent scenes defined below): two circle patterns at (+-0.4, 0) on the unit disc stitched along the
-  hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse (bisector family through (0, 0.5),
+* ``circles_hyperbolic`` / ``circles_elliptic`` (``scenes/circle_hyperbolic.yaml``,
+  ``scenes/circle_elliptic.yaml`` with A started down, ``BUCKLE``): two circle patterns at (+-0.4, 0) on
+  the unit disc stitched along the hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse (bisector family through (0, 0.5),
   A inside); exact shapes from ``morphsim.cones.two_cone_isometry`` (every assignment of the centres and
   both ``up`` choices are tried, the closest kept); errors: ``shape_rms`` and the crease curvature
   ``crease_gc_err`` -- the relative L2 difference of the measured concentrated Gaussian curvature per
@@ -52,32 +52,11 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS = os.path.join(ROOT, "docs")
 
-SCENE_FILES = {"cone": "scenes/cone.yaml", "circles_hyperbolic": "scenes/circles_hyperbolic.yaml",
-               "circles_elliptic": "scenes/circles_elliptic.yaml", "spirals": "scenes/spirals.yaml"}
-
-# equivalents of the colleague's circle-circle scenes, used when the files are not there (yet)
-BUILTIN = {
-    "circles_hyperbolic": {
-        "name": "circles_hyperbolic",
-        "material": {"lambda_par": 0.9, "thickness": 0.01},
-        "domain": {"disc": {"radius": 1.0}},
-        "mesh": {"edge": 0.02},
-        "patterns": {"A": {"kind": "circle", "center": [-0.4, 0.0], "buckle": "up"},
-                     "B": {"kind": "circle", "center": [0.4, 0.0], "buckle": "up"}},
-        "interfaces": [{"between": ["A", "B"], "family": "orthogonal", "through": [0.15, 0.0]}],
-        "regions": {"A": [-0.8, 0.0], "B": [0.8, 0.0]},
-    },
-    "circles_elliptic": {
-        "name": "circles_elliptic",
-        "material": {"lambda_par": 0.9, "thickness": 0.01},
-        "domain": {"disc": {"radius": 1.0}},
-        "mesh": {"edge": 0.02},
-        "patterns": {"A": {"kind": "circle", "center": [-0.4, 0.0], "buckle": "down"},
-                     "B": {"kind": "circle", "center": [0.4, 0.0], "buckle": "up"}},
-        "interfaces": [{"between": ["A", "B"], "family": "bisector", "through": [0.0, 0.5]}],
-        "regions": {"A": [-0.4, 0.0], "B": [0.9, 0.0]},
-    },
-}
+SCENE_FILES = {"cone": "scenes/cone.yaml", "circles_hyperbolic": "scenes/circle_hyperbolic.yaml",
+               "circles_elliptic": "scenes/circle_elliptic.yaml", "spirals": "scenes/spirals.yaml"}
+#: changes to a shipped scene for this sweep: the elliptic rows measure the dimple branch (A starts down,
+#: the cap inverted); the shipped scene starts both up (the pointed-cap branch)
+BUCKLE = {"circles_elliptic": {"A": "down"}}
 
 BASE = {"edge": 0.04, "thickness": 0.01, "metric": "edge", "stretch": "springs", "precision": "f64",
         "backend": "taichi", "threads": 2, "damping": "fire", "dt_safety": 1.2,
@@ -98,14 +77,14 @@ KEY = ("scene", "edge", "thickness", "metric", "stretch", "precision", "backend"
 # scenes
 # ----------------------------------------------------------------------------------------------
 def scene_raw(name: str):
-    """The scene mapping and where it came from (the YAML file, or the built-in equivalent)."""
+    """The scene mapping (the shipped YAML file with this sweep's ``BUCKLE`` changes) and its file."""
     import yaml
 
-    path = os.path.join(ROOT, SCENE_FILES[name])
-    if os.path.isfile(path):
-        with open(path, encoding="utf-8") as fh:
-            return yaml.safe_load(fh), SCENE_FILES[name]
-    return copy.deepcopy(BUILTIN[name]), "built-in"
+    with open(os.path.join(ROOT, SCENE_FILES[name]), encoding="utf-8") as fh:
+        raw = yaml.safe_load(fh)
+    for pattern, side in BUCKLE.get(name, {}).items():
+        raw["patterns"][pattern]["buckle"] = side
+    return raw, SCENE_FILES[name]
 
 
 def configure(raw: dict, cfg: dict, max_steps: int) -> dict:
@@ -559,10 +538,8 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
              "cache read) is apart.  The CPU is shared: wall times are indicative to ~20 %.", "",
              f"![error against wall time]({os.path.basename(png)})", "",
              "Scenes: " + ", ".join(f"`{sc}` ({src})" for sc, src in sorted({(r['scene'], r['source'] or '?') for r in rows}))
-             + ".  The built-in circle-circle scenes are the ones described in the tool's docstring; the "
-             "colleague's `scenes/circle_hyperbolic.yaml` is the same scene, `scenes/circle_elliptic.yaml` "
-             "differs in `buckle` (both up: the pointed-cap branch; the built-in one starts A down: the "
-             "dimple branch, cap inverted).", "",
+             + ".  `circles_elliptic` starts A down (the dimple branch, cap inverted), where "
+             "`scenes/circle_elliptic.yaml` starts both up (the pointed-cap branch).", "",
              "Errors: `strain_p95` / `strain_rms` -- strain relative to the programmed metric outside the "
              "blunted zones (10 thicknesses from centres and interfaces); `cone_angle_err_deg` -- fitted "
              "half-angle minus the exact one (single cone); `shape_rms` -- RMS distance to the exact isometry "
