@@ -152,8 +152,9 @@ def bending_period(model: Model) -> float:
     return 2 * math.pi / _bending_omega(model)
 
 
-def _bending_gamma(model: Model) -> float:
-    return 2.0 * _bending_omega(model)
+def viscous_gamma(model: Model, settings: dict) -> float:
+    """Rate of ``damping: viscous``: ``solver.viscous``, by default twice the slowest bending frequency."""
+    return settings["viscous"] if settings["viscous"] is not None else 2.0 * _bending_omega(model)
 
 
 def auto_ramp_steps(model: Model, dt: float) -> int:
@@ -162,13 +163,14 @@ def auto_ramp_steps(model: Model, dt: float) -> int:
     return max(MIN_RAMP_STEPS, int(math.ceil(RAMP_PERIODS * bending_period(model) / dt)))
 
 
-def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7) -> Optional[tuple]:
+def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7,
+            min_logs: int = 8) -> Optional[tuple]:
     """``(median before, median in the last window)`` of the residual at full actuation when the median
     over the last ``window`` of the logged s = 1 history is above ``factor`` times the median over the
     window before it (stalled, not slow: FIRE restarts make the residual noisy, hence medians); ``None``
-    when it is still falling or there are fewer than 8 logged entries."""
+    when it is still falling or there are fewer than ``min_logs`` logged entries at s = 1."""
     res = np.array([h["residual"] for h in history if h["s"] >= 1.0])
-    if len(res) < 8:
+    if len(res) < min_logs:
         return None
     k = max(2, int(round(window * len(res))))
     before, recent = float(np.median(res[-2 * k:-k])), float(np.median(res[-k:]))
@@ -209,7 +211,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     tol_k = settings["tol_kinetic"]
     gamma = 0.0
     if damping == "viscous":
-        gamma = settings["viscous"] if settings["viscous"] is not None else _bending_gamma(model)
+        gamma = viscous_gamma(model, settings)
     dt = 0.5 * dt_max if damping == "fire" else dt_max
     rescue = None
     alpha = FIRE_ALPHA0
@@ -273,16 +275,15 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
                 for ob in observers:
                     ob(fr)
-                if damping == "fire" and s >= 1.0 and rescue is None and \
-                        sum(h["s"] >= 1.0 for h in history) >= RESCUE_MIN_LOGS:
-                    st = stalled(history)
+                if damping == "fire" and s >= 1.0:      # after a rescue damping is "viscous"
+                    st = stalled(history, min_logs=RESCUE_MIN_LOGS)
                     ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))
                     if st is not None and ke_med > RESCUE_KINETIC and st[1] > RESCUE_RESIDUAL:
                         # FIRE in a limit cycle: the sheet keeps moving (kinetic ~1e-3) but the residual
                         # no longer falls; fixed viscous damping relaxes such states (measured)
                         rescue = {"step": step, "residual": residual, "kinetic": ke_med}
                         damping = "viscous"
-                        gamma = settings["viscous"] if settings["viscous"] is not None else _bending_gamma(model)
+                        gamma = viscous_gamma(model, settings)
                         dt = dt_max
             if progress is not None:
                 now = time.perf_counter()
