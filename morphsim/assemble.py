@@ -12,7 +12,8 @@ import numpy as np
 
 from .scene import Scene, SceneError, make_domain, make_material, make_pattern
 
-__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "initial_shape"]
+__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
+           "initial_shape"]
 
 
 @dataclass
@@ -148,6 +149,13 @@ def initial_shape(X: np.ndarray, centers_signs, size: float, amplitude: float, w
     return x
 
 
+def centres_inside(patterns, names, domain) -> List[tuple]:
+    """``(pattern name, centre)`` for every pattern centre inside the domain, in pattern order (a centre
+    shared by two patterns appears once per pattern)."""
+    return [(n, np.asarray(c, dtype=float)) for n in names for c in getattr(patterns[n], "centers", [])
+            if domain.contains(np.asarray(c, dtype=float)[None])[0]]
+
+
 def assemble(scene: Scene) -> Assembly:
     """Build everything the solver needs from a validated scene."""
     import time
@@ -167,11 +175,9 @@ def assemble(scene: Scene) -> Assembly:
     timings["trace_s"] = time.perf_counter() - t
 
     centers = []
-    for n in names:
-        for c in getattr(patterns[n], "centers", []):
-            c = np.asarray(c, dtype=float)
-            if domain.contains(c[None])[0] and not any(np.allclose(c, k) for k in centers):
-                centers.append(c)
+    for _, c in centres_inside(patterns, names, domain):
+        if not any(np.allclose(c, k) for k in centers):
+            centers.append(c)
 
     t = time.perf_counter()
     seeds = [scene.regions[n] for n in names]
@@ -220,12 +226,8 @@ def assembly_warnings(scene: Scene, model) -> List[str]:
 def scene_initial_shape(asm: Assembly) -> np.ndarray:
     """The scene's symmetry-breaking start: a bump per pattern centre inside the domain, signed by
     ``buckle`` (up = +z)."""
-    cs = []
-    for n in asm.names:
-        sign = 1.0 if asm.scene.patterns[n].buckle == "up" else -1.0
-        for c in getattr(asm.patterns[n], "centers", []):
-            if asm.domain.contains(np.asarray(c)[None])[0]:
-                cs.append((np.asarray(c), sign))
+    cs = [(c, 1.0 if asm.scene.patterns[n].buckle == "up" else -1.0)
+          for n, c in centres_inside(asm.patterns, asm.names, asm.domain)]
     size = float(np.max(np.ptp(asm.mesh.V, axis=0)))
     sv = asm.scene.solver
     return initial_shape(asm.mesh.V, cs, size, sv["initial_amplitude"], sv["initial_width"])
