@@ -1,6 +1,8 @@
 """NumPy reference of the shell energy of ``morphsim/model.py``, its analytic forces and the step.
 
-Readable and vectorised, no speed tricks: every backend is tested against these functions.
+Readable and vectorised, no speed tricks: every backend is tested against these functions.  The energy
+terms themselves (energy, gradient, Hessian) live one per module in ``morphsim/terms``; this module
+composes them into the backends' interface (forces, step, mix).
 
 Positions ``x`` are ``(n, 3)`` float64 arrays, ``s`` the actuation in [0, 1].
 
@@ -31,49 +33,24 @@ from __future__ import annotations
 
 import numpy as np
 
+from morphsim.terms import hinge as _hinge
+from morphsim.terms import neo_hookean as _neo
+from morphsim.terms import springs as _springs
+
 __all__ = ["hinge_angle", "hinge_angle_gradient", "stretch_energy", "bend_energy", "energy",
            "element_energies", "bend_energy_per_triangle", "hinge_triangles", "stretch_forces",
            "bend_forces", "forces", "step", "mix", "step_stats"]
 
 
-def _cross(a, b):
-    return np.cross(a, b)
-
-
-def _dot(a, b):
-    return np.einsum("...i,...i->...", a, b)
-
-
 # ----------------------------------------------------------------------------------------- hinges
 def hinge_angle(x: np.ndarray, hinges: np.ndarray) -> np.ndarray:
     """Signed dihedral angle per hinge, (H,), in (-pi, pi]; sign convention in the module docstring."""
-    x = np.asarray(x, dtype=np.float64)
-    x0, x1, x2, x3 = (x[hinges[:, j]] for j in range(4))
-    e = x1 - x0
-    N1 = _cross(e, x2 - x0)
-    N2 = _cross(x0 - x1, x3 - x1)
-    ehat = e / np.linalg.norm(e, axis=-1, keepdims=True)
-    # unnormalised normals: positive scalings of both atan2 arguments cancel
-    return np.arctan2(_dot(_cross(N1, N2), ehat), _dot(N1, N2))
+    return _hinge.angle(x, hinges)
 
 
 def hinge_angle_gradient(x: np.ndarray, hinges: np.ndarray):
     """``(theta (H,), dtheta/dx (H, 4, 3))`` with the corner order of ``hinges``."""
-    x = np.asarray(x, dtype=np.float64)
-    x0, x1, x2, x3 = (x[hinges[:, j]] for j in range(4))
-    e = x1 - x0
-    le2 = _dot(e, e)
-    le = np.sqrt(le2)
-    N1 = _cross(e, x2 - x0)
-    N2 = _cross(x0 - x1, x3 - x1)
-    theta = np.arctan2(_dot(_cross(N1, N2), e / le[:, None]), _dot(N1, N2))
-    g2 = -(le / _dot(N1, N1))[:, None] * N1
-    g3 = -(le / _dot(N2, N2))[:, None] * N2
-    a2 = (_dot(x2 - x0, e) / le2)[:, None]
-    a3 = (_dot(x3 - x0, e) / le2)[:, None]
-    g0 = -(1.0 - a2) * g2 - (1.0 - a3) * g3
-    g1 = -a2 * g2 - a3 * g3
-    return theta, np.stack([g0, g1, g2, g3], axis=1)
+    return _hinge.angle_gradient(x, hinges)
 
 
 def hinge_triangles(model) -> np.ndarray:
@@ -101,37 +78,12 @@ def hinge_triangles(model) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------------- stretch
-def _edges(model, x):
-    T = model.T
-    return x[np.roll(T, -1, axis=1)] - x[T]            # (m, 3, 3): edge k = x[T[k+1]] - x[T[k]]
-
-
-def _abar(model, s):
-    L = model.rest_lengths(s)
-    a = np.einsum("tij,tj->ti", model.len2metric, L * L)        # (m, 3): a11, a12, a22
-    return a[:, 0], a[:, 1], a[:, 2]
-
-
-def _deformation_gradient(model, x):
-    T = model.T
-    Ds = np.stack([x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]], axis=-1)   # (m, 3, 2)
-    return Ds @ model.Dinv
+def _stretch_term(model):
+    return _springs if model.stretch == "springs" else _neo
 
 
 def _stretch_per_triangle(model, x, s):
-    x = np.asarray(x, dtype=np.float64)
-    if model.stretch == "springs":
-        L = model.rest_lengths(s)
-        l = np.linalg.norm(_edges(model, x), axis=-1)
-        return 0.5 * model.spring_c * np.sum((l / L - 1.0) ** 2, axis=1)
-    F = _deformation_gradient(model, x)
-    g = np.swapaxes(F, 1, 2) @ F                                       # (m, 2, 2)
-    a11, a12, a22 = _abar(model, s)
-    deta = a11 * a22 - a12 * a12
-    # tr(g abar^-1) with abar^-1 = [[a22, -a12], [-a12, a11]] / det(abar)
-    tr = (a22 * g[:, 0, 0] - 2.0 * a12 * g[:, 0, 1] + a11 * g[:, 1, 1]) / deta
-    detg = g[:, 0, 0] * g[:, 1, 1] - g[:, 0, 1] * g[:, 1, 0]
-    return 0.5 * model.mu * model.thickness * model.area_ref * (tr + deta / detg - 3.0)
+    return _stretch_term(model).energy(model, np.asarray(x, dtype=np.float64), s)
 
 
 def stretch_energy(model, x, s) -> float:
@@ -170,35 +122,12 @@ def _scatter(n, idx, corner_forces):
 
 def stretch_corner_forces(model, x, s) -> np.ndarray:
     """(m, 3, 3) stretch force on corner k of triangle t (corner order of ``T``)."""
-    x = np.asarray(x, dtype=np.float64)
-    T = model.T
-    if model.stretch == "springs":
-        L = model.rest_lengths(s)
-        e = _edges(model, x)
-        l = np.linalg.norm(e, axis=-1)
-        dEdl = model.spring_c[:, None] * (l / L - 1.0) / L                 # (m, 3)
-        fe = (dEdl / l)[..., None] * e          # gradient wrt the edge's end T[k+1]; -fe for start T[k]
-        # corner k: start of edge k (gets +fe_k as force, i.e. -grad), end of edge k-1 (gets -fe_{k-1})
-        return fe - np.roll(fe, 1, axis=1)
-    F = _deformation_gradient(model, x)
-    g = np.swapaxes(F, 1, 2) @ F
-    a11, a12, a22 = _abar(model, s)
-    deta = a11 * a22 - a12 * a12
-    B = np.stack([np.stack([a22, -a12], -1), np.stack([-a12, a11], -1)], -2) / deta[:, None, None]
-    detg = g[:, 0, 0] * g[:, 1, 1] - g[:, 0, 1] * g[:, 1, 0]
-    ginv = np.stack([np.stack([g[:, 1, 1], -g[:, 0, 1]], -1),
-                     np.stack([-g[:, 1, 0], g[:, 0, 0]], -1)], -2) / detg[:, None, None]
-    S = B - (deta / detg)[:, None, None] * ginv
-    P = (model.mu * model.thickness * model.area_ref)[:, None, None] * (F @ S)   # dE/dF (m, 3, 2)
-    G = P @ np.swapaxes(model.Dinv, 1, 2)                                     # dE/dDs (m, 3, 2)
-    g1, g2 = G[..., 0], G[..., 1]
-    return -np.stack([-(g1 + g2), g1, g2], axis=1)
+    return -_stretch_term(model).gradient(model, np.asarray(x, dtype=np.float64), s)
 
 
 def bend_corner_forces(model, x, s) -> np.ndarray:
     """(H, 4, 3) bending force on the corners of each hinge: ``-2 w theta dtheta/dx``."""
-    theta, grad = hinge_angle_gradient(x, model.hinges)
-    return -(2.0 * model.hinge_weights(s) * theta)[:, None, None] * grad
+    return -_hinge.gradient(model, np.asarray(x, dtype=np.float64), s)
 
 
 def stretch_forces(model, x, s) -> np.ndarray:

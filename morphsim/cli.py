@@ -21,6 +21,8 @@ def _parser():
     s.add_argument("--device", choices=("cpu", "cuda"), help="device (default: solver.device)")
     s.add_argument("--precision", choices=("f64", "f32"), help="floating point precision (default: solver.precision)")
     s.add_argument("--threads", type=int, help="CPU threads (Taichi; default: all)")
+    s.add_argument("--finish", choices=("newton", "dynamic"),
+                   help="solver.finish: the second-order finish after the ramp (default) or dynamic relaxation only")
     s.add_argument("--steps", type=int, help="step limit (default: solver.max_steps)")
     s.add_argument("--no-record", action="store_true", help="do not write the Rerun recording")
     s.add_argument("--quiet", action="store_true", help="no progress display")
@@ -30,6 +32,9 @@ def _parser():
 
 
 def _progress_line(fr):
+    if fr.phase == "newton":
+        return (f"\r  finish (Newton)  iteration {fr.step:8d}  residual {fr.residual:9.3e}  "
+                f"strain p95 {fr.strain_p95:8.2e}" + " " * 24)
     ramp = f"ramp {100 * fr.s:5.1f}%"
     return (f"\r  {ramp}  step {fr.step:8d}  residual {fr.residual:9.3e}  kinetic {fr.kinetic:9.3e}  "
             f"strain p95 {fr.strain_p95:8.2e}  dt {fr.dt:8.2e}")
@@ -44,7 +49,7 @@ def main(argv=None) -> int:
         if args.command == "validate":
             print(f"{args.file}: valid scene {scene.name!r}")
             return 0
-        over = {k: getattr(args, k) for k in ("backend", "device", "precision", "threads") if getattr(args, k) is not None}
+        over = {k: getattr(args, k) for k in ("backend", "device", "precision", "threads", "finish") if getattr(args, k) is not None}
         if args.steps is not None:
             if args.steps < 1:
                 raise SceneError(f"--steps = {args.steps}: must be >= 1")
@@ -85,6 +90,11 @@ def main(argv=None) -> int:
     print(f"{s['scene']}: {'converged' if s['converged'] else 'NOT converged (' + s['reason'] + ')'} after "
           f"{s['steps']} steps, {s['wall_s']:.1f} s wall ({s['backend']}, {s['device']}, {s['precision']}); "
           f"{s['vertices']} vertices, {s['triangles']} triangles")
+    ph = s.get("phases") or {}
+    if "newton" in ph:
+        nw = ph["newton"]
+        print(f"  phases: dynamic {ph['dynamic']['steps']} steps ({ph['dynamic']['wall_s']:.1f} s), Newton "
+              f"{nw['iterations']} iterations ({nw['wall_s']:.1f} s, {nw['factorisations']} factorisations)")
     print(f"  residual {s['residual']:.3e}; energy stretch {s['stretch_energy']:.4e}, bend {s['bend_energy']:.4e}")
     print(f"  strain outside blunted zones: rms {st['outside']['rms']:.2e}, p95 {st['outside']['p95']:.2e}, "
           f"max {st['outside']['max']:.2e}  (all triangles: rms {st['all']['rms']:.2e}, max {st['all']['max']:.2e})")

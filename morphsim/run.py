@@ -64,6 +64,14 @@ def evaluate(asm: Assembly, x: np.ndarray, s: float = 1.0) -> dict:
     return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
 
 
+def _energies(model, x, s):
+    """``(stretch, bend)`` energies from the terms (``morphsim/terms``)."""
+    from .terms import assembly
+    parts = assembly.element_energies(model, x, s)
+    bend = float(np.sum(parts.pop("hinge", 0.0)))
+    return float(sum(np.sum(v) for v in parts.values())), bend
+
+
 def make_backend(model, solver: dict):
     from kernels import load_backend
 
@@ -115,12 +123,16 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
 
         def observe(fr):
             ev = evaluate(asm, fr.x, fr.s)
-            se, be = backend.energies(fr.s)
+            if fr.phase == "newton":            # the backend holds the dynamic phase's last state
+                se, be = _energies(model, fr.x, fr.s)
+            else:
+                se, be = backend.energies(fr.s)
             summ = ev["summary"]
             recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
                                {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
                                 "bend_energy": be, "strain_rms": summ["outside"]["rms"],
-                                "strain_p95": summ["outside"]["p95"], "s": fr.s},
+                                "strain_p95": summ["outside"]["p95"], "s": fr.s,
+                                "phase": 1.0 if fr.phase == "newton" else 0.0},
                                _interface_polylines_3d(asm, fr.x))
         observers.append(observe)
     x_start = scene_initial_shape(asm) if x0 is None else x0
@@ -164,6 +176,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "scene": scene.name, "backend": backend.name, "device": backend.device,
             "precision": backend.precision, "vertices": model.n_vertices, "triangles": model.n_triangles,
             "steps": result.steps if result else None, "wall_s": time.perf_counter() - t_all,
+            "finish": scene.solver["finish"], "phases": result.phases if result else None,
+            "energy_last_iterations": result.energy_history if result else None,
             "solve_s": result.wall_s if result else None, "setup_s": compile_s,
             "converged": bool(result.converged) if result else False,
             "reason": result.reason if result else "error", "message": _message(result, asm),

@@ -34,6 +34,10 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "solver": {
         "backend": "taichi", "device": "cpu", "precision": "f64", "threads": None,
         "damping": "fire",          # fire | viscous | kinetic
+        "finish": "newton",         # newton: second-order finish after the ramp (morphsim/finish.py) | dynamic
+        "finish_after": "auto",     # steps at full actuation before the finish (auto: solver.SETTLE_FRACTION)
+        "finish_tol": 1e-8,         # finish target: max vertex force / (mu h edge)
+        "finish_max_iter": 300,     # Newton iterations
         "ramp_steps": "auto",       # steps of the actuation ramp s: 0 -> 1; auto: solver.auto_ramp_steps
         "max_steps": 200000,
         "dt_safety": 1.2,           # multiple of the Gershgorin stable-step bound (measured limit: 1.5-1.8x it)
@@ -212,6 +216,14 @@ def _check_solver(s, path):
     _number(s["viscous"], f"{path}.viscous", lo=0, allow_none=True)
     _number(s["initial_amplitude"], f"{path}.initial_amplitude", lo=0)
     _number(s["initial_width"], f"{path}.initial_width", lo=0, lo_open=True)
+    _choice(s["finish"], f"{path}.finish", ("newton", "dynamic"))
+    if s["finish_after"] != "auto":
+        try:
+            _number(s["finish_after"], f"{path}.finish_after", lo=0, integer=True)
+        except SceneError as exc:
+            raise SceneError(f"{exc}, or auto") from None
+    _number(s["finish_tol"], f"{path}.finish_tol", lo=0, lo_open=True)
+    _number(s["finish_max_iter"], f"{path}.finish_max_iter", lo=0, integer=True)
 
 
 def _section(raw, key, path=None):

@@ -50,28 +50,24 @@ FIRE_FALPHA = 0.99
 
 
 def _vertex_stiffness(model: Model, L: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Gershgorin row sums of the stiffness per vertex for rest lengths ``L`` and hinge weights ``w``."""
-    n = model.n_vertices
-    k = model.spring_c[:, None] / L ** 2                    # axial stiffness of each triangle-edge spring
-    if model.stretch == "neo_hookean":
-        k = 1.5 * k                                         # NH membrane is somewhat stiffer in shear
-    T = model.T
-    row = np.zeros(n)
-    np.add.at(row, T.reshape(-1), (2 * k).reshape(-1))              # edge k starts at T[:, k]
-    np.add.at(row, np.roll(T, -1, axis=1).reshape(-1), (2 * k).reshape(-1))
-    if len(model.hinges):
-        H = model.hinges
-        A = triangle_areas_from_lengths(L)
-        t0, t1 = model.hinge_tris[:, 0], model.hinge_tris[:, 1]
-        elen = L[t0, model.hinge_k0]
-        h2 = 2 * A[t0] / elen          # rest heights of the opposite vertices above the hinge edge
-        h3 = 2 * A[t1] / elen
-        g = 1.0 / h2 + 1.0 / h3        # |grad theta| scale (Gershgorin row of 2 w grad grad^T)
-        np.add.at(row, H[:, 0], 4 * w * g * g)
-        np.add.at(row, H[:, 1], 4 * w * g * g)
-        np.add.at(row, H[:, 2], 4 * w * g / h2)
-        np.add.at(row, H[:, 3], 4 * w * g / h3)
-    return row
+    """Gershgorin row sums of the stiffness per vertex for rest lengths ``L`` and hinge weights ``w``: the
+    sum of the terms' ``stiffness_rows`` (``morphsim/terms``)."""
+    from . import terms
+    return sum(t.stiffness_rows(model, L, w) for t in terms.active(model))
+
+
+def state_dt(model: Model, x: np.ndarray, s: float) -> float:
+    """``2 / omega_max`` of the Gershgorin bound at the current positions, for the terms whose stiffness
+    depends on the state beyond their rest bound (the neo-Hookean membrane under compression); ``inf``
+    when the model has none."""
+    from . import terms
+    rows = [t.state_stiffness_rows(model, x, s) for t in terms.active(model) if hasattr(t, "state_stiffness_rows")]
+    if not rows:
+        return math.inf
+    rest = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s))
+    row = sum(rows) + rest - sum(t.stiffness_rows(model, model.rest_lengths(s), model.hinge_weights(s))
+                                 for t in terms.active(model) if hasattr(t, "state_stiffness_rows"))
+    return 2.0 / math.sqrt(float(np.max(row / model.mass)))
 
 
 def stable_dt(model: Model) -> float:
@@ -106,7 +102,8 @@ class Frame:
     residual: float
     kinetic: float
     final: bool = False
-    strain_p95: float = float("nan")     # filled in by run.py for progress displays
+    strain_p95: float = float("nan")     # set by run.py's progress display before it prints
+    phase: str = "dynamic"               # dynamic | newton
 
 
 @dataclass
@@ -125,9 +122,16 @@ class SolveResult:
     rescue: Optional[dict] = None      # set when FIRE stalled in a limit cycle and viscous damping took over
     message: str = ""
     history: List[dict] = field(default_factory=list)
+    phases: dict = field(default_factory=dict)       # steps and seconds per phase (dynamic, newton)
+    energy_history: List[float] = field(default_factory=list)   # total energy of the last finish iterations
 
 
 MIN_RAMP_STEPS = 2000
+#: ``finish: newton`` hands over after ``max(MIN_SETTLE_STEPS, SETTLE_FRACTION * ramp_steps)`` steps at full
+#: actuation (``solver.finish_after: auto``): the dynamics has then chosen its branch
+MIN_SETTLE_STEPS = 200
+SETTLE_FRACTION = 0.1
+STATE_CHECK_EVERY = 50          # steps between state stiffness bounds (neo-Hookean only)
 #: FIRE hands over to viscous damping when the residual stalls at full actuation above RESCUE_RESIDUAL while
 #: the kinetic energy (units mu h area) stays above RESCUE_KINETIC: a limit cycle around a crumple, not a
 #: plateau of a slow approach.  Measured: crumpled cycles at residual 0.16-0.3 with kinetic 6e-4 - 8.5e-4;
@@ -218,6 +222,10 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     npos = 0
     ke_prev = 0.0
 
+    finish = settings.get("finish", "dynamic")
+    settle = (max(MIN_SETTLE_STEPS, int(SETTLE_FRACTION * ramp)) if settings.get("finish_after", "auto") == "auto"
+              else int(settings["finish_after"]))
+    state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
     good_x = x.copy()
@@ -269,6 +277,16 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
             if s >= 1.0 and residual < tol_f and kinetic < tol_k:
                 reason = "converged"
                 break
+            if finish == "newton" and s >= 1.0 and step - max(ramp, 0) >= settle:
+                reason = "handover"
+                break
+            if state_checks and step % STATE_CHECK_EVERY == 0:
+                # the neo-Hookean membrane stiffens as triangles are compressed below their rest area: the
+                # rest bound alone let lambda_par 0.45 blow up (measured); bound the step at this state
+                dt_here = settings["dt_safety"] * state_dt(model, backend.get_state()[0], s)
+                if dt_here < dt_max:
+                    dt_max = dt_here
+                    dt = min(dt, dt_max)
             if step % every == 0:
                 fr = frame()
                 good_x = fr.x
@@ -295,10 +313,16 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         message = f"interrupted at step {step}; the state reached so far is written"
 
     xs, vs = backend.get_state()
+    dyn_wall = time.perf_counter() - t0
+    phases = {"dynamic": {"steps": step, "wall_s": dyn_wall}}
+    energy_history: List[float] = []
     if reason == "blowup":
         xs, vs = good_x, np.zeros_like(good_x)
     elif reason == "max_steps":
         message = max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp)
+    elif finish == "newton" and reason in ("converged", "handover"):
+        xs, vs, reason, residual, kinetic, message, phases["newton"], energy_history = _finish_newton(
+            backend, model, settings, xs, step, t_sim, dt, observers, progress)
     if rescue is not None:
         note = (f"FIRE stalled in a limit cycle at step {rescue['step']} (residual {rescue['residual']:.3g}, "
                 f"kinetic {rescue['kinetic']:.3g}); switched to viscous damping (gamma {gamma:.3g})")
@@ -306,8 +330,39 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=dt_stable,
                          wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp,
-                         rescue=rescue)
-    fr = Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True)
+                         rescue=rescue, phases=phases, energy_history=energy_history)
+    last = step + phases.get("newton", {}).get("iterations", 0)
+    fr = Frame(step=last, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True,
+               phase="newton" if "newton" in phases else "dynamic")
     for ob in observers:
         ob(fr)
     return result
+
+
+def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress):
+    """The second-order finish (``morphsim.finish.newton``) from the dynamic phase's state; observers see
+    one frame per accepted iteration (``phase = "newton"``, steps counted on from the dynamic phase)."""
+    from .finish import newton
+
+    sc = scales(model)
+
+    def callback(it, xi, r, E):
+        fr = Frame(step=step + it, time=t_sim, s=1.0, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton")
+        for ob in observers:
+            ob(fr)
+        if progress is not None:
+            progress(fr)
+
+    nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback)
+    backend.set_state(nr.x, np.zeros_like(nr.x))
+    # the residual of the backend's own forces at the finished state (the kernels' arithmetic)
+    f = backend.forces(1.0)
+    backend_residual = float(np.sqrt(np.max(np.sum(f * f, axis=1)))) / sc["force"]
+    info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
+            "projected_factorisations": nr.projected, "rejected_steps": nr.rejected, "linear_solver": nr.solver,
+            "residual": nr.residual, "backend_residual": backend_residual, "energy": nr.energy,
+            "reason": nr.reason}
+    energies = [h["energy"] for h in nr.history[-6:]]
+    info["energy_decrease_last"] = [float(a - b) for a, b in zip(energies[:-1], energies[1:])]
+    reason = "converged" if nr.converged else nr.reason
+    return nr.x, np.zeros_like(nr.x), reason, nr.residual, 0.0, nr.message, info, energies

@@ -1,0 +1,156 @@
+"""Benchmark: ``finish: dynamic`` (dynamic relaxation to the force tolerance) against the default
+``finish: newton`` (dynamic relaxation through the ramp, then the second-order finish), scene by scene,
+on the same machine in one run.
+
+    python tools/finish_benchmark.py                          # every shipped scene (about an hour)
+    python tools/finish_benchmark.py --scenes cone spirals    # a subset
+    python tools/finish_benchmark.py --threads 2 --record     # the README's main job as users run it
+
+Each run is ``morphsim scene FILE`` in a fresh subprocess (Taichi's runtime is process-global) into
+``out/finish_benchmark/<scene>/<finish>/``; wall time is the whole job (meshing, compilation, solve,
+outputs).  Per scene the table gives steps (dynamic steps + Newton iterations), wall seconds, the speed-up,
+the total energy of both, the strain p95 outside the blunted zones of both, the final residual, and the
+distance between the two final shapes after the best rigid alignment (``morphsim.validate.shape_rms``,
+in units of the domain size: the square root of the reference area), and whether both ended on the same
+branch (height of every pattern centre above the sheet's mean, same sign in both).  Writes
+``docs/finish_benchmark.md`` and ``.json``.
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _run(scene, finish, out, threads, record):
+    cmd = [sys.executable, "-m", "morphsim", "scene", scene, "--out", out, "--quiet", "--threads", str(threads),
+           "--finish", finish]
+    if not record:
+        cmd.append("--no-record")
+    t = time.perf_counter()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    summ = json.load(open(os.path.join(out, "summary.json"))) if os.path.exists(os.path.join(out, "summary.json")) else {}
+    return {"rc": p.returncode, "wall_s": wall, "summary": summ, "stderr": p.stderr[-2000:]}
+
+
+def _compare(out_a, out_b):
+    import meshio
+    import numpy as np
+
+    sys.path.insert(0, ROOT)
+    from morphsim.validate import shape_rms
+
+    ma, mb = meshio.read(os.path.join(out_a, "final.vtu")), meshio.read(os.path.join(out_b, "final.vtu"))
+    X = ma.point_data["reference"][:, :2]
+    tri = ma.cells_dict["triangle"]
+    e = X[tri]
+    area = 0.5 * np.abs(np.cross(e[:, 1] - e[:, 0], e[:, 2] - e[:, 0])).sum()
+    size = math.sqrt(area)
+    xa, xb = ma.points, mb.points
+    return {"shape_diff": shape_rms(xa, xb) / size, "size": size}
+
+
+def _branch(out, centers):
+    import meshio
+    import numpy as np
+
+    m = meshio.read(os.path.join(out, "final.vtu"))
+    X = m.point_data["reference"][:, :2]
+    x = m.points
+    # height of each centre along the sheet's mean normal (PCA of the positions), signed by the up side
+    c = x - x.mean(axis=0)
+    _, _, vt = np.linalg.svd(c, full_matrices=False)
+    nrm = vt[2]
+    out_sign = []
+    for p in centers:
+        i = int(np.argmin(np.hypot(*(X - np.asarray(p)).T)))
+        out_sign.append(float(c[i] @ nrm))
+    return out_sign
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenes", nargs="*", help="scene names in scenes/ (default: all)")
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--record", action="store_true", help="write recordings (as the README's main job does)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "finish_benchmark"))
+    args = ap.parse_args(argv)
+    sys.path.insert(0, ROOT)
+    from morphsim.assemble import centres_inside
+    from morphsim.scene import load_scene, make_domain, make_pattern
+
+    names = args.scenes or sorted(os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "scenes", "*.yaml")))
+    rows = []
+    for name in names:
+        path = os.path.join(ROOT, "scenes", name + ".yaml")
+        scene = load_scene(path)
+        res = {}
+        for finish in ("dynamic", "newton"):
+            out = os.path.join(ROOT, "out", "finish_benchmark", name, finish)
+            res[finish] = _run(path, finish, out, args.threads, args.record)
+            print(f"{name} {finish}: rc {res[finish]['rc']} {res[finish]['wall_s']:.1f} s", flush=True)
+        row = {"scene": name}
+        for finish, r in res.items():
+            s = r["summary"]
+            ph = s.get("phases") or {}
+            row[finish] = {"rc": r["rc"], "wall_s": r["wall_s"], "converged": s.get("converged"),
+                           "steps": s.get("steps"), "newton_iterations": (ph.get("newton") or {}).get("iterations", 0),
+                           "energy": (s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan)),
+                           "p95": (s.get("strain") or {}).get("outside", {}).get("p95"),
+                           "residual": s.get("residual"), "message": s.get("message", "")}
+        dyn_out = os.path.join(ROOT, "out", "finish_benchmark", name, "dynamic")
+        new_out = os.path.join(ROOT, "out", "finish_benchmark", name, "newton")
+        try:
+            row.update(_compare(new_out, dyn_out))
+            pats = {k: make_pattern(v) for k, v in scene.patterns.items()}
+            centers = [c for _, c in centres_inside(pats, list(pats), make_domain(scene.domain))]
+            ba, bb = _branch(new_out, centers), _branch(dyn_out, centers)
+            row["same_branch"] = all((a > 0) == (b > 0) for a, b in zip(ba, bb))
+        except Exception as exc:          # a failed run has no final.vtu: the row says so
+            row["compare_error"] = str(exc)
+        row["speedup"] = row["dynamic"]["wall_s"] / row["newton"]["wall_s"]
+        rows.append(row)
+    _write(rows, args)
+
+
+def _write(rows, args):
+    cpu = platform.processor() or platform.machine()
+    try:
+        cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows},
+              open(args.out + ".json", "w"), indent=1)
+    lines = [f"# finish: dynamic vs newton ({cpu}, {os.cpu_count()} cores, {args.threads} thread(s), "
+             f"recording {'on' if args.record else 'off'})", "",
+             "Written by `python tools/finish_benchmark.py`.  Steps: dynamic steps (+ Newton iterations).  "
+             "Shape: RMS distance of the two final shapes after the best rigid alignment / domain size.", "",
+             "| scene | dynamic steps | dynamic s | newton steps + it | newton s | speed-up | energy dyn | energy newton "
+             "| p95 dyn | p95 newton | residual newton | shape diff | same branch |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    tot_d = tot_n = 0.0
+    for r in rows:
+        d, n = r["dynamic"], r["newton"]
+        tot_d += d["wall_s"]
+        tot_n += n["wall_s"]
+        lines.append(f"| {r['scene']} | {d['steps']} | {d['wall_s']:.1f} | {n['steps']} + {n['newton_iterations']} | "
+                     f"{n['wall_s']:.1f} | {r['speedup']:.2f} | {d['energy']:.6e} | {n['energy']:.6e} | "
+                     f"{(d['p95'] or math.nan):.2e} | {(n['p95'] or math.nan):.2e} | {(n['residual'] or math.nan):.1e} | "
+                     f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} |")
+    lines += ["", f"Total wall: dynamic {tot_d:.0f} s, newton {tot_n:.0f} s, ratio {tot_d / max(tot_n, 1e-9):.2f}."]
+    open(args.out + ".md", "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
