@@ -1,6 +1,7 @@
 """Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--no-record]``.
 
-Exit status: 0 converged, 1 ran but did not converge (step limit, blow-up, interrupt), 2 bad input.
+Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
+interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
 """
 from __future__ import annotations
 
@@ -103,7 +104,7 @@ def main(argv=None) -> int:
                         ("final.vtu", scene.output["vtu"]), ("summary.json", True)) if on))
     if s["message"]:
         print(f"  {s['message']}")
-    return 0 if s["converged"] else 1
+    return 0 if s["converged"] and s.get("strain_ok", True) else 1
 
 
 if __name__ == "__main__":

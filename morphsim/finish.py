@@ -1,24 +1,33 @@
-"""The finish: projected Newton with a line search on the discrete energy of ``morphsim/model.py``.
+"""The finish: a shifted (Levenberg-Marquardt / trust-region) Newton method on the discrete energy of
+``morphsim/model.py``.
 
 Dynamic relaxation (``solver.py``) carries the sheet from flat to actuated and picks the branch; near
 equilibrium it creeps along the soft, nearly isometric modes (bending costs ~h^3, so an explicit scheme
 needs ~sqrt(condition number) steps).  This module finishes from there with second-order steps on the
 same energy (the terms of :mod:`morphsim.terms`):
 
-* **Step.**  ``(H + lam M) d = -g`` with ``H`` the sum of the element Hessians, each projected to
-  positive semi-definite (``terms.*.hessian(project=True)``), ``M`` the lumped masses (per dof) and
-  ``lam`` a Levenberg-Marquardt shift in units of 1 / time^2: it removes the six rigid motions of the
-  free sheet from the null space without pinning vertices, and it shortens steps where the projected
-  model is poor.  ``lam`` falls by ``LAM_DOWN`` after a full step and grows by ``LAM_UP`` when the line
-  search had to cut the step.
-* **Line search.**  Backtracking (halving) to the Armijo condition ``E(x + a d) <= E + c a g.d``.  Near
-  the minimum the decrease falls below the round-off of the energy sum (relative ~1e-13); there a step
-  is accepted when the energy change is within that noise and the gradient norm falls.
-* **Solver.**  Sparse Cholesky from ``cholespy`` (CHOLMOD inside, a wheel on PyPI) when installed,
-  else SciPy's SuperLU (``splu``); chosen by measurement (``tools/finish_benchmark.py``).
-* **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the DR residual) below ``tol``; or a stated reason:
-  ``max_iter``, ``line_search`` (no decrease along the Newton direction even with a large shift),
-  ``interrupted``.
+* **Step.**  ``(H + lam M) d = -g`` with ``H`` the full Hessian (the sum of the element Hessians, fixed
+  CSR pattern), ``M`` the lumped masses per dof and ``lam`` a shift in units of the slowest bending mode's
+  ``omega_b^2``.  The shift removes the six rigid motions of the free sheet from the null space without
+  pinning vertices (``LAM_MIN``: the rigid-motion pivots stay above round-off) and grows where the energy
+  is non-convex.  Measured on spirals.yaml: projected Newton (element Hessians clamped to PSD, the usual
+  recipe) converged linearly at a rate of ~0.97 per iteration through the non-convex creep, and the shifted
+  full Hessian went from the same state to residual 2e-11 in 82 iterations.
+* **Linear solves.**  Preconditioned conjugate gradients (:func:`pcg`) on the shifted full Hessian, with a
+  sparse Cholesky factor of the *projected* shifted Hessian as preconditioner (positive definite, so it
+  never fails), renewed when PCG needs more than ``PCG_MAX`` iterations (a factorisation costs ~60 PCG
+  iterations); PCG meeting negative curvature means the shifted full Hessian is indefinite: the shift grows
+  (after ``MAX_INDEFINITE`` in a row the projected Newton step is taken).  Inexact Newton: the PCG
+  tolerance is ``sqrt(residual)`` between ``PCG_TOL`` and ``PCG_TOL_MAX``.
+* **Acceptance.**  The ratio ``rho`` of the actual to the predicted (quadratic model) energy decrease:
+  steps with ``rho > ACCEPT_RHO`` are taken and the shift follows Nielsen's rule
+  (``lam *= max(1/3, 1 - (2 rho - 1)^3)``); others are rejected and the shift doubles, then quadruples...
+  Near the minimum the decrease falls below the round-off of the energy sum (``ROUNDOFF`` relative); there
+  a step is taken when the gradient norm falls.
+* **Factor.**  ``cholespy`` (CHOLMOD inside, a wheel on PyPI), else SciPy's SuperLU (``splu``); measured
+  in the README (Dependencies).
+* **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
+  stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
 """
 from __future__ import annotations
 
@@ -43,7 +52,8 @@ LAM0 = 1.0              # initial shift, units of the slowest bending mode's ome
 LAM_MAX = 1e12          # give up above this shift
 ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
 MAX_INDEFINITE = 4      # indefinite answers in a row before the projected Hessian is used
-PCG_TOL = 1e-3          # relative residual of the inexact solve with a lagged factor
+PCG_TOL = 1e-3          # tightest relative residual of the inexact solves (PCG_TOL_MAX far from the minimum:
+PCG_TOL_MAX = 1e-1      # the forcing term is sqrt(residual) between the two)
 PCG_MAX = 60            # PCG iterations before the factor is renewed (one iteration costs ~1/60 of a factorisation)
 LAM_MIN = 1e-4          # units of omega_b^2: rigid-motion pivots stay above round-off (1e-8 made the full Hessian fail as "indefinite")
 ROUNDOFF = 64 * np.finfo(float).eps
@@ -182,6 +192,10 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
 
     state = {"F": None, "indefinite": 0}
 
+    def forcing():
+        """Relative PCG tolerance (inexact Newton): loose far from the minimum, tight near it."""
+        return min(PCG_TOL_MAX, max(PCG_TOL, math.sqrt(r)))
+
     def step_direction(H, lam, x):
         """``(d, kind)`` for ``(H + lam M) d = -g``: PCG preconditioned by the last factor while it converges
         in ``PCG_MAX`` iterations, else a new factor; ``(None, "indefinite")`` when the shifted matrix is not
@@ -190,7 +204,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
         A[pattern.diag] += lam * mdof
         b = -g.reshape(-1)
         if state["F"] is not None:
-            d, k, status = pcg(pattern.matrix(A), b, state["F"].solve, PCG_TOL, PCG_MAX)
+            d, k, status = pcg(pattern.matrix(A), b, state["F"].solve, forcing(), PCG_MAX)
             counts["pcg"] += k
             if status == "ok":
                 state["indefinite"] = 0
@@ -205,7 +219,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
         P[pattern.diag] += lam * mdof
         counts["factorisations"] += 1
         state["F"] = Factor(pattern, P, factor_backend)
-        d, k, status = pcg(pattern.matrix(A), b, state["F"].solve, PCG_TOL, PCG_MAX)
+        d, k, status = pcg(pattern.matrix(A), b, state["F"].solve, forcing(), PCG_MAX)
         counts["pcg"] += k
         if status == "indefinite":
             state["indefinite"] += 1

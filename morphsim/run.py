@@ -89,6 +89,27 @@ def _message(result, asm: Assembly) -> str:
     return msg
 
 
+#: the strain bar of the evidence (strain p95 outside the blunted zones): an equilibrium above it is not the
+#: programmed surface (crumpled at the mesh scale, or a mesh too coarse for the thickness)
+STRAIN_BAR = 3e-3
+
+
+def _judge_strain(summary: dict, scene: Scene) -> None:
+    """Add ``strain_ok`` and, for an equilibrium above :data:`STRAIN_BAR`, say so in the message."""
+    out = summary["strain"]["outside"]
+    p95 = out.get("p95", float("nan"))
+    ok = not (out.get("count", 0) > 0 and np.isfinite(p95) and p95 > STRAIN_BAR)
+    summary["strain_bar"] = STRAIN_BAR
+    summary["strain_ok"] = bool(ok)
+    if summary["converged"] and not ok:
+        h = scene.material.thickness
+        note = (f"equilibrium reached, but the strain p95 outside the blunted zones is {p95:.3g} > {STRAIN_BAR:g}: "
+                f"the sheet did not take its programmed metric (crumpled or frustrated); refine mesh.edge (now "
+                f"{scene.edge:g}; thickness {h:g}), use model.stretch: neo_hookean for strong contraction, or "
+                f"lengthen solver.ramp_steps")
+        summary["message"] = f"{summary['message']} {note}".strip()
+
+
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
@@ -193,6 +214,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
             "timings": asm.timings, "warnings": list(asm.warnings),
         }
+        _judge_strain(summary, scene)
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()

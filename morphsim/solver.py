@@ -127,10 +127,14 @@ class SolveResult:
 
 
 MIN_RAMP_STEPS = 2000
-#: ``finish: newton`` hands over after ``max(MIN_SETTLE_STEPS, SETTLE_FRACTION * ramp_steps)`` steps at full
-#: actuation (``solver.finish_after: auto``): the dynamics has then chosen its branch
-MIN_SETTLE_STEPS = 200
-SETTLE_FRACTION = 0.1
+#: ``finish: newton`` with ``finish_after: auto`` hands over when, at full actuation, the median residual of
+#: the last quarter of the logged frames is above HANDOVER_FACTOR times the median of the quarter before
+#: (the decay has slowed), after at least HANDOVER_MIN_LOGS logged frames; a run whose dynamic phase meets
+#: tol_force first is finished from there.  Measured: on cone.yaml the residual still halves per window
+#: and the dynamic phase converges (3685 steps) before the finish polishes it; a fixed hand-over 200
+#: steps after the ramp cost 10 s of Newton there against 3.5 s of dynamic steps.
+HANDOVER_FACTOR = 0.5
+HANDOVER_MIN_LOGS = 8
 STATE_CHECK_EVERY = 50          # steps between state stiffness bounds (neo-Hookean only)
 #: FIRE hands over to viscous damping when the residual stalls at full actuation above RESCUE_RESIDUAL while
 #: the kinetic energy (units mu h area) stays above RESCUE_KINETIC: a limit cycle around a crumple, not a
@@ -223,8 +227,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     ke_prev = 0.0
 
     finish = settings.get("finish", "dynamic")
-    settle = (max(MIN_SETTLE_STEPS, int(SETTLE_FRACTION * ramp)) if settings.get("finish_after", "auto") == "auto"
-              else int(settings["finish_after"]))
+    settle = None if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
@@ -277,7 +280,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
             if s >= 1.0 and residual < tol_f and kinetic < tol_k:
                 reason = "converged"
                 break
-            if finish == "newton" and s >= 1.0 and step - max(ramp, 0) >= settle:
+            if finish == "newton" and settle is not None and s >= 1.0 and step - max(ramp, 0) >= settle:
                 reason = "handover"
                 break
             if state_checks and step % STATE_CHECK_EVERY == 0:
@@ -293,6 +296,10 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
                 for ob in observers:
                     ob(fr)
+                if (finish == "newton" and settle is None and s >= 1.0
+                        and stalled(history, factor=HANDOVER_FACTOR, min_logs=HANDOVER_MIN_LOGS) is not None):
+                    reason = "handover"           # the residual's decay has slowed: the creep begins
+                    break
                 if damping == "fire" and s >= 1.0:      # after a rescue damping is "viscous"
                     st = stalled(history, min_logs=RESCUE_MIN_LOGS)
                     ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))

@@ -125,15 +125,41 @@ def test_fire_limit_cycle_is_rescued_by_viscous_damping(tmp_path):
     """scenes/stability/abrupt_ramp.yaml (actuation switched on at once, tip a mesh vertex): FIRE reaches
     the cone but keeps a mesh-scale crumple (residual ~0.3, kinetic ~8e-4 mu h area, unchanged over
     100000 steps at dt_safety 1.2, 1.0 and 0.8).  The driver detects the stall with a moving sheet and
-    hands over to viscous damping, which converges (measured: switch at step 10000, converged at ~24000)."""
+    hands over to viscous damping, which converges (measured: switch at step 10000, converged at ~24000).
+    The rescue belongs to the dynamic path (``finish: dynamic``); the default Newton finish takes over
+    200 steps after the abrupt ramp and converges without it (``test_abrupt_ramp_converges``)."""
     from morphsim.run import run_scene
     from morphsim.scene import load_scene
 
     scene = load_scene(os.path.join(ROOT, "scenes", "stability", "abrupt_ramp.yaml"))
-    scene = scene.with_overrides(solver={"max_steps": 40000})
+    scene = scene.with_overrides(solver={"max_steps": 40000, "finish": "dynamic"})
     res = run_scene(scene, out_dir=str(tmp_path), record=False)
     s = res.summary
     assert s["fire_rescue"] is not None and s["fire_rescue"]["kinetic"] > 2e-4
     assert "switched to viscous damping" in s["message"]
     assert s["converged"], s["message"]
     assert s["strain"]["outside"]["p95"] < 1e-3
+
+
+def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success(tmp_path):
+    """scenes/stability/extreme_nh_0.45.yaml (lambda_par 0.45, h 0.002, off-centre spiral in an ellipse,
+    neo-Hookean): the dynamic phase stays finite with the neo-Hookean step bound (rest Hessian plus the state
+    bound every 50 steps).  Measured at edge 0.04: the full run converges at residual 3e-10 with strain p95
+    5.9e-3 -- an equilibrium above the 0.003 bar, which the summary must flag (strain_ok false, message)."""
+    import numpy as np
+
+    from morphsim.run import _judge_strain, run_scene
+    from morphsim.scene import load_scene
+
+    scene = load_scene(os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml"))
+    scene = scene.with_overrides(solver={"finish": "dynamic", "max_steps": 5000})
+    res = run_scene(scene, out_dir=str(tmp_path), record=False)
+    assert res.summary["reason"] != "blowup", res.summary["message"]
+    assert np.all(np.isfinite(res.x))
+    # the strain judgement on an equilibrium summary above the bar
+    summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 5.9e-3, "count": 10}}}
+    _judge_strain(summ, scene)
+    assert summ["strain_ok"] is False and "0.003" in summ["message"] and "mesh.edge" in summ["message"]
+    summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}
+    _judge_strain(summ, scene)
+    assert summ["strain_ok"] is True and summ["message"] == ""

@@ -53,7 +53,8 @@ def _compare(out_a, out_b):
     X = ma.point_data["reference"][:, :2]
     tri = ma.cells_dict["triangle"]
     e = X[tri]
-    area = 0.5 * np.abs(np.cross(e[:, 1] - e[:, 0], e[:, 2] - e[:, 0])).sum()
+    u, v = e[:, 1] - e[:, 0], e[:, 2] - e[:, 0]
+    area = 0.5 * np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]).sum()
     size = math.sqrt(area)
     xa, xb = ma.points, mb.points
     return {"shape_diff": shape_rms(xa, xb) / size, "size": size}
