@@ -198,17 +198,22 @@ def alpha_function(expr: str, path: str = "alpha_of_r"):
     return f
 
 
+def _auto_or_count(v, path):
+    """``auto`` or an integer >= 0 (a step count)."""
+    if v != "auto":
+        try:
+            _number(v, path, lo=0, integer=True)
+        except SceneError as exc:
+            raise SceneError(f"{exc}, or auto") from None
+
+
 def _check_solver(s, path):
     _choice(s["backend"], f"{path}.backend", ("taichi", "warp"))
     _choice(s["device"], f"{path}.device", ("cpu", "cuda"))
     _choice(s["precision"], f"{path}.precision", ("f64", "f32"))
     _choice(s["damping"], f"{path}.damping", ("fire", "viscous", "kinetic"))
     _number(s["threads"], f"{path}.threads", lo=1, integer=True, allow_none=True)
-    if s["ramp_steps"] != "auto":
-        try:
-            _number(s["ramp_steps"], f"{path}.ramp_steps", lo=0, integer=True)
-        except SceneError as exc:
-            raise SceneError(f"{exc}, or auto") from None
+    _auto_or_count(s["ramp_steps"], f"{path}.ramp_steps")
     _number(s["max_steps"], f"{path}.max_steps", lo=1, integer=True)
     _number(s["dt_safety"], f"{path}.dt_safety", lo=0, lo_open=True, hi=2.0)
     _number(s["tol_force"], f"{path}.tol_force", lo=0, lo_open=True)
@@ -217,11 +222,7 @@ def _check_solver(s, path):
     _number(s["initial_amplitude"], f"{path}.initial_amplitude", lo=0)
     _number(s["initial_width"], f"{path}.initial_width", lo=0, lo_open=True)
     _choice(s["finish"], f"{path}.finish", ("newton", "dynamic"))
-    if s["finish_after"] != "auto":
-        try:
-            _number(s["finish_after"], f"{path}.finish_after", lo=0, integer=True)
-        except SceneError as exc:
-            raise SceneError(f"{exc}, or auto") from None
+    _auto_or_count(s["finish_after"], f"{path}.finish_after")
     _number(s["finish_tol"], f"{path}.finish_tol", lo=0, lo_open=True)
     _number(s["finish_max_iter"], f"{path}.finish_max_iter", lo=0, integer=True)
 

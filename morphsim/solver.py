@@ -57,16 +57,16 @@ def _vertex_stiffness(model: Model, L: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 def state_dt(model: Model, x: np.ndarray, s: float) -> float:
-    """``2 / omega_max`` of the Gershgorin bound at the current positions, for the terms whose stiffness
-    depends on the state beyond their rest bound (the neo-Hookean membrane under compression); ``inf``
-    when the model has none."""
+    """``2 / omega_max`` of the Gershgorin bound at the current positions: terms whose stiffness depends on
+    the state beyond their rest bound (the neo-Hookean membrane under compression) give their
+    ``state_stiffness_rows``, the others their rest ``stiffness_rows``; ``inf`` when no term depends on it."""
     from . import terms
-    rows = [t.state_stiffness_rows(model, x, s) for t in terms.active(model) if hasattr(t, "state_stiffness_rows")]
-    if not rows:
+    active = terms.active(model)
+    if not any(hasattr(t, "state_stiffness_rows") for t in active):
         return math.inf
-    rest = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s))
-    row = sum(rows) + rest - sum(t.stiffness_rows(model, model.rest_lengths(s), model.hinge_weights(s))
-                                 for t in terms.active(model) if hasattr(t, "state_stiffness_rows"))
+    L, w = model.rest_lengths(s), model.hinge_weights(s)
+    row = sum(t.state_stiffness_rows(model, x, s) if hasattr(t, "state_stiffness_rows")
+              else t.stiffness_rows(model, L, w) for t in active)
     return 2.0 / math.sqrt(float(np.max(row / model.mass)))
 
 
