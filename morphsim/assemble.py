@@ -34,6 +34,17 @@ class Assembly:
     def region_pattern(self, region: int):
         return self.patterns[self.names[region]]
 
+    def outside_blunted(self) -> np.ndarray:
+        """(m,) bool: triangles outside the blunted zones (ten thicknesses around the pattern centres and
+        the traced interfaces), computed once per assembly (it depends on the reference sheet only)."""
+        if getattr(self, "_outside", None) is None:
+            from .analysis import blunted_mask
+
+            cents = self.model.X[self.model.T].mean(axis=1)
+            self._outside = blunted_mask(cents, self.centers, [itf.points for itf in self.interfaces],
+                                         self.model.thickness)
+        return self._outside
+
 
 def _continue_through_centres(itf, trace, centres, size, max_pieces=4):
     """An interface that stops ("lost") at a pattern centre is continued on the far side of the centre

@@ -54,13 +54,12 @@ def _interface_polylines_3d(asm: Assembly, x: np.ndarray):
 
 def evaluate(asm: Assembly, x: np.ndarray, s: float = 1.0) -> dict:
     """Strain per triangle and its summary inside/outside the blunted zones (10 thicknesses)."""
-    from .analysis import blunted_mask, strain, strain_summary, triangle_metric
+    from .analysis import strain, strain_summary, triangle_metric
 
     model = asm.model
     g = triangle_metric(x, model.T, model.Dinv)
     eps = strain(g, programmed_metric(model, s))
-    cents = model.X[model.T].mean(axis=1)
-    mask = blunted_mask(cents, asm.centers, [itf.points for itf in asm.interfaces], model.thickness)
+    mask = asm.outside_blunted()
     return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
 
 

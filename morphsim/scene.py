@@ -35,7 +35,7 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
         "backend": "taichi", "device": "cpu", "precision": "f64", "threads": None,
         "damping": "fire",          # fire | viscous | kinetic
         "finish": "newton",         # newton: second-order finish after the ramp (morphsim/finish.py) | dynamic
-        "finish_after": "auto",     # steps at full actuation before the finish (auto: solver.SETTLE_FRACTION)
+        "finish_after": "auto",     # steps at full actuation before the finish (auto: solver.AUTO_SETTLE, the ramp's end)
         "finish_tol": 1e-8,         # finish target: max vertex force / (mu h edge)
         "finish_max_iter": 300,     # Newton iterations
         "ramp_steps": "auto",       # steps of the actuation ramp s: 0 -> 1; auto: solver.auto_ramp_steps

@@ -127,14 +127,12 @@ class SolveResult:
 
 
 MIN_RAMP_STEPS = 2000
-#: ``finish: newton`` with ``finish_after: auto`` hands over when, at full actuation, the median residual of
-#: the last quarter of the logged frames is above HANDOVER_FACTOR times the median of the quarter before
-#: (the decay has slowed), after at least HANDOVER_MIN_LOGS logged frames; a run whose dynamic phase meets
-#: tol_force first is finished from there.  Measured: on cone.yaml the residual still halves per window
-#: and the dynamic phase converges (3685 steps) before the finish polishes it; a fixed hand-over 200
-#: steps after the ramp cost 10 s of Newton there against 3.5 s of dynamic steps.
-HANDOVER_FACTOR = 0.5
-HANDOVER_MIN_LOGS = 8
+#: ``finish: newton`` with ``finish_after: auto`` hands over at the end of the ramp (AUTO_SETTLE steps at full
+#: actuation).  Measured (Intel Xeon, 2 cores; Newton iterations ~0.2 s, dynamic steps ~2.3 ms on 20k
+#: triangles): spirals.yaml from the ramp's end 48 iterations, after 1000 more steps 44, after 1534 (where
+#: the residual's decay had halved its rate, the former rule) 44; cone.yaml 11 iterations from the ramp's
+#: end, 6 after 400 more steps: the settling steps cost what they save or more.
+AUTO_SETTLE = 0
 STATE_CHECK_EVERY = 50          # steps between state stiffness bounds (neo-Hookean only)
 #: FIRE hands over to viscous damping when the residual stalls at full actuation above RESCUE_RESIDUAL while
 #: the kinetic energy (units mu h area) stays above RESCUE_KINETIC: a limit cycle around a crumple, not a
@@ -227,7 +225,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     ke_prev = 0.0
 
     finish = settings.get("finish", "dynamic")
-    settle = None if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
+    settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
@@ -280,7 +278,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
             if s >= 1.0 and residual < tol_f and kinetic < tol_k:
                 reason = "converged"
                 break
-            if finish == "newton" and settle is not None and s >= 1.0 and step - max(ramp, 0) >= settle:
+            if finish == "newton" and s >= 1.0 and step - max(ramp, 0) >= settle:
                 reason = "handover"
                 break
             if state_checks and step % STATE_CHECK_EVERY == 0:
@@ -296,10 +294,6 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
                 for ob in observers:
                     ob(fr)
-                if (finish == "newton" and settle is None and s >= 1.0
-                        and stalled(history, factor=HANDOVER_FACTOR, min_logs=HANDOVER_MIN_LOGS) is not None):
-                    reason = "handover"           # the residual's decay has slowed: the creep begins
-                    break
                 if damping == "fire" and s >= 1.0:      # after a rescue damping is "viscous"
                     st = stalled(history, min_logs=RESCUE_MIN_LOGS)
                     ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))
@@ -366,7 +360,9 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     f = backend.forces(1.0)
     backend_residual = float(np.sqrt(np.max(np.sum(f * f, axis=1)))) / sc["force"]
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
-            "projected_factorisations": nr.projected, "rejected_steps": nr.rejected, "linear_solver": nr.solver,
+            "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
+            "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,
+            "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
             "residual": nr.residual, "backend_residual": backend_residual, "energy": nr.energy,
             "reason": nr.reason}
     energies = [h["energy"] for h in nr.history[-6:]]

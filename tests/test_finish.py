@@ -6,7 +6,9 @@
   within 1e-3 of the domain size after the best rigid alignment.
 * The residual reported is the backend's own (the kernels' forces at the finished state agree with the
   NumPy terms to round-off).
-* PCG against a direct solve on an SPD system; the factor's "not positive definite" signal.
+* The factor (CHOLMOD via cvxopt) against a dense solve on an SPD system, with its symbolic analysis reused
+  for a second matrix on the same pattern; its "not positive definite" answer for an indefinite one.
+* The compiled (Warp) springs and hinge Hessians against the NumPy ones, entry by entry.
 """
 import json
 
@@ -14,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.finish import Factor, NotPositiveDefinite, newton, pcg
+from morphsim.finish import Factor, newton
 from morphsim.run import run_scene
 from morphsim.scene import parse_scene
 from morphsim.terms import assembly
@@ -70,26 +72,39 @@ def test_newton_and_dynamic_reach_the_same_state(both):
     assert shape_rms(a.x, b.x, np.ones(len(X), bool)) < 1e-3 * 2.0      # domain size: the unit disc's diameter
 
 
-def test_pcg_matches_a_direct_solve_and_flags_indefinite():
+def test_factor_solves_spd_systems_and_flags_indefinite():
     model = random_model("springs")
     x = random_config(model)
     P = assembly.HessianPattern(model)
-    data = P.data(x, 0.5, project=True)
-    data[P.diag] += 1e-3 * np.abs(data).max()
-    F = Factor(P, data)
+    F = Factor(P)
     b = np.random.default_rng(0).standard_normal(P.n3)
-    direct = F.solve(b)
-    A = P.matrix(data)
-    assert np.linalg.norm(A @ direct - b) <= 1e-8 * np.linalg.norm(b)
-    d, k, status = pcg(A, b, lambda r: r / A.diagonal(), 1e-10, 5000)
-    assert status == "ok"
-    np.testing.assert_allclose(d, direct, atol=1e-6 * np.abs(direct).max())
-    neg = -A
-    _, _, status = pcg(neg, b, lambda r: r, 1e-10, 10)
-    assert status == "indefinite"
-    if F.name == "cholespy":
-        with pytest.raises(NotPositiveDefinite):
-            Factor(P, -data)
+    for shift in (1e-3, 1.0):                      # the second factorisation reuses the symbolic analysis
+        data = P.data(x, 0.5, project=True)
+        data[P.diag] += shift * np.abs(data).max()
+        assert F.factor(data)
+        A = P.matrix(data).toarray()
+        d = F.solve(b)
+        # backward error of a Cholesky solve: a small multiple of eps times the condition number
+        cond = np.linalg.cond(A)
+        assert np.linalg.norm(A @ d - b) <= 1e3 * np.finfo(float).eps * cond * np.linalg.norm(b)
+        np.testing.assert_allclose(d, np.linalg.solve(A, b), rtol=0, atol=1e3 * np.finfo(float).eps * cond * np.abs(d).max())
+    assert not F.factor(-data)                     # negative definite: no Cholesky factor
+    indefinite = data.copy()
+    indefinite[P.diag[0]] = -1.0                   # one negative pivot
+    assert not F.factor(indefinite)
+
+
+@pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
+def test_compiled_hessians_equal_the_numpy_ones(stretch):
+    """Warp kernels (morphsim/terms/compiled.py) against the NumPy definitions: the same formulas in another
+    order of operations, so they agree to round-off (relative 1e-12 of the largest entry; measured ~1e-16)."""
+    model = random_model(stretch)
+    x = random_config(model)
+    P = assembly.HessianPattern(model)
+    for s in (0.3, 1.0):
+        ref = P.data(x, s, project=False)
+        got = P.data(x, s, project=False, compiled=True)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
 def test_newton_from_a_perturbed_minimum_returns_to_it(both):

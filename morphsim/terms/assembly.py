@@ -13,9 +13,13 @@ from . import active
 __all__ = ["energy", "element_energies", "gradient", "HessianPattern"]
 
 
+def _name(term) -> str:
+    return term.__name__.rsplit(".", 1)[-1]
+
+
 def element_energies(model, x, s):
     """``{term name: per-element energies}`` for the terms the model uses."""
-    return {t.__name__.rsplit(".", 1)[-1]: t.energy(model, x, s) for t in active(model)}
+    return {_name(t): t.energy(model, x, s) for t in active(model)}
 
 
 def energy(model, x, s) -> float:
@@ -64,7 +68,9 @@ class HessianPattern:
         self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
         # element entries (k, c, 3, c, 3) -> slots
         slots, off = [], 0
+        self.offsets = {}                                         # term name -> start of its entries in slot
         for t in self.terms:
+            self.offsets[_name(t)] = sum(len(q) for q in slots)
             el = t.elements(model)
             k, c = el.shape
             b = bslot[off:off + k * c * c].reshape(k, c, c)
@@ -74,6 +80,7 @@ class HessianPattern:
         self.slot = np.concatenate(slots)
         self.diag = self._diag(bi, bj, bptr)                      # slot of dof (3 i + d, 3 i + d)
         self.n3 = n3
+        self._kernels = None
 
     def _diag(self, bi, bj, bptr):
         sel = np.nonzero(bi == bj)[0]                             # one diagonal block per vertex, rows in order
@@ -81,10 +88,25 @@ class HessianPattern:
         dd = np.arange(3)
         return (self.indptr[3 * i[:, None] + dd] + 3 * (sel - bptr[i])[:, None] + dd).reshape(-1)
 
-    def data(self, x, s, project=True) -> np.ndarray:
-        """CSR values of the summed element Hessians at ``x`` (projected per element when asked)."""
-        vals = np.concatenate([t.hessian(self.model, x, s, project=project).reshape(-1) for t in self.terms])
-        return np.bincount(self.slot, weights=vals, minlength=len(self.indices))
+    def data(self, x, s, project=True, compiled=False) -> np.ndarray:
+        """CSR values of the summed element Hessians at ``x`` (projected per element when asked).
+        ``compiled``: the springs and hinge Hessians from the Warp kernels of :mod:`.compiled` (same
+        formulas; exact Hessians only), the other terms from NumPy."""
+        from . import compiled as cmp
+        out = np.zeros(len(self.indices))
+        numpy_terms = []
+        for t in self.terms:
+            if compiled and not project and cmp.available(_name(t)):
+                if self._kernels is None:
+                    self._kernels = cmp.HessianKernels(self.model, self.slot, self.offsets)
+                self._kernels.add(_name(t), x, s, out)
+            else:
+                numpy_terms.append(t)
+        for t in numpy_terms:
+            a = self.offsets[_name(t)]
+            vals = t.hessian(self.model, x, s, project=project).reshape(-1)
+            out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+        return out
 
     def matrix(self, data) -> sp.csr_matrix:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n3, self.n3))

@@ -1,0 +1,28 @@
+"""Silence a C library's writes to the process's stdout and stderr (file descriptors 1 and 2)."""
+import contextlib
+import os
+import sys
+
+__all__ = ["quiet_fds"]
+
+
+@contextlib.contextmanager
+def quiet_fds():
+    """Silence the C library's writes to file descriptors 1 and 2 for the duration."""
+    fds = []
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+            fds.append(stream.fileno())
+        except (AttributeError, ValueError, OSError):
+            pass
+    saved = [os.dup(fd) for fd in fds]
+    try:
+        with open(os.devnull, "w") as null:
+            for fd in fds:
+                os.dup2(null.fileno(), fd)
+            yield
+    finally:
+        for fd, sv in zip(fds, saved):
+            os.dup2(sv, fd)
+            os.close(sv)
