@@ -44,7 +44,7 @@ import numpy as np
 from ._quiet import quiet_fds
 from .terms import assembly
 
-__all__ = ["NewtonResult", "newton", "Factor", "TOL", "MAX_ITER"]
+__all__ = ["NewtonResult", "newton", "Factor", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
 MAX_ITER = 200
@@ -124,11 +124,59 @@ class Factor:
         return np.array(B, dtype=float).ravel()
 
 
+class NumpyEnergy:
+    """Energy and gradient from the NumPy terms (:mod:`morphsim.terms.assembly`)."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def energy(self, x, s) -> float:
+        return assembly.energy(self.model, x, s)
+
+    def gradient(self, x, s) -> np.ndarray:
+        return assembly.gradient(self.model, x, s)
+
+    def parts(self, x, s):
+        """``(stretch, bend)`` energies."""
+        e = assembly.element_energies(self.model, x, s)
+        bend = float(np.sum(e.pop("hinge", 0.0)))
+        return float(sum(np.sum(v) for v in e.values())), bend
+
+
+class BackendEnergy:
+    """Energy and gradient from a kernel backend (``kernels/``: the run's own forces and energies, the
+    same discrete energy; use a float64 backend, the acceptance test compares energies to ~1e-14)."""
+
+    def __init__(self, backend):
+        self.backend = backend
+        self._x = None
+
+    def _at(self, x):
+        if x is not self._x:
+            self.backend.set_state(x, np.zeros_like(x))
+            self._x = x
+
+    def energy(self, x, s) -> float:
+        self._at(x)
+        return float(sum(self.backend.energies(s)))
+
+    def gradient(self, x, s) -> np.ndarray:
+        self._at(x)
+        return -self.backend.forces(s)
+
+    def parts(self, x, s):
+        """``(stretch, bend)`` energies."""
+        self._at(x)
+        return self.backend.energies(s)
+
+
 def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER, lam0: Optional[float] = None,
            callback: Optional[Callable[[int, np.ndarray, float, float], None]] = None,
-           compiled: bool = True) -> NewtonResult:
+           compiled: bool = True, energy=None) -> NewtonResult:
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
-    springs and hinge Hessians from the Warp kernels of :mod:`morphsim.terms.compiled` (else NumPy)."""
+    springs and hinge Hessians from the Warp kernels of :mod:`morphsim.terms.compiled` (else NumPy).
+    ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
+    :class:`BackendEnergy`)."""
     from .solver import _bending_omega, scales
 
     t0 = time.perf_counter()
@@ -142,6 +190,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     nu = 2.0
     x = np.array(x0, dtype=np.float64)
     T = {"hessian": 0.0, "factor": 0.0, "solve": 0.0, "energy": 0.0}
+    ev = NumpyEnergy(model) if energy is None else energy
 
     def timed(key, fn, *a):
         t = time.perf_counter()
@@ -149,8 +198,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
         T[key] += time.perf_counter() - t
         return out
 
-    E = timed("energy", assembly.energy, model, x, s)
-    g = timed("energy", assembly.gradient, model, x, s)
+    E = timed("energy", ev.energy, x, s)
+    g = timed("energy", ev.gradient, x, s)
     history: List[dict] = []
     reason, message = "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0}
@@ -191,18 +240,18 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             for alpha in (1.0,) + BACKTRACK:
                 pred = -(alpha * gd + 0.5 * alpha * alpha * dHd)
                 xt = x + alpha * d.reshape(-1, 3)
-                Et = timed("energy", assembly.energy, model, xt, s)
+                Et = timed("energy", ev.energy, xt, s)
                 rho = (E - Et) / pred if pred > 0 else -math.inf
                 accepted = math.isfinite(Et) and rho > ACCEPT_RHO
                 if not accepted and alpha == 1.0 and math.isfinite(Et) and abs(Et - E) <= ROUNDOFF * max(abs(E), 1e-300):
-                    gt = timed("energy", assembly.gradient, model, xt, s)   # decrease below round-off: judge by the gradient
+                    gt = timed("energy", ev.gradient, xt, s)   # decrease below round-off: judge by the gradient
                     accepted = np.linalg.norm(gt) < np.linalg.norm(g)
                 if accepted:
                     break
             if accepted:
                 dE = Et - E
                 x, E = xt, Et
-                g = timed("energy", assembly.gradient, model, x, s) if gt is None else gt
+                g = timed("energy", ev.gradient, x, s) if gt is None else gt
                 r = resid(g)
                 H = None
                 if alpha < 1.0:

@@ -63,14 +63,6 @@ def evaluate(asm: Assembly, x: np.ndarray, s: float = 1.0) -> dict:
     return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
 
 
-def _energies(model, x, s):
-    """``(stretch, bend)`` energies from the terms (``morphsim/terms``)."""
-    from .terms import assembly
-    parts = assembly.element_energies(model, x, s)
-    bend = float(np.sum(parts.pop("hinge", 0.0)))
-    return float(sum(np.sum(v) for v in parts.values())), bend
-
-
 def make_backend(model, solver: dict):
     from kernels import load_backend
 
@@ -143,11 +135,10 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
 
         def observe(fr):
             ev = evaluate(asm, fr.x, fr.s)
-            if fr.phase == "newton":            # the backend holds the dynamic phase's last state
-                se, be = _energies(model, fr.x, fr.s)
-            else:
-                se, be = backend.energies(fr.s)
+            # Newton frames carry their energies (the backend holds another state during the finish)
+            se, be = fr.energies if fr.energies is not None else backend.energies(fr.s)
             summ = ev["summary"]
+            fr.strain_p95 = summ["outside"]["p95"]         # for the progress display of the same frame
             recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
                                {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
                                 "bend_energy": be, "strain_rms": summ["outside"]["rms"],
@@ -158,7 +149,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     x_start = scene_initial_shape(asm) if x0 is None else x0
 
     def progress_with_strain(fr):
-        fr.strain_p95 = evaluate(asm, fr.x, fr.s)["summary"]["outside"]["p95"]
+        if not np.isfinite(fr.strain_p95):
+            fr.strain_p95 = evaluate(asm, fr.x, fr.s)["summary"]["outside"]["p95"]
         progress(fr)
 
     result = None

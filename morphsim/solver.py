@@ -11,6 +11,12 @@ decides everything else from the five scalars each step returns.
   actuation compresses it, or it wrinkles at the mesh scale and stalls.  Measured (FIRE, dt_safety
   1.2): ramps of 0.022-0.032 periods stall (h = 0.001 at edge 0.04, h = 0.005 at edge 0.02), 0.056-0.097
   converge (h = 0.01 and 0.005 at edge 0.02); thinner sheets have longer periods (``T_bend ~ 1 / h``).
+  With the Newton finish (``finish: newton``) the ramp only has to carry the sheet onto its branch:
+  ``RAMP_PERIODS_NEWTON`` periods, at least ``MIN_RAMP_STEPS_NEWTON`` steps.  Measured on spirals.yaml
+  (flat start, Newton from the ramp's end; the same final energy every time): ramps of 0 / 400 / 1000 /
+  1800 / 3666 steps (0.1 periods) took 78 / 62 / 51 / 53 / 48 Newton iterations; an iteration costs about
+  as much as 100 steps there, so a tenth of a period spent 2666 steps to save 3 iterations.  0.05 periods
+  stays above the 0.022-0.032 that stalled the dynamic path.
 * **Time step.**  ``stable_dt(model)`` bounds the largest eigenvalue of ``M^-1 K`` per vertex by
   Gershgorin's theorem (spring axial stiffness ``spring_c / L^2``; hinge stiffness ``2 w grad(theta)
   grad(theta)^T`` with ``|grad theta|`` from the triangle heights) and returns ``2 / omega_max``;
@@ -104,6 +110,7 @@ class Frame:
     final: bool = False
     strain_p95: float = float("nan")     # set by run.py's progress display before it prints
     phase: str = "dynamic"               # dynamic | newton
+    energies: Optional[tuple] = None     # (stretch, bend) at x when the driver has them (Newton frames)
 
 
 @dataclass
@@ -143,6 +150,8 @@ RESCUE_KINETIC = 2e-4
 RESCUE_RESIDUAL = 1e-2
 RESCUE_MIN_LOGS = 20            # logged frames at s = 1 before a stall is judged
 RAMP_PERIODS = 0.1
+RAMP_PERIODS_NEWTON = 0.05
+MIN_RAMP_STEPS_NEWTON = 1000
 
 
 def _bending_omega(model: Model) -> float:
@@ -163,10 +172,12 @@ def viscous_gamma(model: Model, settings: dict) -> float:
     return settings["viscous"] if settings["viscous"] is not None else 2.0 * _bending_omega(model)
 
 
-def auto_ramp_steps(model: Model, dt: float) -> int:
+def auto_ramp_steps(model: Model, dt: float, finish: str = "dynamic") -> int:
     """Ramp length for ``ramp_steps: auto``: ``RAMP_PERIODS`` slowest bending periods at step ``dt``, at
-    least ``MIN_RAMP_STEPS``."""
-    return max(MIN_RAMP_STEPS, int(math.ceil(RAMP_PERIODS * bending_period(model) / dt)))
+    least ``MIN_RAMP_STEPS`` (``finish: dynamic``); ``RAMP_PERIODS_NEWTON``, at least
+    ``MIN_RAMP_STEPS_NEWTON`` before the Newton finish."""
+    periods, floor = (RAMP_PERIODS_NEWTON, MIN_RAMP_STEPS_NEWTON) if finish == "newton" else (RAMP_PERIODS, MIN_RAMP_STEPS)
+    return max(floor, int(math.ceil(periods * bending_period(model) / dt)))
 
 
 def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7,
@@ -211,7 +222,9 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         # (measured: kinetic damping flip-flops at dt_safety 1.2 and converges at 0.7)
         dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
     damping = settings["damping"]
-    ramp = auto_ramp_steps(model, dt_max) if settings["ramp_steps"] == "auto" else int(settings["ramp_steps"])
+    finish = settings.get("finish", "dynamic")
+    ramp = (auto_ramp_steps(model, dt_max, finish) if settings["ramp_steps"] == "auto"
+            else int(settings["ramp_steps"]))
     max_steps = int(settings["max_steps"])
     tol_f = settings["tol_force"]
     tol_k = settings["tol_kinetic"]
@@ -224,7 +237,6 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     npos = 0
     ke_prev = 0.0
 
-    finish = settings.get("finish", "dynamic")
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
@@ -343,27 +355,36 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress):
     """The second-order finish (``morphsim.finish.newton``) from the dynamic phase's state; observers see
     one frame per accepted iteration (``phase = "newton"``, steps counted on from the dynamic phase)."""
-    from .finish import newton
+    from .finish import BackendEnergy, NumpyEnergy, newton
+    from .terms import assembly
 
     sc = scales(model)
+    # energies and forces from the run's own kernels when they are float64 (the acceptance test compares
+    # energies to ~1e-14); the NumPy terms otherwise
+    ev = BackendEnergy(backend) if backend.precision == "f64" else NumpyEnergy(model)
 
     def callback(it, xi, r, E):
-        fr = Frame(step=step + it, time=t_sim, s=1.0, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton")
+        fr = Frame(step=step + it, time=t_sim, s=1.0, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
+                   energies=tuple(ev.parts(xi, 1.0)) if observers else None)
         for ob in observers:
             ob(fr)
         if progress is not None:
             progress(fr)
 
-    nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback)
+    nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
+                energy=ev)
     backend.set_state(nr.x, np.zeros_like(nr.x))
-    # the residual of the backend's own forces at the finished state (the kernels' arithmetic)
+    # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
     f = backend.forces(1.0)
     backend_residual = float(np.sqrt(np.max(np.sum(f * f, axis=1)))) / sc["force"]
+    g = assembly.gradient(model, nr.x, 1.0)
+    terms_residual = float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / sc["force"]
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,
             "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
-            "residual": nr.residual, "backend_residual": backend_residual, "energy": nr.energy,
+            "residual": nr.residual, "backend_residual": backend_residual, "terms_residual": terms_residual,
+            "energy": nr.energy,
             "reason": nr.reason}
     energies = [h["energy"] for h in nr.history[-6:]]
     info["energy_decrease_last"] = [float(a - b) for a, b in zip(energies[:-1], energies[1:])]

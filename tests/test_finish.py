@@ -50,9 +50,11 @@ def test_newton_finish_reaches_the_target_residual(both):
     assert s["residual"] <= 1e-8
     nw = s["phases"]["newton"]
     assert nw["iterations"] >= 1 and nw["reason"] == "converged"
-    # the kernels' forces at the finished state give the same residual (round-off: the forces are sums of
-    # element forces ~1e4 times larger than the residual force, relative round-off 1e-16 each)
+    # the kernels' forces and the NumPy terms at the finished state give the same residual (round-off: the
+    # forces are sums of element forces ~1e4 times larger than the residual force, relative round-off 1e-16
+    # each, so the two routes differ by ~1e-12 in residual units)
     assert nw["backend_residual"] == pytest.approx(nw["residual"], rel=1e-3, abs=1e-10)
+    assert nw["terms_residual"] == pytest.approx(nw["residual"], rel=1e-3, abs=1e-10)
     assert s["phases"]["dynamic"]["steps"] < both[1].summary["steps"]
 
 

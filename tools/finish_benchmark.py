@@ -39,7 +39,20 @@ def _run(scene, finish, out, threads, record):
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - t
     summ = json.load(open(os.path.join(out, "summary.json"))) if os.path.exists(os.path.join(out, "summary.json")) else {}
-    return {"rc": p.returncode, "wall_s": wall, "summary": summ, "stderr": p.stderr[-2000:]}
+    res = {"rc": p.returncode, "wall_s": wall, "summary": summ, "stderr": p.stderr[-2000:]}
+    os.makedirs(out, exist_ok=True)
+    json.dump({k: v for k, v in res.items() if k != "summary"}, open(os.path.join(out, "run.json"), "w"))
+    return res
+
+
+def _reused(out):
+    """The result of an earlier run into ``out`` (``--reuse``), or None."""
+    try:
+        res = json.load(open(os.path.join(out, "run.json")))
+        res["summary"] = json.load(open(os.path.join(out, "summary.json")))
+        return res
+    except (OSError, ValueError):
+        return None
 
 
 def _compare(out_a, out_b):
@@ -84,11 +97,14 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--record", action="store_true", help="write recordings (as the README's main job does)")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "finish_benchmark"))
+    ap.add_argument("--reuse", nargs="*", default=[], choices=["dynamic", "newton"],
+                    help="take these runs from out/finish_benchmark/ when an earlier run of the tool left them")
     args = ap.parse_args(argv)
     sys.path.insert(0, ROOT)
     from morphsim.assemble import centres_inside
     from morphsim.scene import load_scene, make_domain, make_pattern
 
+    # names relative to scenes/ without .yaml (stability/contraction_0.3 for the stability suite)
     names = args.scenes or sorted(os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "scenes", "*.yaml")))
     rows = []
     for name in names:
@@ -97,7 +113,8 @@ def main(argv=None):
         res = {}
         for finish in ("dynamic", "newton"):
             out = os.path.join(ROOT, "out", "finish_benchmark", name, finish)
-            res[finish] = _run(path, finish, out, args.threads, args.record)
+            res[finish] = (_reused(out) if finish in args.reuse else None) or _run(path, finish, out, args.threads,
+                                                                                 args.record)
             print(f"{name} {finish}: rc {res[finish]['rc']} {res[finish]['wall_s']:.1f} s", flush=True)
         row = {"scene": name}
         for finish, r in res.items():
@@ -107,7 +124,8 @@ def main(argv=None):
                            "steps": s.get("steps"), "newton_iterations": (ph.get("newton") or {}).get("iterations", 0),
                            "energy": (s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan)),
                            "p95": (s.get("strain") or {}).get("outside", {}).get("p95"),
-                           "residual": s.get("residual"), "message": s.get("message", "")}
+                           "residual": s.get("residual"), "message": s.get("message", ""),
+                           "strain_ok": s.get("strain_ok"), "phases": ph}
         dyn_out = os.path.join(ROOT, "out", "finish_benchmark", name, "dynamic")
         new_out = os.path.join(ROOT, "out", "finish_benchmark", name, "newton")
         try:

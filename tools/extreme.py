@@ -1,0 +1,92 @@
+"""Extreme contraction with the default solver (ramp, Newton finish): does each case converge with the
+programmed metric (strain p95 <= 0.003 outside the blunted zones), or stop non-zero with a message that
+says what to change?
+
+    python tools/extreme.py                         # lambda_par 0.45 and 0.3 x h 0.002, 0.005, 0.01 x both membranes
+    python tools/extreme.py --lam 0.3 --h 0.002 --stretch neo_hookean
+
+The case is the one a new user tried (``scenes/stability/extreme_nh_0.45.yaml``): an off-centre log-spiral
+(alpha 1) in an ellipse (a 1, b 0.7), mesh edge 0.04, with ``lambda_par`` and the thickness replaced.
+Each run is ``morphsim scene`` in a fresh subprocess into ``out/extreme/<case>/``; the table gives the
+exit status, the outcome, steps + Newton iterations, wall seconds, strain p95 outside the blunted zones,
+``strain_ok`` and the message.  Writes ``docs/extreme.md`` and ``.json``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BASE = os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lam", type=float, nargs="*", default=[0.45, 0.3])
+    ap.add_argument("--h", type=float, nargs="*", default=[0.002, 0.005, 0.01])
+    ap.add_argument("--stretch", nargs="*", default=["springs", "neo_hookean"])
+    ap.add_argument("--edge", type=float, default=0.04)
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args(argv)
+    base = yaml.safe_load(open(BASE))
+    rows = []
+    for stretch in args.stretch:
+        for lam in args.lam:
+            for h in args.h:
+                name = f"{stretch}_lam{lam:g}_h{h:g}"
+                raw = json.loads(json.dumps(base))
+                raw["name"] = "extreme_" + name.replace(".", "p")
+                raw["material"] = {"lambda_par": lam, "thickness": h}
+                raw["mesh"]["edge"] = args.edge
+                raw["model"] = {"stretch": stretch}
+                raw["output"] = {"every": 500, "record": False}
+                d = os.path.join(ROOT, "out", "extreme", name)
+                os.makedirs(d, exist_ok=True)
+                path = os.path.join(d, "scene.yaml")
+                yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
+                t = time.perf_counter()
+                p = subprocess.run([sys.executable, "-m", "morphsim", "scene", path, "--out", d, "--quiet",
+                                    "--no-record", "--threads", str(args.threads)], cwd=ROOT, capture_output=True,
+                                   text=True)
+                wall = time.perf_counter() - t
+                try:
+                    s = json.load(open(os.path.join(d, "summary.json")))
+                except (OSError, ValueError):
+                    s = {"message": p.stderr[-500:]}
+                nw = (s.get("phases") or {}).get("newton") or {}
+                row = {"case": name, "stretch": stretch, "lambda_par": lam, "thickness": h, "rc": p.returncode,
+                       "wall_s": wall, "converged": s.get("converged"), "reason": s.get("reason"),
+                       "steps": s.get("steps"), "newton_iterations": nw.get("iterations"),
+                       "residual": s.get("residual"), "triangles": s.get("triangles"),
+                       "p95": (s.get("strain") or {}).get("outside", {}).get("p95"),
+                       "strain_ok": s.get("strain_ok"), "message": s.get("message", "")}
+                rows.append(row)
+                print(f"{name}: rc {row['rc']} {row['reason']} p95 {row['p95']} ok {row['strain_ok']} "
+                      f"{wall:.1f} s", flush=True)
+    out = os.path.join(ROOT, "docs", "extreme")
+    json.dump({"rows": rows}, open(out + ".json", "w"), indent=1)
+    lines = ["# Extreme contraction with the default solver", "",
+             "Written by `python tools/extreme.py`: an off-centre log-spiral (alpha 1) in an ellipse, mesh edge "
+             f"{args.edge:g}.  Passes when it converges with strain p95 <= 0.003, or exits non-zero with a "
+             "message saying what to change.", "",
+             "| case | exit | outcome | steps + Newton it | wall s | residual | strain p95 | strain ok | passes | message |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        good = (r["rc"] == 0 and r["converged"] and r["strain_ok"]) or (r["rc"] != 0 and bool(r["message"]))
+        msg = (r["message"] or "").replace("|", "/")
+        lines.append(f"| {r['case']} | {r['rc']} | {r['reason']} | {r['steps']} + {r['newton_iterations']} | "
+                     f"{r['wall_s']:.1f} | {(r['residual'] or math.nan):.1e} | {(r['p95'] or math.nan):.2e} | "
+                     f"{r['strain_ok']} | {'yes' if good else 'NO'} | {msg[:300]} |")
+    open(out + ".md", "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,241 @@
+"""Benchmark: time to solution against triangle count, and the fine-from-coarse start.
+
+    python tools/scaling.py                                 # cone.yaml at edges 0.04 0.02 0.01 0.0063
+    python tools/scaling.py --scene scenes/spirals.yaml --edges 0.04 0.02 0.01
+    python tools/scaling.py --coarse-start                  # spirals: edge 0.04 result -> edge 0.02 start
+
+**Scaling.**  Each point is a whole ``morphsim scene`` job (meshing, compilation, the dynamic ramp, the
+Newton finish, outputs; no recording) in a fresh subprocess with ``mesh.edge`` replaced, the solver's
+defaults otherwise (``max_steps`` raised to 400,000 so that no run stops on it).  The observed exponent is
+the least-squares slope of ``log(wall)`` against ``log(triangles)``.  The edge 0.0063 cone is the
+199k-triangle mesh of ``scenes/stability/large.yaml``.
+
+**Coarse start.**  The scene is run at ``--coarse-edge``; its final shape is interpolated (linearly, on the
+coarse triangles in the reference plane; nearest coarse vertex for fine vertices outside them) onto the
+mesh at the scene's own edge, and that shape is relaxed at full actuation (``ramp_steps: 0``: the Newton
+finish starts from it).  The flat start at the fine edge is the reference (energy, strain, shape).
+
+Writes ``docs/scaling.md``, ``.json`` and ``.png`` (or ``docs/coarse_start.md`` / ``.json``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+OUT = os.path.join(ROOT, "out", "scaling")
+
+
+def _cpu():
+    try:
+        return next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+    except (OSError, StopIteration):
+        return platform.processor() or platform.machine()
+
+
+def _job(raw, name, threads):
+    """Run ``raw`` (a scene mapping) as ``morphsim scene``; returns wall seconds, rc and the summary."""
+    d = os.path.join(OUT, name)
+    os.makedirs(d, exist_ok=True)
+    path = os.path.join(d, "scene.yaml")
+    yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
+    cmd = [sys.executable, "-m", "morphsim", "scene", path, "--out", d, "--quiet", "--no-record",
+           "--threads", str(threads)]
+    t = time.perf_counter()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    try:
+        summ = json.load(open(os.path.join(d, "summary.json")))
+    except (OSError, ValueError):
+        summ = {}
+    return {"wall_s": wall, "rc": p.returncode, "summary": summ, "stderr": p.stderr[-1500:], "dir": d}
+
+
+def _row(res, edge):
+    s = res["summary"]
+    ph = s.get("phases") or {}
+    nw = ph.get("newton") or {}
+    return {"edge": edge, "triangles": s.get("triangles"), "vertices": s.get("vertices"), "wall_s": res["wall_s"],
+            "rc": res["rc"], "converged": s.get("converged"), "residual": s.get("residual"),
+            "dynamic_steps": (ph.get("dynamic") or {}).get("steps"), "dynamic_s": (ph.get("dynamic") or {}).get("wall_s"),
+            "newton_iterations": nw.get("iterations"), "newton_s": nw.get("wall_s"),
+            "factorisations": nw.get("factorisations"), "timings": nw.get("timings_s"),
+            "energy": s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan),
+            "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "message": s.get("message", "")}
+
+
+def scaling(args):
+    import numpy as np
+
+    base = yaml.safe_load(open(args.scene))
+    rows = []
+    for edge in args.edges:
+        raw = json.loads(json.dumps(base))
+        raw["name"] = f"{base['name']}_e{edge:g}".replace(".", "p")
+        raw["mesh"]["edge"] = edge
+        raw.setdefault("solver", {})["max_steps"] = 400000
+        raw["output"] = {"every": 500, "record": False}
+        res = _job(raw, raw["name"], args.threads)
+        rows.append(_row(res, edge))
+        r = rows[-1]
+        print(f"edge {edge}: {r['triangles']} triangles, {r['wall_s']:.1f} s, rc {r['rc']}, converged {r['converged']}, "
+              f"steps {r['dynamic_steps']} + {r['newton_iterations']} it, residual {r['residual']}", flush=True)
+    ok = [r for r in rows if r["triangles"] and r["converged"]]
+    N = np.array([r["triangles"] for r in ok], float)
+    W = np.array([r["wall_s"] for r in ok], float)
+    slope = float(np.polyfit(np.log(N), np.log(W), 1)[0]) if len(ok) >= 2 else math.nan
+    cpu = _cpu()
+    out = os.path.join(ROOT, "docs", "scaling")
+    json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, "rows": rows,
+               "exponent": slope}, open(out + ".json", "w"), indent=1)
+    lines = [f"# Time to solution against triangle count ({os.path.relpath(args.scene, ROOT)}; {cpu}, "
+             f"{os.cpu_count()} cores, {args.threads} threads, no recording)", "",
+             "Written by `python tools/scaling.py`.  Whole `morphsim scene` jobs (meshing, compilation, ramp, "
+             "Newton finish, outputs).", "",
+             "| edge | triangles | wall s | dynamic steps | dynamic s | Newton it | Newton s | factorisations | "
+             "residual | energy | strain p95 | converged |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['edge']:g} | {r['triangles']} | {r['wall_s']:.1f} | {r['dynamic_steps']} | "
+                     f"{(r['dynamic_s'] or math.nan):.1f} | {r['newton_iterations']} | {(r['newton_s'] or math.nan):.1f} | "
+                     f"{r['factorisations']} | {(r['residual'] or math.nan):.1e} | {r['energy']:.6e} | "
+                     f"{(r['p95'] or math.nan):.2e} | {r['converged']} |")
+    lines += ["", f"Observed exponent (least squares, wall ~ triangles^p over the converged runs): p = {slope:.2f}."]
+    open(out + ".md", "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    if len(ok) >= 2:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        ax.loglog(N, W, "o-", label="wall (whole job)")
+        nd = np.array([r["dynamic_s"] for r in ok], float)
+        nn = np.array([r["newton_s"] or 0.0 for r in ok], float)
+        ax.loglog(N, nd, "s--", label="dynamic ramp")
+        ax.loglog(N, np.maximum(nn, 1e-2), "^--", label="Newton finish")
+        ax.set_xlabel("triangles")
+        ax.set_ylabel("seconds")
+        ax.set_title(f"{base['name']}: time to solution, p = {slope:.2f}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out + ".png", dpi=120)
+
+
+def coarse_start(args):
+    """Coarse run, interpolation, fine run from it at full actuation (in a subprocess: Taichi is global)."""
+    base = yaml.safe_load(open(args.scene))
+    coarse = json.loads(json.dumps(base))
+    coarse["name"] = base["name"] + "_coarse"
+    coarse["mesh"]["edge"] = args.coarse_edge
+    coarse["output"] = {"every": 500, "record": False}
+    rc = _job(coarse, coarse["name"], args.threads)
+    flat = json.loads(json.dumps(base))
+    flat["name"] = base["name"] + "_flat"
+    flat["output"] = {"every": 500, "record": False}
+    rf = _job(flat, flat["name"], args.threads)
+    d = os.path.join(OUT, base["name"] + "_from_coarse")
+    os.makedirs(d, exist_ok=True)
+    t = time.perf_counter()
+    p = subprocess.run([sys.executable, os.path.abspath(__file__), "_fine", args.scene, rc["dir"], d,
+                        str(args.threads)], cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    try:
+        info = json.load(open(os.path.join(d, "start.json")))
+        summ = json.load(open(os.path.join(d, "summary.json")))
+    except (OSError, ValueError):
+        print(p.stdout[-2000:], p.stderr[-3000:])
+        raise
+    import meshio
+
+    sys.path.insert(0, ROOT)
+    import numpy as np
+
+    from morphsim.validate import shape_rms
+    a = meshio.read(os.path.join(d, "final.vtu")).points
+    b = meshio.read(os.path.join(rf["dir"], "final.vtu")).points
+    rows = {"coarse": _row(rc, args.coarse_edge), "flat_start": _row(rf, base["mesh"]["edge"]),
+            "from_coarse": dict(_row({"wall_s": wall, "rc": p.returncode, "summary": summ}, base["mesh"]["edge"]),
+                                interpolation=info),
+            "shape_diff_vs_flat": float(shape_rms(a, b, np.ones(len(a), bool)) / 2.0)}
+    cpu = _cpu()
+    out = os.path.join(ROOT, "docs", "coarse_start")
+    json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, **rows},
+              open(out + ".json", "w"), indent=1)
+    lines = [f"# Fine from coarse ({os.path.relpath(args.scene, ROOT)}; {cpu}, {os.cpu_count()} cores, "
+             f"{args.threads} threads)", "", "Written by `python tools/scaling.py --coarse-start`.", "",
+             "| run | edge | triangles | wall s | dynamic steps | Newton it | residual | energy | strain p95 | converged |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for k in ("coarse", "flat_start", "from_coarse"):
+        r = rows[k]
+        lines.append(f"| {k} | {r['edge']:g} | {r['triangles']} | {r['wall_s']:.1f} | {r['dynamic_steps']} | "
+                     f"{r['newton_iterations']} | {(r['residual'] or math.nan):.1e} | {r['energy']:.7e} | "
+                     f"{(r['p95'] or math.nan):.2e} | {r['converged']} |")
+    lines += ["", f"From coarse: wall includes the interpolation ({info['interp_s']:.2f} s; "
+              f"{info['outside']} fine vertices outside the coarse triangles took the nearest coarse vertex).  "
+              f"Shape difference to the flat start after the best rigid alignment: "
+              f"{rows['shape_diff_vs_flat']:.2e} of the domain size (2)."]
+    open(out + ".md", "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def _fine(scene_path, coarse_dir, out_dir, threads):
+    """Subprocess body of :func:`coarse_start`: interpolate the coarse result and run the fine scene from it."""
+    sys.path.insert(0, ROOT)
+    import meshio
+    import numpy as np
+    from matplotlib.tri import LinearTriInterpolator, Triangulation
+    from scipy.spatial import cKDTree
+
+    from morphsim.assemble import assemble
+    from morphsim.run import run_scene
+    from morphsim.scene import load_scene
+
+    t = time.perf_counter()
+    m = meshio.read(os.path.join(coarse_dir, "final.vtu"))
+    Xc = m.point_data["reference"][:, :2]
+    xc = m.points
+    tri = Triangulation(Xc[:, 0], Xc[:, 1], m.cells_dict["triangle"])
+    scene = load_scene(scene_path)
+    scene = scene.with_overrides(solver={"ramp_steps": 0, "threads": int(threads)},
+                                 output={"record": False, "every": 500})
+    asm = assemble(scene)
+    Xf = asm.model.X
+    x0 = np.empty((len(Xf), 3))
+    for k in range(3):
+        x0[:, k] = np.ma.filled(LinearTriInterpolator(tri, xc[:, k])(Xf[:, 0], Xf[:, 1]), np.nan)
+    bad = ~np.all(np.isfinite(x0), axis=1)
+    if bad.any():
+        _, j = cKDTree(Xc).query(Xf[bad])
+        x0[bad] = xc[j]
+    info = {"interp_s": time.perf_counter() - t, "outside": int(bad.sum())}
+    json.dump(info, open(os.path.join(out_dir, "start.json"), "w"))
+    run_scene(scene, out_dir=out_dir, asm=asm, x0=x0)
+
+
+def main(argv=None):
+    if argv is None and len(sys.argv) > 1 and sys.argv[1] == "_fine":
+        return _fine(*sys.argv[2:6])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scene", default=None, help="scene file (default: scenes/cone.yaml; spirals for --coarse-start)")
+    ap.add_argument("--edges", type=float, nargs="*", default=[0.04, 0.02, 0.01, 0.0063])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--coarse-start", action="store_true")
+    ap.add_argument("--coarse-edge", type=float, default=0.04)
+    args = ap.parse_args(argv)
+    if args.scene is None:
+        args.scene = os.path.join(ROOT, "scenes", "spirals.yaml" if args.coarse_start else "cone.yaml")
+    args.scene = os.path.abspath(args.scene)
+    (coarse_start if args.coarse_start else scaling)(args)
+
+
+if __name__ == "__main__":
+    main()
