@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from .model import triangle_areas_from_lengths
 from .patterns import check_positive
 
 __all__ = [
@@ -383,9 +384,7 @@ def length_angle_deficits(L, T, n, interior_mask=None) -> np.ndarray:
     L = _array(L, "L", (3,))
     if len(L) != len(T):
         raise ValueError(f"L: expected one row of 3 lengths per triangle ({len(T)}), got {len(L)}")
-    a, b, c = L[:, 0], L[:, 1], L[:, 2]
-    q = (a + b + c) * (-a + b + c) * (a - b + c) * (a + b - c)
-    A4 = np.sqrt(np.maximum(q, 0.0))                   # 4 * area
+    A4 = 4.0 * triangle_areas_from_lengths(L)          # 4 * area (Heron)
     # corner k lies between edges k and k-1; the opposite edge is k+1
     Lk, Lkm1, Lkp1 = L, np.roll(L, 1, axis=1), np.roll(L, -1, axis=1)
     ang = np.arctan2(np.broadcast_to(A4[:, None], L.shape), Lk ** 2 + Lkm1 ** 2 - Lkp1 ** 2)

@@ -46,11 +46,14 @@ def compatible_directions(a1, a2, rtol: float = 1e-10) -> np.ndarray:
     return compatibility(a1, a2, rtol).directions
 
 
-def _canonical(t):
-    t = t / np.linalg.norm(t)
-    if t[0] < 0 or (t[0] == 0 and t[1] < 0):
-        t = -t
-    return t
+def canonical_line(t):
+    """``t`` or ``-t`` (one line), whichever has a positive first component (or is ``(0, +y)``); no
+    normalisation."""
+    return -t if (t[0] < 0 or (t[0] == 0 and t[1] < 0)) else t
+
+
+def _unit_line(t):
+    return canonical_line(t / np.linalg.norm(t))
 
 
 @dataclass(frozen=True)
@@ -97,10 +100,10 @@ def compatibility(a1, a2, rtol: float = 1e-10) -> Compatibility:
     tol = rtol * scale
     if abs(w[0]) <= tol or abs(w[1]) <= tol:
         k = 0 if abs(w[0]) <= tol else 1
-        dirs = [_canonical(v[:, k])]
+        dirs = [_unit_line(v[:, k])]
     elif w[0] * w[1] < 0:
         r = math.sqrt(-w[0] / w[1])
-        dirs = [_canonical(v[:, 0] + r * v[:, 1]), _canonical(v[:, 0] - r * v[:, 1])]
+        dirs = [_unit_line(v[:, 0] + r * v[:, 1]), _unit_line(v[:, 0] - r * v[:, 1])]
     else:
         dirs = []
     dirs = np.array(dirs).reshape(-1, 2)

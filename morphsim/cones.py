@@ -54,9 +54,10 @@ from typing import Optional
 
 import numpy as np
 
+from .analysis import rigid_align
 from .patterns import LCE, Circle, LogSpiral, as_points, check_positive
 
-__all__ = ["Cone", "cone", "flat_spiral_alpha", "TwoConeIsometry", "two_cone_isometry", "kabsch"]
+__all__ = ["Cone", "cone", "flat_spiral_alpha", "TwoConeIsometry", "two_cone_isometry"]
 
 _FLAT_TOL = 1e-12
 
@@ -226,22 +227,6 @@ def flat_spiral_alpha(material) -> float:
         raise ValueError(f"material: lambda_par = lambda_perp = {lp!r}: the actuation is isotropic, every "
                          "alpha actuates flat; allowed: lambda_par != lambda_perp")
     return math.atan(math.sqrt(lq / lp))
-
-
-# ----------------------------------------------------------------------------------------------
-# rigid motions
-# ----------------------------------------------------------------------------------------------
-def kabsch(P: np.ndarray, Q: np.ndarray):
-    """Proper rotation ``R`` (det +1) and translation ``t`` minimising ``sum |R p_i + t - q_i|^2``."""
-    P = np.asarray(P, float)
-    Q = np.asarray(Q, float)
-    pc, qc = P.mean(0), Q.mean(0)
-    H = (P - pc).T @ (Q - qc)
-    U, _, Vt = np.linalg.svd(H)
-    d = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
-    D = np.diag([1.0, 1.0, d])
-    R = Vt.T @ D @ U.T
-    return R, qc - R @ pc
 
 
 # ----------------------------------------------------------------------------------------------
@@ -454,7 +439,7 @@ def two_cone_isometry(center1, center2, material, family: str, through, up1: boo
     valid = []
     for u2 in ([bool(up2)] if up2 is not None else [bool(up1), not bool(up1)]):
         k2 = cone(Circle(tuple(c2)), material, up=u2)
-        R, t = kabsch(k2.map(pts), Y1)
+        R, t, _ = rigid_align(k2.map(pts), Y1)
         Y2 = k2.map(pts) @ R.T + t
         mis = float(np.max(np.linalg.norm(Y2 - Y1, axis=1)))
         iso = TwoConeIsometry(center1=c1, center2=c2, material=material, family=family, through=p, cone1=k1,

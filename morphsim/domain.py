@@ -15,7 +15,7 @@ import numpy as np
 
 from .patterns import as_points, check_positive
 
-__all__ = ["Domain", "Disc", "Rectangle", "Ellipse", "Polygon"]
+__all__ = ["Domain", "Disc", "Rectangle", "Ellipse", "Polygon", "inside_polygon"]
 
 
 class Domain:
@@ -140,13 +140,7 @@ class Polygon(Domain):
         t = np.clip(np.einsum("nkd,kd->nk", p[:, None, :] - v[None], e) / np.sum(e * e, 1), 0, 1)
         closest = v[None] + t[..., None] * e[None]
         dist = np.min(np.linalg.norm(p[:, None, :] - closest, axis=-1), axis=1)
-        # even-odd rule for inside
-        x, y = p[:, 0:1], p[:, 1:2]
-        cond = (v[None, :, 1] > y) != (w[None, :, 1] > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xint = v[None, :, 0] + (y - v[None, :, 1]) * e[None, :, 0] / e[None, :, 1]
-        inside = (np.sum(cond & (x < xint), axis=1) % 2) == 1
-        return np.where(inside, dist, -dist)
+        return np.where(inside_polygon(p, v), dist, -dist)
 
     def boundary(self, spacing):
         return _resample_closed(np.asarray(self.vertices), spacing)
@@ -154,6 +148,23 @@ class Polygon(Domain):
     def bbox_diag(self):
         v = np.asarray(self.vertices)
         return float(np.linalg.norm(np.ptp(v, axis=0)))
+
+
+def inside_polygon(P, poly) -> np.ndarray:
+    """Even-odd test of points ``P`` (N, 2) in the closed polygon ``poly`` (K, 2), ``(N,)`` bool.
+
+    Points exactly on an edge may fall either way; the work is chunked so that ``N x K`` stays bounded."""
+    v, w = poly, np.roll(poly, -1, axis=0)
+    out = np.zeros(len(P), dtype=bool)
+    chunk = max(1, 4_000_000 // max(1, len(poly)))
+    dy = w[:, 1] - v[:, 1]
+    for s in range(0, len(P), chunk):
+        x, y = P[s:s + chunk, 0:1], P[s:s + chunk, 1:2]
+        cond = (v[None, :, 1] > y) != (w[None, :, 1] > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xint = v[None, :, 0] + (y - v[None, :, 1]) * (w[None, :, 0] - v[None, :, 0]) / dy[None]
+        out[s:s + chunk] = (np.sum(cond & (x < xint), axis=1) % 2) == 1
+    return out
 
 
 def _resample_closed(corners, spacing):

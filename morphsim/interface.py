@@ -92,7 +92,7 @@ from typing import Callable, Optional, Tuple
 
 import numpy as np
 
-from .compat import active_passive_angle, compatibility
+from .compat import active_passive_angle, canonical_line, compatibility, metric_from_stretches
 from .patterns import (LCE, Gel, LogSpiral, Passive, PassiveMaterial, Pattern, Uniform, as_points,
                        check_positive)
 
@@ -302,9 +302,8 @@ def _metric_at(side: _Side, x) -> np.ndarray:
         return np.eye(2)
     if side.kind == "gel":
         return float(side.material.stretch(x[None])[0]) ** 2 * np.eye(2)
-    n = _unit(_angle_at(side.pattern, x))
-    m = np.array([-n[1], n[0]])
-    return side.material.lambda_par ** 2 * np.outer(n, n) + side.material.lambda_perp ** 2 * np.outer(m, m)
+    m = side.material
+    return metric_from_stretches(m.lambda_par, m.lambda_perp, _angle_at(side.pattern, x))
 
 
 class _GeneralField:
@@ -460,10 +459,6 @@ def _velocity(field_, x, d) -> np.ndarray:
     t = _oriented(field_, x, d)
     c = field_.correction(x)
     return t if c is None else t + c
-
-
-def _canonical(t: np.ndarray) -> np.ndarray:
-    return -t if (t[0] < 0 or (t[0] == 0 and t[1] < 0)) else t
 
 
 def _angle_between(a, b) -> float:
@@ -674,7 +669,7 @@ def trace_interface(pattern1, pattern2, material, start, family, domain=None, ma
             raise ValueError(f"heading = {heading!r}: expected a non-zero vector (x, y)")
         t0 = t0 if t0 @ hd >= 0 else -t0
     else:
-        t0 = _canonical(t0)
+        t0 = canonical_line(t0)
 
     tracer = _Tracer(fld, domain, centres, L, rtol, spacing)
     fwd = bwd = None
@@ -877,7 +872,7 @@ def axisymmetric_twinning_ode(alpha1, alpha2, c: float, start, family: str, leng
     du, dv = direction(u0, v0)
     t0 = du * eu + dv * ev
     if heading is None:
-        sign = -1.0 if _canonical(t0) @ t0 < 0 else 1.0
+        sign = -1.0 if canonical_line(t0) @ t0 < 0 else 1.0
     else:
         sign = 1.0 if t0 @ np.asarray(heading, dtype=np.float64) >= 0 else -1.0
 

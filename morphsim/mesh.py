@@ -33,6 +33,7 @@ from typing import List
 import numpy as np
 
 from .analysis import closest_on_polyline
+from .domain import inside_polygon
 
 __all__ = ["Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
            "BOUNDARY_MARKER"]
@@ -224,21 +225,6 @@ def _densify(p, closed, h):
     return out if closed else np.vstack([out, q[-1:]])
 
 
-def _inside_polygon(P, poly) -> np.ndarray:
-    """Even-odd test of points ``P`` (N, 2) in the closed polygon ``poly`` (K, 2)."""
-    v, w = poly, np.roll(poly, -1, axis=0)
-    out = np.zeros(len(P), dtype=bool)
-    chunk = max(1, 4_000_000 // max(1, len(poly)))
-    dy = w[:, 1] - v[:, 1]
-    for s in range(0, len(P), chunk):
-        x, y = P[s:s + chunk, 0:1], P[s:s + chunk, 1:2]
-        cond = (v[None, :, 1] > y) != (w[None, :, 1] > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xint = v[None, :, 0] + (y - v[None, :, 1]) * (w[None, :, 0] - v[None, :, 0]) / dy[None]
-        out[s:s + chunk] = (np.sum(cond & (x < xint), axis=1) % 2) == 1
-    return out
-
-
 def _cross(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
@@ -370,7 +356,7 @@ def _build_pslg(domain, edge, curves, points):
         es = Bs - A
         ee = np.einsum("ij,ij->i", es, es)
         extra_poly, extra_key, extra_pt = [], [], []
-        inside = _inside_polygon(P, B0)
+        inside = inside_polygon(P, B0)
         on_boundary = ~inside & (np.asarray(domain.level(P)) >= -tol)   # on the exact boundary
         for q, p in enumerate(P):
             uu = np.clip(np.einsum("ij,ij->i", p - A, es) / ee, 0.0, 1.0)
@@ -462,7 +448,7 @@ def _build_pslg(domain, edge, curves, points):
         a, b = (s, np.roll(s, -1)) if closed else (s[:-1], s[1:])
         mid = 0.5 * (coords[a] + coords[b])
         dist, _, _ = closest_on_polyline(mid, B0, radius=tol, closed=True)
-        kept = _inside_polygon(mid, B0) & ~((dist <= tol) & on_b[a] & on_b[b])
+        kept = inside_polygon(mid, B0) & ~((dist <= tol) & on_b[a] & on_b[b])
         if closed and kept.all():
             pieces.append((s, True, curve_index[j]))
             continue

@@ -351,7 +351,8 @@ def _angle_deficits(verts, tris, region_patterns, tri_region, mat):
 
 
 def test_angle_deficit_route_for_spiral_twinning():
-    triangle = pytest.importorskip("triangle")
+    import triangle
+
     mat, alpha = MAT_A, 1.25
     W, H, Y = 0.5, 1.5, 1.0
     yi = np.linspace(-H, H, 61)

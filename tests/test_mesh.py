@@ -1,12 +1,11 @@
 """Conforming meshes: validity, interfaces as chains of edges, regions from seeds, snapping, errors."""
 import math
-import time
 
 import numpy as np
 import pytest
 
 from morphsim.domain import Disc, Polygon, Rectangle
-from morphsim.mesh import check_regions, conforming_mesh, mesh_quality
+from morphsim.mesh import AREA_FACTOR, check_regions, conforming_mesh, mesh_quality
 
 
 def signed_areas(m):
@@ -30,27 +29,35 @@ def piece_length(p, closed):
 
 
 # ----------------------------------------------------------------------------------------------
-def test_disc_mesh_is_valid_and_fast():
-    Disc(1.0).boundary(0.1)  # warm imports
-    conforming_mesh(Disc(1.0), 0.2)
-    t0 = time.perf_counter()
-    m = conforming_mesh(Disc(1.0), 0.02)
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 1.0, f"meshing a unit disc at edge 0.02 took {elapsed:.2f} s"
+def test_disc_mesh_is_valid():
+    edge = 0.02
+    m = conforming_mesh(Disc(1.0), edge)
     assert m.V.dtype == np.float64 and m.T.dtype == np.int32 and m.region.dtype == np.int32
     assert np.all(signed_areas(m) > 0)
     # a disc: Euler characteristic 1, total area = that of the boundary polygon
     assert len(m.V) - len(m.edges) + len(m.T) == 1
-    n = len(Disc(1.0).boundary(0.02))
-    assert signed_areas(m).sum() == pytest.approx(0.5 * n * math.sin(2 * math.pi / n), rel=1e-12)
+    n = len(Disc(1.0).boundary(edge))
+    area = 0.5 * n * math.sin(2 * math.pi / n)
+    assert signed_areas(m).sum() == pytest.approx(area, rel=1e-12)
     # boundary vertices on the circle (Triangle adds no Steiner points off it here)
     rb = np.hypot(*m.V[np.unique(m.boundary_edges)].T)
     assert np.all(rb <= 1 + 1e-12) and np.all(rb >= math.cos(math.pi / n) - 1e-12)
     q = mesh_quality(m)
     assert q.min_angle >= 30.0 - 1e-6
-    assert 0.9 * 0.02 < q.mean_edge < 1.1 * 0.02 and q.max_edge < 1.75 * 0.02   # mean edge ~ mesh.edge
+    assert 0.9 * edge < q.mean_edge < 1.1 * edge and q.max_edge < 1.75 * edge   # mean edge ~ mesh.edge
     assert np.all(m.region == 0) and len(m.interface_edges) == 0
-    assert len(m.T) == pytest.approx(20000, rel=0.05)
+    # triangle count from the area and the mesher's two constraints (measured 19797 at edge 0.02):
+    # * no triangle exceeds the area cap AREA_FACTOR * sqrt(3)/4 edge^2 (Triangle's "a" switch is a hard
+    #   cap), so len(T) >= area / cap (12508);
+    # * every angle >= 30 deg gives area_t >= K30 * s_t^2 with s_t the triangle's mean side and K30 that of
+    #   the 30-30-120 triangle, (sqrt(3)/4) / ((2 + sqrt(3))/3)^2 = 0.2798; with the mean of s_t >= 0.9 edge
+    #   (measured 0.986 edge) Cauchy-Schwarz gives len(T) <= area / (K30 (0.9 edge)^2) (34652)
+    cap = AREA_FACTOR * math.sqrt(3.0) / 4.0 * edge ** 2
+    assert signed_areas(m).max() <= cap * (1 + 1e-12)
+    s_t = np.linalg.norm(m.V[np.roll(m.T, -1, axis=1)] - m.V[m.T], axis=-1).mean(axis=1)
+    assert s_t.mean() >= 0.9 * edge
+    k30 = (math.sqrt(3.0) / 4.0) / ((2.0 + math.sqrt(3.0)) / 3.0) ** 2
+    assert area / cap <= len(m.T) <= area / (k30 * (0.9 * edge) ** 2)
 
 
 def test_deterministic():

@@ -12,11 +12,12 @@ from morphsim.patterns import LCE, Circle, Uniform
 
 MAT = LCE(0.8)
 VERTICAL = [np.array([[0.0, -1.0], [0.0, 1.0]])]
+SPLIT_EDGE = 0.05
 
 
 @pytest.fixture(scope="module")
 def split_rect():
-    return conforming_mesh(Rectangle(2.0, 1.0), 0.05, curves=VERTICAL, seeds=[[-0.5, 0.0], [0.5, 0.0]])
+    return conforming_mesh(Rectangle(2.0, 1.0), SPLIT_EDGE, curves=VERTICAL, seeds=[[-0.5, 0.0], [0.5, 0.0]])
 
 
 @pytest.mark.parametrize("mode", ["edge", "centroid"])
@@ -54,9 +55,16 @@ def test_compatible_straight_interface_vs_incompatible(split_rect):
     m = split_rect
     # two concentric-circle patterns mirrored in x = 0: compatible along x = 0 (equal angles)
     pm = programmed_lengths(m, pattern_metrics([Circle((-0.6, 0.0)), Circle((0.6, 0.0))], MAT), n_gauss=3)
-    assert len(pm.interface.relative) == len(m.interface_edges) == 20
+    # the clipped curve x = 0, |y| <= 0.5 (length 1) is resampled at spacing <= edge and Triangle only
+    # splits segments, so the interface edges cover it with edges <= edge: count >= length / edge; a
+    # factor 2 above allows every segment to be split once (measured: 20 edges of length edge each)
+    edge = SPLIT_EDGE
+    elen = np.linalg.norm(m.V[m.interface_edges[:, 1]] - m.V[m.interface_edges[:, 0]], axis=1)
+    assert elen.sum() == pytest.approx(1.0, rel=1e-12) and elen.max() <= edge * (1 + 1e-12)
+    assert 1.0 / edge <= len(m.interface_edges) <= 2 * 1.0 / edge
+    assert len(pm.interface.relative) == len(m.interface_edges)
     assert pm.interface.max < 1e-6
-    assert pm.interface.per_curve()[0]["count"] == 20
+    assert pm.interface.per_curve()[0]["count"] == len(m.interface_edges)
     # circles against a uniform director along x: |U t| = lambda_perp on the right, between lambda_par
     # and lambda_perp on the left
     bad = programmed_lengths(m, pattern_metrics([Circle((-0.6, 0.0)), Uniform(0.0)], MAT))

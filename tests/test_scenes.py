@@ -1,29 +1,35 @@
 """The shipped scenes (scenes/*.yaml): every file parses and assembles; a fast subset is simulated on
 coarse meshes (edge 0.05, thickness unchanged) and compared with the exact references.
 
-Bounds are set from measurement (edge 0.05, taichi, f64), with a margin of at most x2:
+Bounds are set from measurement (edge 0.05, taichi, f64, Newton finish), with a margin of at most x2
+unless a comment at the assert says otherwise (values re-measured with the current solver; earlier
+measurements in brackets):
 
-* circle_hyperbolic: RMS distance to two_cone_isometry 0.0248 (the other placement of cone 2: 0.258);
-* circle_elliptic: 0.0261 (landed on the up2 = up1 placement, a pointed tip; the inverted cap: 0.095);
-* flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.092 (with eq. 4.5's
-  printed sign of the xi' term: 1.01);
-* twisting_cone (run at edge 0.04, see below): RMS distance to the exact twisted two-cone isometry 5.7e-4
-  (to the untwisted cone 0.029);
-* strain outside the blunted zones p95: 1.5e-3 - 1.7e-3 for these three (paper: <~ 0.003).
+* circle_hyperbolic: RMS distance to two_cone_isometry 0.0278 [0.0248] (the other placement of cone 2:
+  0.263);
+* circle_elliptic: 0.0268 [0.0261] (landed on the up2 = up1 placement, a pointed tip; the inverted cap:
+  0.096);
+* flat_spirals_twinning: crease curvature L2-relative error against crease_gc 0.0705 [0.092] (with eq.
+  4.5's printed sign of the xi' term: 1.01); total over the used bins -0.0192 rad measured, -0.0316
+  predicted (the same with the dynamic finish: -0.0195);
+* twisting_cone (run at edge 0.04, see below): RMS distance to the exact twisted two-cone isometry
+  1.10e-3 [5.7e-4] (to the untwisted cone 0.028), half-angle error +0.011 deg;
+* strain outside the blunted zones p95: 1.35e-3 - 1.61e-3 for these three (paper: <~ 0.003).
 
 The RMS distance to the exact two-cone isometry does not shrink with the mesh (0.0248 at edge 0.05 and
 at 0.02) nor with the thickness (0.026 at h = 0.02): the simulated sheet is another isometry (strain
 p95 1.4e-3) of lower bending energy; started exactly on the analytic two-cone surface it relaxes to the
 same distance.  Hence a bound of 0.04, not a convergence test.
 
-The twisting cone runs at edge 0.04, not 0.05: with its centre as a mesh vertex, the edge-0.05 mesh
-settles in a neighbouring near-isometric state (strain p95 3.7e-4, distance to the exact twisted cone
-3.9e-3 growing linearly with the radius, unchanged at tol_force 1e-7), while edges 0.045 / 0.04 / 0.02
-give 7.6e-4 / 5.7e-4 / 4.6e-4 (6.9e-4 at 0.05 before the centre was a vertex).  The whole file takes about a minute on
-two cores.
+The twisting cone runs at edge 0.04, not 0.05: in earlier measurements, with its centre as a mesh
+vertex, the edge-0.05 mesh settled in a neighbouring near-isometric state (strain p95 3.7e-4,
+distance to the exact twisted cone 3.9e-3 growing linearly with the radius), while edges 0.045 / 0.04 /
+0.02 gave 7.6e-4 / 5.7e-4 / 4.6e-4.  Re-measured with the current solver: edges 0.05 / 0.045 / 0.04 give
+8.3e-4 / 1.47e-3 / 1.10e-3 (Newton finish; 7.2e-4 at 0.04 with ``finish: dynamic``), strain p95 3.1e-4 -
+3.5e-4: the near-isometric state the sheet lands in scatters by ~2x with the mesh and the finish, and
+the half-angle error by 0.007 - 0.024 deg.  The whole file takes about a minute on two cores.
 """
 import glob
-import math
 import os
 
 import numpy as np
@@ -134,15 +140,20 @@ def test_flat_spiral_crease_curvature_matches_crease_gc(coarse_runs):
     # the side convention: crease_gc with the left pattern as pattern 1 equals eq. 4.9 along x = 0
     assert c["closed_form_max_rel"] < 1e-6
     assert c["bins_used"] >= 20
-    # measured angle deficits (per reference length) against crease_gc: L2-relative 0.092 measured
-    assert c["l2_rel"] < 0.18
+    # measured angle deficits (per reference length) against crease_gc: L2-relative 0.0705 measured
+    # (0.0702 with the dynamic finish), x2
+    assert c["l2_rel"] < 0.14
     # eq. 4.9: positive below the centres' axis, negative above (A, on the left, is the x < 0 spiral)
     l, meas, used = np.asarray(c["l"]), np.asarray(c["measured"]), np.asarray(c["used"], bool)
     y = np.interp(l, [0, l[-1] + 0.5 * c["bin"]], [-1, 1]) if c["left"] == "A" else -np.interp(
         l, [0, l[-1] + 0.5 * c["bin"]], [-1, 1])
     assert np.mean(meas[used & (y < -0.2)]) > 0.2 and np.mean(meas[used & (y > 0.2)]) < -0.2
-    # the flat spirals carry no other curvature: total over the used bins matches the prediction
-    assert math.isclose(c["total_measured"], c["total_predicted"], abs_tol=0.1)
+    # the flat spirals carry no other curvature: total over the used bins matches the prediction.  The
+    # total is a small difference of the two lobes (bin means +-0.71): measured -0.0192 rad against
+    # -0.0316 predicted (discrepancy 0.0123; -0.0195 with the dynamic finish); same sign, and within 2x the
+    # measured discrepancy (0.025 < |predicted|, so a zero total fails)
+    assert c["total_predicted"] < 0 and c["total_measured"] < 0
+    assert abs(c["total_measured"] - c["total_predicted"]) < 0.025
     # the sign of the xi' term: the paper's printed eq. 4.5 (-xi') does not describe the simulation
     assert c["paper_sign_l2_rel"] > 0.5
 
@@ -150,10 +161,14 @@ def test_flat_spiral_crease_curvature_matches_crease_gc(coarse_runs):
 def test_twisting_cone_is_the_exact_twisted_cone(coarse_runs):
     _, res = coarse_runs["twisting_cone"]
     tc = res["twisted_cone"]
-    assert tc["shape_rms"] < 1.4e-3                 # measured 5.7e-4 (edge 0.04)
-    assert tc["single_cone_rms"] > 0.015            # the twist jump across r = 0.5 is really there
-    assert abs(tc["half_angle_error_deg"]) < 0.3    # measured +0.01
+    assert tc["shape_rms"] < 1.4e-3                 # measured 1.10e-3 (edge 0.04; 7.2e-4 with finish: dynamic)
+    assert tc["single_cone_rms"] > 0.015            # the twist jump across r = 0.5 is really there (0.028)
+    # measured +0.011 deg (Newton finish); +0.024 with finish: dynamic, +0.007 / +0.010 at edges 0.045 /
+    # 0.05: 0.05 is ~4x the default run's value and 2x the largest of that scatter
+    assert abs(tc["half_angle_error_deg"]) < 0.05
     # the circular crease carries no concentrated curvature (all terms of eq. 4.5 vanish)
     (c,) = res["crease"]
     assert np.nanmax(np.abs(c["crease_gc_bin"])) < 1e-9
-    assert c["l2_rel"] is None and c["rms_abs"] < 0.03          # measured 0.009
+    # the prediction is zero: absolute rms error of the measured deficits, measured 4.2e-3 (4.4e-3 with
+    # finish: dynamic; 6.3e-3 / 8.7e-3 at edges 0.045 / 0.05), ~2.4x
+    assert c["l2_rel"] is None and c["rms_abs"] < 0.01

@@ -75,10 +75,11 @@ def test_cone_outputs(cone_run):
     np.testing.assert_allclose(np.sum(m.cell_data["stretch_energy"][0]), summ["stretch_energy"], rtol=1e-9)
     rrd = os.path.join(d, "recording.rrd")
     assert os.path.getsize(rrd) > 10000
+    # rerun-sdk is a hard dependency and installs the `rerun` CLI next to the interpreter
     rerun = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
-    if rerun:
-        r = subprocess.run([rerun, "rrd", "verify", rrd], capture_output=True, text=True)
-        assert r.returncode == 0, r.stderr[-2000:]
+    assert rerun, "the rerun CLI (from rerun-sdk) is not on PATH nor next to sys.executable"
+    r = subprocess.run([rerun, "rrd", "verify", rrd], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
 
 
 @pytest.mark.slow

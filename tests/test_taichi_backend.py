@@ -3,15 +3,14 @@ import math
 
 import numpy as np
 import pytest
+import taichi as ti
 import triangle
 
-ti = pytest.importorskip("taichi")
-
-from kernels import load_backend                          # noqa: E402
-from kernels import reference as R                        # noqa: E402
-from kernels.taichi_backend import TaichiBackend, fast_atan2   # noqa: E402
-from morphsim.domain import Disc                          # noqa: E402
-from morphsim.model import build_model                    # noqa: E402
+from kernels import load_backend
+from kernels import reference as R
+from kernels.taichi_backend import TaichiBackend, fast_atan2
+from morphsim.domain import Disc
+from morphsim.model import build_model
 
 TOL = {"f64": 1e-10, "f32": 1e-4}
 

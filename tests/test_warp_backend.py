@@ -6,15 +6,14 @@ zero_velocity.  Runs on Warp's CPU device (compile ~10 s cold, cached afterwards
 """
 import numpy as np
 import pytest
+import triangle
+import warp as wp
 
-wp = pytest.importorskip("warp")
-triangle = pytest.importorskip("triangle")
-
-from kernels import load_backend                     # noqa: E402
-from kernels import reference as R                    # noqa: E402
-from kernels.warp_backend import WarpBackend           # noqa: E402
-from morphsim.domain import Disc                       # noqa: E402
-from morphsim.model import build_model                 # noqa: E402
+from kernels import load_backend
+from kernels import reference as R
+from kernels.warp_backend import WarpBackend
+from morphsim.domain import Disc
+from morphsim.model import build_model
 
 RTOL = {"f64": 1e-10, "f32": 1e-4}
 S_VALUES = (0.0, 0.5, 1.0)
