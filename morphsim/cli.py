@@ -1,4 +1,4 @@
-"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--no-record]``.
+"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``.
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
 interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
@@ -25,6 +25,9 @@ def _parser():
     s.add_argument("--finish", choices=("newton", "dynamic"),
                    help="solver.finish: the second-order finish after the ramp (default) or dynamic relaxation only")
     s.add_argument("--steps", type=int, help="step limit (default: solver.max_steps)")
+    s.add_argument("--start", metavar="RESULT.vtu",
+                   help="start from an earlier result (its final.vtu, e.g. of a coarser mesh), interpolated onto "
+                        "this mesh and relaxed at full actuation (no ramp)")
     s.add_argument("--no-record", action="store_true", help="do not write the Rerun recording")
     s.add_argument("--quiet", action="store_true", help="no progress display")
     v = sub.add_parser("validate", help="check a scene file without running it")
@@ -55,11 +58,14 @@ def main(argv=None) -> int:
             if args.steps < 1:
                 raise SceneError(f"--steps = {args.steps}: must be >= 1")
             over["max_steps"] = args.steps
+        if args.start is not None:
+            over["ramp_steps"] = 0          # the start is an actuated shape: no ramp from flat
         scene = scene.with_overrides(solver=over)
     except SceneError as exc:
         print(f"morphsim: error: {exc}", file=sys.stderr)
         return 2
 
+    from .restart import StartError
     from .run import run_scene
 
     quiet = args.quiet or not sys.stderr.isatty()
@@ -80,7 +86,22 @@ def main(argv=None) -> int:
 
     log(f"scene {scene.name!r} from {args.file}")
     try:
-        res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log)
+        asm = x0 = None
+        if args.start is not None:
+            from .assemble import assemble
+            from .restart import interpolate_shape, read_start
+
+            start = read_start(args.start)
+            asm = assemble(scene)
+            size = float(asm.model.area_ref.sum()) ** 0.5
+            x0, outside = interpolate_shape(start, asm.model.X, size)
+            log(f"start: {args.start} ({len(start.X)} vertices) interpolated onto {len(x0)} vertices "
+                f"({outside} outside its triangles took the nearest vertex); relaxed at full actuation")
+        res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log,
+                        asm=asm, x0=x0)
+    except StartError as exc:
+        print(f"\nmorphsim: error: {exc}", file=sys.stderr)
+        return 2
     except SceneError as exc:
         print(f"\nmorphsim: error: {exc}", file=sys.stderr)
         return 2

@@ -19,7 +19,10 @@ same energy (the terms of :mod:`morphsim.terms`):
   only the numeric factorisation repeated.  Measured on spirals.yaml (30,090 dofs, Intel Xeon, 2 cores):
   numeric factorisation 0.13 s against 0.82 s for ``cholespy`` (simplicial, a new analysis each time),
   which made the PCG solver this replaced spend most of its time in 1,954 preconditioner solves (46.7 s
-  against 21 s for the direct solve, same iterations).
+  against 21 s for the direct solve, same iterations).  Reusing the previous iteration's factor as a PCG
+  preconditioner instead of factorising every iteration did not pay either (spirals.yaml: at most 8 PCG
+  iterations before a new factor: 36 factorisations and 374 PCG iterations instead of 51 factorisations,
+  an estimated 12.8 s against 10.0 s; a PCG iteration costs a tenth of a factorisation).
 * **Acceptance.**  The ratio ``rho`` of the actual to the predicted (quadratic model) energy decrease:
   a full step with ``rho > ACCEPT_RHO`` is taken and the shift follows Nielsen's rule with a floor
   (``lam *= max(LAM_DEC, 1 - (2 rho - 1)^3)``).  A full step that fails is backtracked along its direction

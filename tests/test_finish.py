@@ -122,3 +122,19 @@ def test_newton_from_a_perturbed_minimum_returns_to_it(both):
     E0 = assembly.energy(model, x0, 1.0)
     assert nr.energy == pytest.approx(E0, rel=1e-6)
     assert shape_rms(nr.x, x0, np.ones(len(x0), bool)) < 1e-4
+
+
+@pytest.mark.parametrize("solver", [{"backend": "warp"}, {"precision": "f32"}])
+def test_newton_finish_on_other_backends_reaches_the_same_minimum(both, tmp_path, solver):
+    """The finish evaluates energies and forces with the run's backend when it is float64 (Warp here) and
+    with the NumPy terms otherwise (a float32 Taichi run): both reach the residual target and the Taichi
+    float64 run's minimum.  The ramps differ by round-off (or float32 arithmetic), the minimum does not:
+    at residual 1e-8 the energy is within ~1e-12 relative of its minimum (quadratic in the distance), a
+    different equilibrium would differ by far more than the 1e-6 allowed here."""
+    ref = both[0].summary
+    run = run_scene(small_spirals(**solver), out_dir=str(tmp_path))
+    s = run.summary
+    assert s["converged"], s["message"]
+    assert s["residual"] <= 1e-8
+    e_ref = ref["stretch_energy"] + ref["bend_energy"]
+    assert s["stretch_energy"] + s["bend_energy"] == pytest.approx(e_ref, rel=1e-6)

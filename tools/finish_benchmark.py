@@ -148,25 +148,32 @@ def _write(rows, args):
     except (OSError, StopIteration):
         pass
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows},
-              open(args.out + ".json", "w"), indent=1)
     lines = [f"# finish: dynamic vs newton ({cpu}, {os.cpu_count()} cores, {args.threads} thread(s), "
              f"recording {'on' if args.record else 'off'})", "",
              "Written by `python tools/finish_benchmark.py`.  Steps: dynamic steps (+ Newton iterations).  "
              "Shape: RMS distance of the two final shapes after the best rigid alignment / domain size.", "",
              "| scene | dynamic steps | dynamic s | newton steps + it | newton s | speed-up | energy dyn | energy newton "
-             "| p95 dyn | p95 newton | residual newton | shape diff | same branch |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| energy change | p95 dyn | p95 newton | residual newton | shape diff | same branch | same state |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     tot_d = tot_n = 0.0
     for r in rows:
         d, n = r["dynamic"], r["newton"]
         tot_d += d["wall_s"]
         tot_n += n["wall_s"]
+        de = (n["energy"] - d["energy"]) / d["energy"] if d["energy"] else math.nan
+        p_d, p_n = d["p95"] or math.nan, n["p95"] or math.nan
+        # the issue's criteria: shape within 1e-3 of the domain size, energy within 0.1 % or lower, strain
+        # p95 not higher (to the 3 digits reported), the same branch
+        same = (r.get("shape_diff", math.inf) <= 1e-3 and de <= 1e-3 and float(f"{p_n:.2e}") <= float(f"{p_d:.2e}")
+                and r.get("same_branch") is True)
+        r["same_state"] = bool(same)
         lines.append(f"| {r['scene']} | {d['steps']} | {d['wall_s']:.1f} | {n['steps']} + {n['newton_iterations']} | "
-                     f"{n['wall_s']:.1f} | {r['speedup']:.2f} | {d['energy']:.6e} | {n['energy']:.6e} | "
-                     f"{(d['p95'] or math.nan):.2e} | {(n['p95'] or math.nan):.2e} | {(n['residual'] or math.nan):.1e} | "
-                     f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} |")
+                     f"{n['wall_s']:.1f} | {r['speedup']:.2f} | {d['energy']:.6e} | {n['energy']:.6e} | {100 * de:+.3f} % | "
+                     f"{p_d:.2e} | {p_n:.2e} | {(n['residual'] or math.nan):.1e} | "
+                     f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} | {'yes' if same else 'NO'} |")
     lines += ["", f"Total wall: dynamic {tot_d:.0f} s, newton {tot_n:.0f} s, ratio {tot_d / max(tot_n, 1e-9):.2f}."]
+    json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows,
+               "total_dynamic_s": tot_d, "total_newton_s": tot_n}, open(args.out + ".json", "w"), indent=1)
     open(args.out + ".md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

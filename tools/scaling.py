@@ -10,9 +10,9 @@ defaults otherwise (``max_steps`` raised to 400,000 so that no run stops on it).
 the least-squares slope of ``log(wall)`` against ``log(triangles)``.  The edge 0.0063 cone is the
 199k-triangle mesh of ``scenes/stability/large.yaml``.
 
-**Coarse start.**  The scene is run at ``--coarse-edge``; its final shape is interpolated (linearly, on the
-coarse triangles in the reference plane; nearest coarse vertex for fine vertices outside them) onto the
-mesh at the scene's own edge, and that shape is relaxed at full actuation (``ramp_steps: 0``: the Newton
+**Coarse start.**  The scene is run at ``--coarse-edge``; then at its own edge with ``--start`` the coarse
+``final.vtu`` (``morphsim/restart.py``: interpolated linearly on the coarse triangles in the reference
+plane, nearest coarse vertex for fine vertices outside them; relaxed at full actuation, so the Newton
 finish starts from it).  The flat start at the fine edge is the reference (energy, strain, shape).
 
 Writes ``docs/scaling.md``, ``.json`` and ``.png`` (or ``docs/coarse_start.md`` / ``.json``).
@@ -41,14 +41,14 @@ def _cpu():
         return platform.processor() or platform.machine()
 
 
-def _job(raw, name, threads):
+def _job(raw, name, threads, extra=()):
     """Run ``raw`` (a scene mapping) as ``morphsim scene``; returns wall seconds, rc and the summary."""
     d = os.path.join(OUT, name)
     os.makedirs(d, exist_ok=True)
     path = os.path.join(d, "scene.yaml")
     yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
     cmd = [sys.executable, "-m", "morphsim", "scene", path, "--out", d, "--quiet", "--no-record",
-           "--threads", str(threads)]
+           "--threads", str(threads), *extra]
     t = time.perf_counter()
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - t
@@ -131,7 +131,7 @@ def scaling(args):
 
 
 def coarse_start(args):
-    """Coarse run, interpolation, fine run from it at full actuation (in a subprocess: Taichi is global)."""
+    """Coarse run, flat-start fine run, fine run from the coarse result (``--start``), each a subprocess."""
     base = yaml.safe_load(open(args.scene))
     coarse = json.loads(json.dumps(base))
     coarse["name"] = base["name"] + "_coarse"
@@ -142,30 +142,26 @@ def coarse_start(args):
     flat["name"] = base["name"] + "_flat"
     flat["output"] = {"every": 500, "record": False}
     rf = _job(flat, flat["name"], args.threads)
-    d = os.path.join(OUT, base["name"] + "_from_coarse")
-    os.makedirs(d, exist_ok=True)
-    t = time.perf_counter()
-    p = subprocess.run([sys.executable, os.path.abspath(__file__), "_fine", args.scene, rc["dir"], d,
-                        str(args.threads)], cwd=ROOT, capture_output=True, text=True)
-    wall = time.perf_counter() - t
-    try:
-        info = json.load(open(os.path.join(d, "start.json")))
-        summ = json.load(open(os.path.join(d, "summary.json")))
-    except (OSError, ValueError):
-        print(p.stdout[-2000:], p.stderr[-3000:])
-        raise
+    fine = json.loads(json.dumps(base))
+    fine["name"] = base["name"] + "_from_coarse"
+    fine["output"] = {"every": 500, "record": False}
+    rs = _job(fine, fine["name"], args.threads, ("--start", os.path.join(rc["dir"], "final.vtu")))
+    d = rs["dir"]
+    start_line = next((l for l in rs["stderr"].splitlines() if "start:" in l), "")
     import meshio
 
     sys.path.insert(0, ROOT)
     import numpy as np
 
     from morphsim.validate import shape_rms
-    a = meshio.read(os.path.join(d, "final.vtu")).points
-    b = meshio.read(os.path.join(rf["dir"], "final.vtu")).points
+    ma = meshio.read(os.path.join(d, "final.vtu"))
+    a, b = ma.points, meshio.read(os.path.join(rf["dir"], "final.vtu")).points
+    Xr, tri = ma.point_data["reference"][:, :2], ma.cells_dict["triangle"]
+    u, v = Xr[tri[:, 1]] - Xr[tri[:, 0]], Xr[tri[:, 2]] - Xr[tri[:, 0]]
+    size = math.sqrt(0.5 * np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]).sum())     # domain size: sqrt(area)
     rows = {"coarse": _row(rc, args.coarse_edge), "flat_start": _row(rf, base["mesh"]["edge"]),
-            "from_coarse": dict(_row({"wall_s": wall, "rc": p.returncode, "summary": summ}, base["mesh"]["edge"]),
-                                interpolation=info),
-            "shape_diff_vs_flat": float(shape_rms(a, b, np.ones(len(a), bool)) / 2.0)}
+            "from_coarse": dict(_row(rs, base["mesh"]["edge"]), start=start_line),
+            "shape_diff_vs_flat": float(shape_rms(a, b, np.ones(len(a), bool)) / size)}
     cpu = _cpu()
     out = os.path.join(ROOT, "docs", "coarse_start")
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, **rows},
@@ -179,51 +175,14 @@ def coarse_start(args):
         lines.append(f"| {k} | {r['edge']:g} | {r['triangles']} | {r['wall_s']:.1f} | {r['dynamic_steps']} | "
                      f"{r['newton_iterations']} | {(r['residual'] or math.nan):.1e} | {r['energy']:.7e} | "
                      f"{(r['p95'] or math.nan):.2e} | {r['converged']} |")
-    lines += ["", f"From coarse: wall includes the interpolation ({info['interp_s']:.2f} s; "
-              f"{info['outside']} fine vertices outside the coarse triangles took the nearest coarse vertex).  "
-              f"Shape difference to the flat start after the best rigid alignment: "
-              f"{rows['shape_diff_vs_flat']:.2e} of the domain size (2)."]
+    lines += ["", f"From coarse: `morphsim scene {os.path.relpath(args.scene, ROOT)} --start <coarse final.vtu>` "
+              f"(wall includes the interpolation; {start_line.replace('morphsim: ', '')}).  Shape difference to "
+              f"the flat start after the best rigid alignment: {rows['shape_diff_vs_flat']:.2e} of the domain size (sqrt(area) {size:.3g})."]
     open(out + ".md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
-def _fine(scene_path, coarse_dir, out_dir, threads):
-    """Subprocess body of :func:`coarse_start`: interpolate the coarse result and run the fine scene from it."""
-    sys.path.insert(0, ROOT)
-    import meshio
-    import numpy as np
-    from matplotlib.tri import LinearTriInterpolator, Triangulation
-    from scipy.spatial import cKDTree
-
-    from morphsim.assemble import assemble
-    from morphsim.run import run_scene
-    from morphsim.scene import load_scene
-
-    t = time.perf_counter()
-    m = meshio.read(os.path.join(coarse_dir, "final.vtu"))
-    Xc = m.point_data["reference"][:, :2]
-    xc = m.points
-    tri = Triangulation(Xc[:, 0], Xc[:, 1], m.cells_dict["triangle"])
-    scene = load_scene(scene_path)
-    scene = scene.with_overrides(solver={"ramp_steps": 0, "threads": int(threads)},
-                                 output={"record": False, "every": 500})
-    asm = assemble(scene)
-    Xf = asm.model.X
-    x0 = np.empty((len(Xf), 3))
-    for k in range(3):
-        x0[:, k] = np.ma.filled(LinearTriInterpolator(tri, xc[:, k])(Xf[:, 0], Xf[:, 1]), np.nan)
-    bad = ~np.all(np.isfinite(x0), axis=1)
-    if bad.any():
-        _, j = cKDTree(Xc).query(Xf[bad])
-        x0[bad] = xc[j]
-    info = {"interp_s": time.perf_counter() - t, "outside": int(bad.sum())}
-    json.dump(info, open(os.path.join(out_dir, "start.json"), "w"))
-    run_scene(scene, out_dir=out_dir, asm=asm, x0=x0)
-
-
 def main(argv=None):
-    if argv is None and len(sys.argv) > 1 and sys.argv[1] == "_fine":
-        return _fine(*sys.argv[2:6])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default=None, help="scene file (default: scenes/cone.yaml; spirals for --coarse-start)")
     ap.add_argument("--edges", type=float, nargs="*", default=[0.04, 0.02, 0.01, 0.0063])
