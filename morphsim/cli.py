@@ -96,7 +96,7 @@ def main(argv=None) -> int:
             size = float(asm.model.area_ref.sum()) ** 0.5
             x0, outside = interpolate_shape(start, asm.model.X, size)
             log(f"start: {args.start} ({len(start.X)} vertices) interpolated onto {len(x0)} vertices "
-                f"({outside} outside its triangles took the nearest vertex); relaxed at full actuation")
+                f"({outside} outside its triangles extrapolated from the nearest ones); relaxed at full actuation")
         res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log,
                         asm=asm, x0=x0)
     except StartError as exc:

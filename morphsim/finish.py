@@ -60,6 +60,9 @@ ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction o
 BACKTRACK = (0.5, 0.25)         # step lengths tried along a failed full step
 RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a poor full step: lam *= 1.22)
 ROUNDOFF = 64 * np.finfo(float).eps
+#: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
+HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
+        "contraction")
 
 
 @dataclass
@@ -234,7 +237,10 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 lam *= LAM_UP
             if not ok:
                 reason = "no_descent"
-                message = f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2 (residual {r:.3g})"
+                what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
+                        if not np.all(np.isfinite(H)) else
+                        f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
+                message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
             gv = g.reshape(-1)
             d = timed("solve", F.solve, -gv)
@@ -276,7 +282,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 if lam > LAM_MAX * w2:
                     reason = "no_descent"
                     message = (f"no energy decrease even with a shift of {lam / w2:.3g} omega_b^2 at iteration {it} "
-                               f"(residual {r:.3g}); the state is the best found")
+                               f"(residual {r:.3g}); the state is the best found; {HINT}")
                     break
     except KeyboardInterrupt:
         reason = "interrupted"

@@ -105,9 +105,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
     """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``."""
-    from kernels.reference import element_energies
-
     from .output import write_summary, write_vtu
+    from .terms.assembly import per_triangle_energies
     from .solver import solve
 
     out_dir = out_dir or scene.output["dir"]
@@ -166,10 +165,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             stats = {"rms": nan, "p95": nan, "max": nan}
             ev = {"strain": np.full(model.n_triangles, np.nan), "mask": np.ones(model.n_triangles, bool),
                   "summary": {"all": dict(stats), "outside": dict(stats, count=0)}}
-        es, eb = element_energies(model, x, 1.0)
-        from kernels.reference import bend_energy_per_triangle
-
-        eb_tri = bend_energy_per_triangle(model, x, 1.0)
+        es, eb_tri = per_triangle_energies(model, x, 1.0)
         pats = [asm.region_pattern(r) for r in range(len(asm.names))]
         angle = np.full(model.n_triangles, np.nan)
         cents = model.X[model.T].mean(axis=1)
@@ -194,7 +190,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             "converged": bool(result.converged) if result else False,
             "reason": result.reason if result else "error", "message": _message(result, asm),
             "residual": result.residual if result else None, "kinetic": result.kinetic if result else None,
-            "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
+            "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb_tri)),
             "dt_stable": result.dt_stable if result else None,
             "ramp_steps": result.ramp_steps if result else None,
             "fire_rescue": result.rescue if result else None, "simulated_time": result.time if result else None,

@@ -120,7 +120,7 @@ class SolveResult:
     steps: int
     time: float
     converged: bool
-    reason: str            # converged | max_steps | blowup | interrupted
+    reason: str            # converged | max_steps | ramp_too_long | blowup | interrupted | (Newton) max_iter, no_descent
     residual: float
     kinetic: float
     dt_stable: float
@@ -194,6 +194,31 @@ def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7,
     return (before, recent) if recent > factor * before else None
 
 
+def sliver_aspects(model: Model) -> tuple:
+    """``(programmed, flat)``: the largest longest-edge / height ratio of the triangles at s = 1 and s = 0."""
+    from .model import triangle_areas_from_lengths
+
+    def aspect(L):
+        return float(np.max(np.max(L, axis=1) ** 2 / (2.0 * np.maximum(triangle_areas_from_lengths(L), 1e-300))))
+
+    return aspect(model.rest_lengths(1.0)), aspect(model.rest_lengths(0.0))
+
+
+#: the programmed metric makes slivers when its largest aspect ratio exceeds this multiple of the flat mesh's
+SLIVER_FACTOR = 10.0
+
+
+def ramp_too_long_message(model: Model, ramp: int, dt: float, max_steps: int, aspects: tuple) -> str:
+    """What to tell the user when the automatic ramp alone needs more steps than ``max_steps`` because the
+    programmed metric turns triangles into slivers (their bending stiffness ~ 1 / height^2 sets the step)."""
+    a1, a0 = aspects
+    return (f"the automatic ramp needs {ramp} steps at the stable step {dt:.3g}, more than solver.max_steps "
+            f"({max_steps}): the programmed metric makes slivers of some triangles (longest edge / height up to "
+            f"{a1:.3g}, against {a0:.3g} in the flat mesh), and their bending stiffness sets the step.  This "
+            "mesh cannot carry such a contraction: use a milder one (lambda_par closer to 1), or set "
+            "solver.ramp_steps and raise solver.max_steps to run it anyway")
+
+
 def max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp=None) -> str:
     """What to tell the user when the step limit is reached: stalled (more steps will not help) or
     still falling (raise the limit)."""
@@ -240,6 +265,15 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
+    aspects = sliver_aspects(model) if settings["ramp_steps"] == "auto" and ramp > max_steps else (0.0, 1.0)
+    if aspects[0] > SLIVER_FACTOR * aspects[1]:
+        # measured: lambda_par 0.3 on an off-centre spiral, edge 0.04 (aspect 1.35e3 against 3.46 flat) asked for
+        # a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then reported "still falling; raise max_steps"
+        msg = ramp_too_long_message(model, ramp, dt_max, max_steps, aspects)
+        backend.set_state(x, np.zeros_like(x))
+        return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
+                           residual=math.inf, kinetic=0.0, dt_stable=dt_stable, wall_s=0.0, ramp_steps=ramp,
+                           message=msg, phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
     good_x = x.copy()
     t_sim = 0.0

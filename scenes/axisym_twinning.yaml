@@ -26,5 +26,10 @@ patterns:
 interfaces:
   - {between: [A, B], family: bisector, through: [0.0, 0.0]}
 regions: {A: [0.8, 0.0], B: [-0.8, 0.0]}
-solver: {backend: taichi, precision: f64, ramp_steps: 6000}
+# With the Newton finish the dynamic phase must also carry on past the ramp before the hand-over: Newton
+# from the ramp's end (or 3000 steps later) converges to a strict local minimum 3.8 % higher in energy
+# (1.4656e-6, Hessian eigenvalues >= 1.2 omega_b^2 beyond the rigid modes), while FIRE keeps moving, through a
+# region of negative curvature, to the both-peaks state; finish_after 10000 (or 20000) lands on it
+# (energy 1.40992e-6, the dynamic run's state polished; p95 2.57e-3).
+solver: {backend: taichi, precision: f64, ramp_steps: 6000, finish_after: 10000}
 output: {every: 200, record: true}

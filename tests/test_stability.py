@@ -163,3 +163,21 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}
     _judge_strain(summ, scene)
     assert summ["strain_ok"] is True and summ["message"] == ""
+
+
+def test_a_ramp_longer_than_the_step_limit_stops_at_once_and_says_why(tmp_path):
+    """lambda_par 0.3 on the off-centre spiral of extreme_nh_0.45.yaml: the programmed metric turns some
+    triangles into slivers (longest edge / height ~1e3), the stable step drops to ~1e-7 and the automatic
+    ramp asks for ~2e7 steps.  The run stops before stepping (it used to spend its 60000 steps at s = 0.003
+    and report 'still falling; raise max_steps') with a message naming the cause and what to change."""
+    from morphsim.scene import load_scene
+
+    raw = yaml.safe_load(open(os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml")))
+    raw["material"] = {"lambda_par": 0.3, "thickness": 0.01}
+    raw["model"] = {"stretch": "springs"}
+    raw["output"] = {"every": 500, "record": False, "vtu": False}
+    res = run_scene(parse_scene(raw), out_dir=str(tmp_path), record=False)
+    s = res.summary
+    assert not s["converged"] and s["reason"] == "ramp_too_long" and s["steps"] == 0
+    assert s["ramp_steps"] > s["steps"] and "solver.max_steps" in s["message"] and "slivers" in s["message"]
+    assert "solver.ramp_steps" in s["message"]

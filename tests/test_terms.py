@@ -143,3 +143,18 @@ def test_neo_hookean_state_bound_grows_under_compression():
     squeezed = neo_hookean.state_stiffness_rows(model, 0.5 * x, 0.0)
     np.testing.assert_allclose(at_rest, rest, rtol=1e-10)
     assert squeezed.max() > 8 * rest.max()
+
+
+@pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
+def test_per_triangle_energies_match_the_reference_split(stretch):
+    """The output fields (run.py) come from the terms: per-triangle stretch and half of each hinge's energy
+    on each of its triangles, against kernels/reference.py's own split (the same sums: round-off)."""
+    from kernels import reference as R
+
+    model = random_model(stretch)
+    x = random_config(model)
+    es, eb = assembly.per_triangle_energies(model, x, 0.7)
+    rs, rb_h = R.element_energies(model, x, 0.7)
+    np.testing.assert_allclose(es, rs, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(eb, R.bend_energy_per_triangle(model, x, 0.7), rtol=1e-12, atol=1e-300)
+    assert np.sum(eb) == pytest.approx(np.sum(rb_h), rel=1e-12)

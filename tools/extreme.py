@@ -34,13 +34,14 @@ def main(argv=None):
     ap.add_argument("--stretch", nargs="*", default=["springs", "neo_hookean"])
     ap.add_argument("--edge", type=float, default=0.04)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--tag", default="", help="suffix of the output names (docs/extreme<tag>.md)")
     args = ap.parse_args(argv)
     base = yaml.safe_load(open(BASE))
     rows = []
     for stretch in args.stretch:
         for lam in args.lam:
             for h in args.h:
-                name = f"{stretch}_lam{lam:g}_h{h:g}"
+                name = f"{stretch}_lam{lam:g}_h{h:g}_e{args.edge:g}"
                 raw = json.loads(json.dumps(base))
                 raw["name"] = "extreme_" + name.replace(".", "p")
                 raw["material"] = {"lambda_par": lam, "thickness": h}
@@ -70,7 +71,7 @@ def main(argv=None):
                 rows.append(row)
                 print(f"{name}: rc {row['rc']} {row['reason']} p95 {row['p95']} ok {row['strain_ok']} "
                       f"{wall:.1f} s", flush=True)
-    out = os.path.join(ROOT, "docs", "extreme")
+    out = os.path.join(ROOT, "docs", "extreme" + args.tag)
     json.dump({"rows": rows}, open(out + ".json", "w"), indent=1)
     lines = ["# Extreme contraction with the default solver", "",
              "Written by `python tools/extreme.py`: an off-centre log-spiral (alpha 1) in an ellipse, mesh edge "

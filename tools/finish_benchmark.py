@@ -73,6 +73,28 @@ def _compare(out_a, out_b):
     return {"shape_diff": shape_rms(xa, xb) / size, "size": size}
 
 
+def _polish(scene_path, dyn_out, new_out, size):
+    """Newton (``morphsim.finish``, NumPy energies) from the dynamic run's final state: the minimum that state
+    was creeping towards.  Its distance to the default run's result tells whether both paths reached the
+    same minimum (the dynamic run stops at its force tolerance while still creeping)."""
+    import meshio
+    import numpy as np
+
+    from morphsim.assemble import assemble
+    from morphsim.finish import newton
+    from morphsim.scene import load_scene
+    from morphsim.terms import assembly
+    from morphsim.validate import shape_rms
+
+    model = assemble(load_scene(scene_path)).model
+    xd = np.asarray(meshio.read(os.path.join(dyn_out, "final.vtu")).points, dtype=np.float64)
+    xn = np.asarray(meshio.read(os.path.join(new_out, "final.vtu")).points, dtype=np.float64)
+    nr = newton(model, xd, 1.0)
+    return {"polished_iterations": nr.iterations, "polished_converged": nr.converged,
+            "polished_energy": nr.energy, "newton_energy_terms": assembly.energy(model, xn, 1.0),
+            "polished_shape_diff": shape_rms(xn, nr.x) / size}
+
+
 def _branch(out, centers):
     import meshio
     import numpy as np
@@ -133,7 +155,13 @@ def main(argv=None):
             pats = {k: make_pattern(v) for k, v in scene.patterns.items()}
             centers = [c for _, c in centres_inside(pats, list(pats), make_domain(scene.domain))]
             ba, bb = _branch(new_out, centers), _branch(dyn_out, centers)
-            row["same_branch"] = all((a > 0) == (b > 0) for a, b in zip(ba, bb))
+            # a centre is up (+1) or down (-1) when it stands more than one thickness off the sheet's mean
+            # plane, else flat (0): the flat patterns leave their centres within ~0.5 h of it
+            h = scene.material.thickness
+            cls = lambda z: 0 if abs(z) <= h else (1 if z > 0 else -1)      # noqa: E731
+            row["centre_heights"] = {"newton": ba, "dynamic": bb}
+            row["same_branch"] = all(cls(a) == cls(b) for a, b in zip(ba, bb))
+            row.update(_polish(path, dyn_out, new_out, row["size"]))
         except Exception as exc:          # a failed run has no final.vtu: the row says so
             row["compare_error"] = str(exc)
         row["speedup"] = row["dynamic"]["wall_s"] / row["newton"]["wall_s"]
@@ -153,8 +181,9 @@ def _write(rows, args):
              "Written by `python tools/finish_benchmark.py`.  Steps: dynamic steps (+ Newton iterations).  "
              "Shape: RMS distance of the two final shapes after the best rigid alignment / domain size.", "",
              "| scene | dynamic steps | dynamic s | newton steps + it | newton s | speed-up | energy dyn | energy newton "
-             "| energy change | p95 dyn | p95 newton | residual newton | shape diff | same branch | same state |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| energy change | p95 dyn | p95 newton | residual newton | shape diff | same branch | same state "
+             "| dynamic polished: it, energy change, shape diff | same minimum |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     tot_d = tot_n = 0.0
     for r in rows:
         d, n = r["dynamic"], r["newton"]
@@ -167,11 +196,22 @@ def _write(rows, args):
         same = (r.get("shape_diff", math.inf) <= 1e-3 and de <= 1e-3 and float(f"{p_n:.2e}") <= float(f"{p_d:.2e}")
                 and r.get("same_branch") is True)
         r["same_state"] = bool(same)
+        pe = ((r["newton_energy_terms"] - r["polished_energy"]) / r["polished_energy"]
+              if r.get("polished_energy") else math.nan)
+        same_min = r.get("polished_shape_diff", math.inf) <= 1e-3 and abs(pe) <= 1e-3
+        r["same_minimum"] = bool(same_min)
         lines.append(f"| {r['scene']} | {d['steps']} | {d['wall_s']:.1f} | {n['steps']} + {n['newton_iterations']} | "
                      f"{n['wall_s']:.1f} | {r['speedup']:.2f} | {d['energy']:.6e} | {n['energy']:.6e} | {100 * de:+.3f} % | "
                      f"{p_d:.2e} | {p_n:.2e} | {(n['residual'] or math.nan):.1e} | "
-                     f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} | {'yes' if same else 'NO'} |")
-    lines += ["", f"Total wall: dynamic {tot_d:.0f} s, newton {tot_n:.0f} s, ratio {tot_d / max(tot_n, 1e-9):.2f}."]
+                     f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} | {'yes' if same else 'NO'} | "
+                     f"{r.get('polished_iterations', '?')}, {100 * pe:+.4f} %, {r.get('polished_shape_diff', math.nan):.1e} | "
+                     f"{'yes' if same_min else 'NO'} |")
+    lines += ["", f"Total wall: dynamic {tot_d:.0f} s, newton {tot_n:.0f} s, ratio {tot_d / max(tot_n, 1e-9):.2f}.", "",
+              "Same state: the issue's test against the dynamic run as it stops (shape within 1e-3 of the domain size, "
+              "energy at most 0.1 % higher, strain p95 not higher, same branch).  Same minimum: the dynamic run's final "
+              "state polished by Newton (it stops at its force tolerance while still creeping) against the default "
+              "run: shape within 1e-3, energy within 0.1 %.  A centre's branch is up / down when it stands more than "
+              "one thickness off the sheet's mean plane, else flat."]
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows,
                "total_dynamic_s": tot_d, "total_newton_s": tot_n}, open(args.out + ".json", "w"), indent=1)
     open(args.out + ".md", "w").write("\n".join(lines) + "\n")

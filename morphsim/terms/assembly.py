@@ -10,7 +10,7 @@ import scipy.sparse as sp
 
 from . import active
 
-__all__ = ["energy", "element_energies", "gradient", "HessianPattern"]
+__all__ = ["energy", "element_energies", "per_triangle_energies", "gradient", "HessianPattern"]
 
 
 def _name(term) -> str:
@@ -20,6 +20,20 @@ def _name(term) -> str:
 def element_energies(model, x, s):
     """``{term name: per-element energies}`` for the terms the model uses."""
     return {_name(t): t.energy(model, x, s) for t in active(model)}
+
+
+def per_triangle_energies(model, x, s):
+    """``(stretch (m,), bend (m,))`` per triangle: the membrane terms' own per-triangle energies, and each
+    hinge's bending energy split half to each of its two triangles (``model.hinge_tris``)."""
+    stretch = np.zeros(model.n_triangles)
+    bend = np.zeros(model.n_triangles)
+    for name, e in element_energies(model, x, s).items():
+        if name == "hinge":
+            bend += np.bincount(model.hinge_tris.reshape(-1), weights=np.repeat(0.5 * e, 2),
+                                minlength=model.n_triangles)
+        else:
+            stretch += e
+    return stretch, bend
 
 
 def energy(model, x, s) -> float:
