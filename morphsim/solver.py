@@ -11,12 +11,11 @@ decides everything else from the five scalars each step returns.
   actuation compresses it, or it wrinkles at the mesh scale and stalls.  Measured (FIRE, dt_safety
   1.2): ramps of 0.022-0.032 periods stall (h = 0.001 at edge 0.04, h = 0.005 at edge 0.02), 0.056-0.097
   converge (h = 0.01 and 0.005 at edge 0.02); thinner sheets have longer periods (``T_bend ~ 1 / h``).
-  With the Newton finish (``finish: newton``) the ramp only has to carry the sheet onto its branch:
-  ``RAMP_PERIODS_NEWTON`` periods, at least ``MIN_RAMP_STEPS_NEWTON`` steps.  Measured on spirals.yaml
-  (flat start, Newton from the ramp's end; the same final energy every time): ramps of 0 / 400 / 1000 /
-  1800 / 3666 steps (0.1 periods) took 78 / 62 / 51 / 53 / 48 Newton iterations; an iteration costs about
-  as much as 100 steps there, so a tenth of a period spent 2666 steps to save 3 iterations.  0.05 periods
-  stays above the 0.022-0.032 that stalled the dynamic path.
+  The Newton finish uses the same ramp.  Measured: on spirals.yaml ramps of 0 / 400 / 1000 / 1800 / 3666
+  steps (0.1 periods) took 78 / 62 / 51 / 53 / 48 Newton iterations to the same minimum (a shorter ramp
+  would save ~4 s there), but the thin sheet of scenes/stability/thin.yaml (h = 0.001) lands in metastable
+  states after shorter ramps: energy 3.88e-8 after 0.05 periods and 2.33e-8 after 0.03, against 1.135e-8
+  after 0.1 (the dynamic path's 1.137e-8): the ramp must let the sheet lift out of plane, whatever finishes.
 * **Time step.**  ``stable_dt(model)`` bounds the largest eigenvalue of ``M^-1 K`` per vertex by
   Gershgorin's theorem (spring axial stiffness ``spring_c / L^2``; hinge stiffness ``2 w grad(theta)
   grad(theta)^T`` with ``|grad theta|`` from the triangle heights) and returns ``2 / omega_max``;
@@ -150,8 +149,6 @@ RESCUE_KINETIC = 2e-4
 RESCUE_RESIDUAL = 1e-2
 RESCUE_MIN_LOGS = 20            # logged frames at s = 1 before a stall is judged
 RAMP_PERIODS = 0.1
-RAMP_PERIODS_NEWTON = 0.05
-MIN_RAMP_STEPS_NEWTON = 1000
 
 
 def _bending_omega(model: Model) -> float:
@@ -172,12 +169,10 @@ def viscous_gamma(model: Model, settings: dict) -> float:
     return settings["viscous"] if settings["viscous"] is not None else 2.0 * _bending_omega(model)
 
 
-def auto_ramp_steps(model: Model, dt: float, finish: str = "dynamic") -> int:
+def auto_ramp_steps(model: Model, dt: float) -> int:
     """Ramp length for ``ramp_steps: auto``: ``RAMP_PERIODS`` slowest bending periods at step ``dt``, at
-    least ``MIN_RAMP_STEPS`` (``finish: dynamic``); ``RAMP_PERIODS_NEWTON``, at least
-    ``MIN_RAMP_STEPS_NEWTON`` before the Newton finish."""
-    periods, floor = (RAMP_PERIODS_NEWTON, MIN_RAMP_STEPS_NEWTON) if finish == "newton" else (RAMP_PERIODS, MIN_RAMP_STEPS)
-    return max(floor, int(math.ceil(periods * bending_period(model) / dt)))
+    least ``MIN_RAMP_STEPS``."""
+    return max(MIN_RAMP_STEPS, int(math.ceil(RAMP_PERIODS * bending_period(model) / dt)))
 
 
 def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7,
@@ -248,8 +243,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
     damping = settings["damping"]
     finish = settings.get("finish", "dynamic")
-    ramp = (auto_ramp_steps(model, dt_max, finish) if settings["ramp_steps"] == "auto"
-            else int(settings["ramp_steps"]))
+    ramp = auto_ramp_steps(model, dt_max) if settings["ramp_steps"] == "auto" else int(settings["ramp_steps"])
     max_steps = int(settings["max_steps"])
     tol_f = settings["tol_force"]
     tol_k = settings["tol_kinetic"]

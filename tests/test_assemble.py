@@ -97,6 +97,3 @@ def test_auto_ramp_follows_the_slowest_bending_period():
     n = auto_ramp_steps(thin.model, dt)
     assert n == math.ceil(0.1 * bending_period(thin.model) / dt) and n > 2000
     assert auto_ramp_steps(thick.model, 1.0) == 2000             # floor
-    # before the Newton finish: half as many periods, floor 1000
-    assert auto_ramp_steps(thin.model, dt, "newton") == max(1000, math.ceil(0.05 * bending_period(thin.model) / dt))
-    assert auto_ramp_steps(thick.model, 1.0, "newton") == 1000
