@@ -47,7 +47,7 @@ import numpy as np
 from ._quiet import quiet_fds
 from .terms import assembly
 
-__all__ = ["NewtonResult", "newton", "Factor", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER"]
+__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
 MAX_ITER = 200
@@ -128,6 +128,12 @@ class Factor:
         B = self._matrix(np.array(b, dtype=float))
         cholmod.solve(self._F, B)
         return np.array(B, dtype=float).ravel()
+
+
+def force_residual(g: np.ndarray, force_scale: float) -> float:
+    """The residual of the solver and the finish: the largest vertex force ``|g_i|`` of an (n, 3) gradient or
+    force array, over ``force_scale`` (``mu h edge``, ``solver.scales(model)["force"]``)."""
+    return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / force_scale
 
 
 class NumpyEnergy:
@@ -212,10 +218,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     H = Hm = None
     it = 0
 
-    def resid(g):
-        return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / sc["force"]
-
-    r = resid(g)
+    r = force_residual(g, sc["force"])
     try:
         while it < max_iter:
             if r < tol:
@@ -261,7 +264,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 dE = Et - E
                 x, E = xt, Et
                 g = timed("energy", ev.gradient, x, s) if gt is None else gt
-                r = resid(g)
+                r = force_residual(g, sc["force"])
                 H = None
                 if alpha < 1.0:
                     counts["backtracked"] += 1

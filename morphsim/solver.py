@@ -259,15 +259,16 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
-    aspects = sliver_aspects(model) if settings["ramp_steps"] == "auto" and ramp > max_steps else (0.0, 1.0)
-    if aspects[0] > SLIVER_FACTOR * aspects[1]:
-        # measured: lambda_par 0.3 on an off-centre spiral, edge 0.04 (aspect 1.35e3 against 3.46 flat) asked for
-        # a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then reported "still falling; raise max_steps"
-        msg = ramp_too_long_message(model, ramp, dt_max, max_steps, aspects)
-        backend.set_state(x, np.zeros_like(x))
-        return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
-                           residual=math.inf, kinetic=0.0, dt_stable=dt_stable, wall_s=0.0, ramp_steps=ramp,
-                           message=msg, phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
+    if settings["ramp_steps"] == "auto" and ramp > max_steps:
+        aspects = sliver_aspects(model)
+        if aspects[0] > SLIVER_FACTOR * aspects[1]:
+            # measured: lambda_par 0.3 on an off-centre spiral, edge 0.04 (aspect 1.35e3 against 3.46 flat) asked
+            # for a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then said "still falling; raise max_steps"
+            backend.set_state(x, np.zeros_like(x))
+            return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
+                               residual=math.inf, kinetic=0.0, dt_stable=dt_stable, wall_s=0.0, ramp_steps=ramp,
+                               message=ramp_too_long_message(model, ramp, dt_max, max_steps, aspects),
+                               phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
     good_x = x.copy()
     t_sim = 0.0
@@ -383,7 +384,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress):
     """The second-order finish (``morphsim.finish.newton``) from the dynamic phase's state; observers see
     one frame per accepted iteration (``phase = "newton"``, steps counted on from the dynamic phase)."""
-    from .finish import BackendEnergy, NumpyEnergy, newton
+    from .finish import BackendEnergy, NumpyEnergy, force_residual, newton
     from .terms import assembly
 
     sc = scales(model)
@@ -403,10 +404,8 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
                 energy=ev)
     backend.set_state(nr.x, np.zeros_like(nr.x))
     # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
-    f = backend.forces(1.0)
-    backend_residual = float(np.sqrt(np.max(np.sum(f * f, axis=1)))) / sc["force"]
-    g = assembly.gradient(model, nr.x, 1.0)
-    terms_residual = float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / sc["force"]
+    backend_residual = force_residual(backend.forces(1.0), sc["force"])
+    terms_residual = force_residual(assembly.gradient(model, nr.x, 1.0), sc["force"])
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,

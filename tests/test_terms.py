@@ -25,6 +25,18 @@ def _sample(k, count=12):
     return range(0, k, max(1, k // count))
 
 
+def _central_differences(fun, x, el):
+    """``(i, a, j, d fun[i] / d x[el[i, a], j])`` by central differences (step H_FD) for a sample of the
+    elements ``i``, each corner ``a`` and coordinate ``j``; ``fun(x)`` returns per-element values."""
+    for i in _sample(len(el)):
+        for a in range(el.shape[1]):
+            for j in range(3):
+                xp, xm = x.copy(), x.copy()
+                xp[el[i, a], j] += H_FD
+                xm[el[i, a], j] -= H_FD
+                yield i, a, j, (fun(xp)[i] - fun(xm)[i]) / (2 * H_FD)
+
+
 @pytest.mark.parametrize("stretch,term", _pairs())
 @pytest.mark.parametrize("s", [0.0, 0.6, 1.0])
 def test_gradient_matches_energy_differences(stretch, term, s):
@@ -32,14 +44,8 @@ def test_gradient_matches_energy_differences(stretch, term, s):
     x = random_config(model)
     el = term.elements(model)
     g = term.gradient(model, x, s)
-    for i in _sample(len(el)):
-        for a in range(el.shape[1]):
-            for j in range(3):
-                xp, xm = x.copy(), x.copy()
-                xp[el[i, a], j] += H_FD
-                xm[el[i, a], j] -= H_FD
-                fd = (term.energy(model, xp, s)[i] - term.energy(model, xm, s)[i]) / (2 * H_FD)
-                assert abs(fd - g[i, a, j]) <= REL * np.abs(g[i]).max()
+    for i, a, j, fd in _central_differences(lambda y: term.energy(model, y, s), x, el):
+        assert abs(fd - g[i, a, j]) <= REL * np.abs(g[i]).max()
 
 
 @pytest.mark.parametrize("stretch,term", _pairs())
@@ -49,15 +55,8 @@ def test_hessian_matches_gradient_differences(stretch, term, s):
     x = random_config(model)
     el = term.elements(model)
     H = term.hessian(model, x, s)
-    for i in _sample(len(el)):
-        scale = np.abs(H[i]).max()
-        for a in range(el.shape[1]):
-            for j in range(3):
-                xp, xm = x.copy(), x.copy()
-                xp[el[i, a], j] += H_FD
-                xm[el[i, a], j] -= H_FD
-                col = (term.gradient(model, xp, s)[i] - term.gradient(model, xm, s)[i]).reshape(-1) / (2 * H_FD)
-                np.testing.assert_allclose(col, H[i][:, 3 * a + j], rtol=0, atol=REL * scale)
+    for i, a, j, fd in _central_differences(lambda y: term.gradient(model, y, s), x, el):
+        np.testing.assert_allclose(fd.reshape(-1), H[i][:, 3 * a + j], rtol=0, atol=REL * np.abs(H[i]).max())
 
 
 def test_hinge_angle_hessian_matches_differences_of_the_angle_gradient():

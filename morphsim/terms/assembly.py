@@ -108,18 +108,15 @@ class HessianPattern:
         formulas; exact Hessians only), the other terms from NumPy."""
         from . import compiled as cmp
         out = np.zeros(len(self.indices))
-        numpy_terms = []
         for t in self.terms:
             if compiled and not project and cmp.available(_name(t)):
                 if self._kernels is None:
                     self._kernels = cmp.HessianKernels(self.model, self.slot, self.offsets)
                 self._kernels.add(_name(t), x, s, out)
             else:
-                numpy_terms.append(t)
-        for t in numpy_terms:
-            a = self.offsets[_name(t)]
-            vals = t.hessian(self.model, x, s, project=project).reshape(-1)
-            out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+                a = self.offsets[_name(t)]
+                vals = t.hessian(self.model, x, s, project=project).reshape(-1)
+                out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
         return out
 
     def matrix(self, data) -> sp.csr_matrix:

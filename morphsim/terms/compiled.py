@@ -18,6 +18,8 @@ Warp's CPU backend runs a kernel on one thread, so the scatter's ``atomic_add`` 
 (deterministic).  The neo-Hookean membrane has no kernel here (its NumPy Hessian is used).
 """
 # no ``from __future__ import annotations``: Warp evaluates the annotations
+from typing import Any
+
 import numpy as np
 
 __all__ = ["available", "HessianKernels"]
@@ -79,7 +81,8 @@ def _build():
         add_block(data, slot, base + (3 * b) * 9 + 3 * a, 9, K, f64(-1.0))
 
     @func
-    def corner_select(c: int, v0: vec3, v1: vec3, v2: vec3, v3: vec3) -> vec3:
+    def select4(c: int, v0: Any, v1: Any, v2: Any, v3: Any):
+        # the argument of corner c (one generic function for vectors and matrices)
         r = v3
         if c == 0:
             r = v0
@@ -87,17 +90,6 @@ def _build():
             r = v1
         elif c == 2:
             r = v2
-        return r
-
-    @func
-    def mat_select(c: int, m0: mat33, m1: mat33, m2: mat33, m3: mat33) -> mat33:
-        r = m3
-        if c == 0:
-            r = m0
-        elif c == 1:
-            r = m1
-        elif c == 2:
-            r = m2
         return r
 
     @kernel
@@ -136,10 +128,10 @@ def _build():
         Sb = wp.skew(b)
         Z = mat33()
         zv = vec3()
-        dN1 = mat_select(c, Sa - Se, -Sa, Se, Z)
-        dN2 = mat_select(c, -Sb, Sb + Se, Z, -Se)
+        dN1 = select4(c, Sa - Se, -Sa, Se, Z)
+        dN2 = select4(c, -Sb, Sb + Se, Z, -Se)
         ehat = e / le
-        dle = corner_select(c, -ehat, ehat, zv, zv)
+        dle = select4(c, -ehat, ehat, zv, zv)
         I = wp.identity(n=3, dtype=f64)
         P1 = (I - (f64(2.0) / n1sq) * wp.outer(N1, N1)) / n1sq
         P2 = (I - (f64(2.0) / n2sq) * wp.outer(N2, N2)) / n2sq
@@ -148,9 +140,9 @@ def _build():
         dg2 = -wp.outer(u1, dle) - le * (P1 * dN1)
         dg3 = -wp.outer(u2, dle) - le * (P2 * dN2)
         inv = one / le2
-        da2 = corner_select(c, (-e - a) * inv + (f64(2.0) * a2 * inv) * e, a * inv - (f64(2.0) * a2 * inv) * e,
+        da2 = select4(c, (-e - a) * inv + (f64(2.0) * a2 * inv) * e, a * inv - (f64(2.0) * a2 * inv) * e,
                             e * inv, zv)
-        da3 = corner_select(c, (-e - cc) * inv + (f64(2.0) * a3 * inv) * e, cc * inv - (f64(2.0) * a3 * inv) * e,
+        da3 = select4(c, (-e - cc) * inv + (f64(2.0) * a3 * inv) * e, cc * inv - (f64(2.0) * a3 * inv) * e,
                             zv, e * inv)
         jac[h, 0, c] = wp.outer(g2, da2) - (one - a2) * dg2 + wp.outer(g3, da3) - (one - a3) * dg3
         jac[h, 1, c] = -wp.outer(g2, da2) - a2 * dg2 - wp.outer(g3, da3) - a3 * dg3
