@@ -113,7 +113,13 @@ def main(argv=None) -> int:
           f"{s['steps']} steps, {s['wall_s']:.1f} s wall ({s['backend']}, {s['device']}, {s['precision']}); "
           f"{s['vertices']} vertices, {s['triangles']} triangles")
     ph = s.get("phases") or {}
-    if "newton" in ph:
+    if "coarse" in ph:
+        c, cn, nw = ph["coarse"], ph.get("coarse_newton") or {}, ph["newton"]
+        print(f"  phases: on a coarse mesh (edge {c['edge']:g}, {c['triangles']} triangles) dynamic "
+              f"{ph['dynamic']['steps']} steps ({ph['dynamic']['wall_s']:.1f} s) and Newton {cn.get('iterations', 0)} "
+              f"iterations ({cn.get('wall_s', 0.0):.1f} s); on the scene's mesh Newton {nw['iterations']} iterations "
+              f"({nw['wall_s']:.1f} s, {nw['factorisations']} factorisations)")
+    elif "newton" in ph:
         nw = ph["newton"]
         print(f"  phases: dynamic {ph['dynamic']['steps']} steps ({ph['dynamic']['wall_s']:.1f} s), Newton "
               f"{nw['iterations']} iterations ({nw['wall_s']:.1f} s, {nw['factorisations']} factorisations)")

@@ -1,6 +1,7 @@
-"""Rerun recording of a run: the sheet mesh (triangles static, positions per frame, coloured by strain),
-the interface curves, and scalar series, streamed to an ``.rrd`` file with a default blueprint
-(3D view beside the plots).  rerun is imported only when a recording is asked for.
+"""Rerun recording of a run: the sheet mesh (positions per frame, coloured by strain; its triangles logged
+with the first frame and again when the mesh changes: a coarse ramp hands over to the scene's mesh), the
+interface curves, and scalar series, streamed to an ``.rrd`` file with a default blueprint (3D view beside
+the plots).  rerun is imported only when a recording is asked for.
 
 Timelines: ``step`` (sequence) and ``time`` (simulated time, as a duration in the scene's time unit
 sqrt(density / mu) * length).
@@ -36,7 +37,7 @@ class Recorder:
         self.rr = rr
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         self.path = path
-        self.rec = rr.RecordingStream(f"morphsim/{name}")
+        self.rec = rr.RecordingStream(f"morphsim-{name}")       # no slash: rerun 0.41 wants an entry name
         blueprint = rrb.Blueprint(
             rrb.Horizontal(
                 rrb.Spatial3DView(origin="/world", name="sheet"),
@@ -50,12 +51,16 @@ class Recorder:
             collapse_panels=True,
         )
         self.rec.save(path, default_blueprint=blueprint)
-        self.rec.log("world/sheet", rr.Mesh3D.from_fields(triangle_indices=np.asarray(triangles, np.uint32)),
-                     static=True)
         if reference is not None:
             self.rec.log("reference/plane", rr.Points2D(np.asarray(reference)[:, :2], radii=0.002), static=True)
-        self.T = np.asarray(triangles)
+        self.set_mesh(triangles)
         self.n_interfaces = len(interfaces_3d)
+
+    def set_mesh(self, triangles: np.ndarray):
+        """The triangles of the frames from the next one on (logged on the timeline with that frame, so
+        the viewer shows each frame on its own mesh)."""
+        self.T = np.asarray(triangles)
+        self._new_mesh = True
 
     def log_frame(self, step: int, time: float, x: np.ndarray, strain_tri: Optional[np.ndarray],
                   scalars: dict, interfaces_3d: Sequence[np.ndarray] = ()):
@@ -68,8 +73,10 @@ class Recorder:
             acc = np.bincount(self.T.reshape(-1), weights=np.repeat(strain_tri, 3), minlength=n)
             cnt = np.maximum(np.bincount(self.T.reshape(-1), minlength=n), 1)
             colors = strain_colors(acc / cnt)
+        fields = {"triangle_indices": np.asarray(self.T, np.uint32)} if self._new_mesh else {}
+        self._new_mesh = False
         self.rec.log("world/sheet", rr.Mesh3D.from_fields(vertex_positions=np.asarray(x, np.float32),
-                                                          vertex_colors=colors))
+                                                          vertex_colors=colors, **fields))
         if interfaces_3d:
             self.rec.log("world/interfaces", rr.LineStrips3D([np.asarray(c, np.float32) for c in interfaces_3d],
                                                              radii=0.004, colors=[255, 60, 60]))

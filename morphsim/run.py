@@ -101,10 +101,93 @@ def _judge_strain(summary: dict, scene: Scene) -> None:
         summary["message"] = f"{summary['message']} {note}".strip()
 
 
+def _observer(asm: Assembly, recorder, energies: Callable):
+    """A recording observer for frames on ``asm``'s mesh; ``energies(s)``: (stretch, bend) when the frame
+    does not carry them."""
+
+    def observe(fr):
+        ev = evaluate(asm, fr.x, fr.s)
+        # Newton frames carry their energies (the backend holds another state during the finish)
+        se, be = fr.energies if fr.energies is not None else energies(fr.s)
+        summ = ev["summary"]
+        fr.strain_p95 = summ["outside"]["p95"]         # for the progress display of the same frame
+        recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
+                           {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
+                            "bend_energy": be, "strain_rms": summ["outside"]["rms"],
+                            "strain_p95": summ["outside"]["p95"], "s": fr.s,
+                            "phase": 1.0 if fr.phase == "newton" else 0.0},
+                           _interface_polylines_3d(asm, fr.x))
+    return observe
+
+
+def _progress_on(asm: Assembly, progress: Optional[Callable]):
+    """``progress`` with the frame's strain p95 filled in (evaluated on ``asm``'s mesh)."""
+    if progress is None:
+        return None
+
+    def with_strain(fr):
+        if not np.isfinite(fr.strain_p95):
+            fr.strain_p95 = evaluate(asm, fr.x, fr.s)["summary"]["outside"]["p95"]
+        progress(fr)
+    return with_strain
+
+
+def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, log):
+    """Ramp and Newton on a mesh of edge ``edge_c`` (:mod:`morphsim.coarse`), then Newton on ``asm``'s mesh
+    from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
+    level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
+    then runs the single-level path)."""
+    from .coarse import carry_shape, coarse_scene
+    from .solver import SolveResult, finish_only, solve
+
+    t = time.perf_counter()
+    asm_c = assemble(coarse_scene(scene, edge_c))
+    mc = asm_c.model
+    backend, setup_s = make_backend(mc, scene.solver)
+    log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
+        f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
+    obs = []
+    if recorder is not None:
+        recorder.set_mesh(mc.T)
+        obs = [_observer(asm_c, recorder, backend.energies)]
+    rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"], observers=obs,
+               progress=_progress_on(asm_c, progress))
+    if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
+        rc.x = carry_shape(mc, rc.x, asm.model)[0]
+        rc.phases["dynamic"]["mesh"] = "coarse"
+        return rc, backend, setup_s, ""
+    if not rc.converged:
+        return None, backend, setup_s, (f"the ramp on the coarse mesh (edge {edge_c:g}) stopped ({rc.reason}: "
+                                        f"{rc.message}); ramped again on the scene's mesh")
+    x0, outside = carry_shape(mc, rc.x, asm.model)
+    coarse_s = time.perf_counter() - t
+    if recorder is not None:
+        recorder.set_mesh(asm.model.T)
+    last = rc.steps + rc.phases.get("newton", {}).get("iterations", 0)
+    obs = [_observer(asm, recorder, None)] if recorder is not None else []
+    rf = finish_only(asm.model, scene.solver, x0, observers=obs, progress=_progress_on(asm, progress),
+                     step0=last, t0=rc.time)
+    if not rf.converged and rf.reason != "interrupted":
+        return None, backend, setup_s, (f"Newton on the scene's mesh from the coarse mesh's shape stopped "
+                                        f"({rf.reason}: {rf.message}); ramped again on the scene's mesh")
+    phases = {"dynamic": dict(rc.phases["dynamic"], mesh="coarse"),
+              "coarse_newton": rc.phases.get("newton"),
+              "newton": rf.phases["newton"],
+              "coarse": {"edge": edge_c, "vertices": mc.n_vertices, "triangles": mc.n_triangles,
+                         "wall_s": coarse_s, "setup_s": setup_s, "extrapolated_vertices": outside}}
+    result = SolveResult(x=rf.x, v=rf.v, steps=rc.steps, time=rc.time, converged=rf.converged, reason=rf.reason,
+                         residual=rf.residual, kinetic=0.0, dt_stable=rc.dt_stable, wall_s=rc.wall_s + rf.wall_s,
+                         ramp_steps=rc.ramp_steps, rescue=rc.rescue, message=rf.message, history=rc.history,
+                         phases=phases, energy_history=rf.energy_history)
+    return result, backend, setup_s, ""
+
+
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
-    """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``."""
+    """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``;
+    ``x0`` starts from an actuated shape on ``asm``'s mesh (no coarse ramp)."""
+    from .coarse import coarse_edge
     from .output import write_summary, write_vtu
     from .terms.assembly import per_triangle_energies
     from .solver import solve
@@ -120,44 +203,36 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         f"model {asm.timings['model_s']:.2f} s)")
     for w in asm.warnings:
         log(f"warning: {w}")
-    backend, compile_s = make_backend(model, scene.solver)
-    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
 
     os.makedirs(out_dir, exist_ok=True)
-    observers = []
     recorder = None
     if record:
         from .record import Recorder
 
         recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T)
-        every = scene.output["every"]
-
-        def observe(fr):
-            ev = evaluate(asm, fr.x, fr.s)
-            # Newton frames carry their energies (the backend holds another state during the finish)
-            se, be = fr.energies if fr.energies is not None else backend.energies(fr.s)
-            summ = ev["summary"]
-            fr.strain_p95 = summ["outside"]["p95"]         # for the progress display of the same frame
-            recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
-                               {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
-                                "bend_energy": be, "strain_rms": summ["outside"]["rms"],
-                                "strain_p95": summ["outside"]["p95"], "s": fr.s,
-                                "phase": 1.0 if fr.phase == "newton" else 0.0},
-                               _interface_polylines_3d(asm, fr.x))
-        observers.append(observe)
     x_start = scene_initial_shape(asm) if x0 is None else x0
+    edge_c = coarse_edge(scene, model.n_triangles) if x0 is None else None
 
-    def progress_with_strain(fr):
-        if not np.isfinite(fr.strain_p95):
-            fr.strain_p95 = evaluate(asm, fr.x, fr.s)["summary"]["outside"]["p95"]
-        progress(fr)
-
-    result = None
+    result = backend = fine_backend = None
+    compile_s, note = 0.0, ""
     try:
-        result = solve(backend, model, scene.solver, x_start, every=scene.output["every"], observers=observers,
-                       progress=progress_with_strain if progress is not None else None)
+        if edge_c is not None:
+            result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log)
+            if note:
+                log(note)
+                if recorder is not None:
+                    recorder.set_mesh(model.T)
+        if result is None:
+            backend, compile_s = make_backend(model, scene.solver)
+            fine_backend = backend
+            log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
+            obs = [_observer(asm, recorder, backend.energies)] if recorder is not None else []
+            result = solve(backend, model, scene.solver, x_start, every=scene.output["every"], observers=obs,
+                           progress=_progress_on(asm, progress))
+            if note:
+                result.message = f"{note}. {result.message}".strip()
     finally:
-        x = result.x if result is not None else backend.get_state()[0]
+        x = result.x if result is not None else fine_backend.get_state()[0] if fine_backend is not None else x_start
         try:
             ev = evaluate(asm, x, 1.0)
         except ValueError:          # e.g. a crumpled state: still write what was computed
@@ -181,8 +256,9 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                 "strain": ev["strain"], "stretch_energy": es, "bend_energy": eb_tri,
                 "blunted": (~ev["mask"]).astype(np.int32)})
         summary = {
-            "scene": scene.name, "backend": backend.name, "device": backend.device,
-            "precision": backend.precision, "vertices": model.n_vertices, "triangles": model.n_triangles,
+            "scene": scene.name, "backend": backend.name if backend else scene.solver["backend"],
+            "device": backend.device if backend else scene.solver["device"],
+            "precision": backend.precision if backend else scene.solver["precision"], "vertices": model.n_vertices, "triangles": model.n_triangles,
             "steps": result.steps if result else None, "wall_s": time.perf_counter() - t_all,
             "finish": scene.solver["finish"], "phases": result.phases if result else None,
             "energy_last_iterations": result.energy_history if result else None,

@@ -32,12 +32,15 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "mesh": {"min_angle": 30.0},
     "model": {"metric": "edge", "stretch": "springs", "gauss_points": 3},
     "solver": {
-        "backend": "taichi", "device": "cpu", "precision": "f64", "threads": None,
+        # warp: the default (the Newton finish's Hessian kernels are Warp, so a run pays for one kernel framework;
+        # same throughput as Taichi on 2 cores, 0.4 s set-up against 1.2 s); taichi: multithreaded CPU kernels
+        "backend": "warp", "device": "cpu", "precision": "f64", "threads": None,
         "damping": "fire",          # fire | viscous | kinetic
         "finish": "newton",         # newton: second-order finish after the ramp (morphsim/finish.py) | dynamic
         "finish_after": "auto",     # steps at full actuation before the finish (auto: solver.AUTO_SETTLE, the ramp's end)
         "finish_tol": 1e-8,         # finish target: max vertex force / (mu h edge)
         "finish_max_iter": 300,     # Newton iterations
+        "coarse": "auto",           # ramp on a coarser mesh, then Newton there and on the scene's mesh (morphsim/coarse.py): auto | off | an edge length
         "ramp_steps": "auto",       # steps of the actuation ramp s: 0 -> 1; auto: solver.auto_ramp_steps
         "max_steps": 200000,
         "dt_safety": 1.2,           # multiple of the Gershgorin stable-step bound (measured limit: 1.5-1.8x it)
@@ -225,6 +228,16 @@ def _check_solver(s, path):
     _auto_or_count(s["finish_after"], f"{path}.finish_after")
     _number(s["finish_tol"], f"{path}.finish_tol", lo=0, lo_open=True)
     _number(s["finish_max_iter"], f"{path}.finish_max_iter", lo=0, integer=True)
+    if isinstance(s["coarse"], bool):              # YAML 1.1 reads an unquoted off / on as false / true
+        s["coarse"] = "auto" if s["coarse"] else "off"
+    if s["coarse"] not in ("auto", "off"):
+        try:
+            _number(s["coarse"], f"{path}.coarse", lo=0, lo_open=True)
+        except SceneError as exc:
+            raise SceneError(f"{exc}, or auto, or off (an edge length for the ramp's mesh)") from None
+        if s["finish"] == "dynamic":
+            _fail(f"{path}.coarse", s["coarse"], "a coarse ramp needs solver.finish: newton (the dynamic finish "
+                  "relaxes on the scene's mesh); use auto or off")
 
 
 def _section(raw, key, path=None):
@@ -348,6 +361,9 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
 
     solver = _section(raw, "solver")
     _check_solver(solver, "solver")
+    if solver["coarse"] not in ("auto", "off") and solver["coarse"] <= edge:
+        _fail("solver.coarse", solver["coarse"], f"the ramp's mesh must be coarser than mesh.edge = {edge:g} "
+              "(give a larger edge length, or auto, or off)")
 
     output = _section(raw, "output")
     _number(output["every"], "output.every", lo=1, integer=True)

@@ -43,7 +43,7 @@ import numpy as np
 
 from .model import Model, triangle_areas_from_lengths
 
-__all__ = ["stable_dt", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
+__all__ = ["stable_dt", "finish_only", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
            "bending_period", "auto_ramp_steps"]
 
 # FIRE parameters (Bitzek et al. 2006)
@@ -381,16 +381,36 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     return result
 
 
+def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequence[Callable[[Frame], None]] = (),
+                progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0) -> SolveResult:
+    """The Newton finish alone, at full actuation, from ``x0`` (an actuated shape: a coarser mesh's result
+    carried over, :mod:`morphsim.coarse`), on the NumPy terms; no kernel backend.  Frames count on from
+    ``step0`` at simulated time ``t0``."""
+    t = time.perf_counter()
+    x, v, reason, residual, kinetic, message, info, energies = _finish_newton(
+        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress)
+    result = SolveResult(x=x, v=v, steps=0, time=t0, converged=reason == "converged", reason=reason,
+                         residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
+                         wall_s=time.perf_counter() - t, message=message, phases={"newton": info},
+                         energy_history=energies)
+    fr = Frame(step=step0 + info["iterations"], time=t0, s=1.0, dt=0.0, x=x, residual=residual, kinetic=kinetic,
+               final=True, phase="newton", energies=tuple(info["parts"]))
+    for ob in observers:
+        ob(fr)
+    return result
+
+
 def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress):
-    """The second-order finish (``morphsim.finish.newton``) from the dynamic phase's state; observers see
-    one frame per accepted iteration (``phase = "newton"``, steps counted on from the dynamic phase)."""
+    """The second-order finish (``morphsim.finish.newton``) from ``x``; observers see one frame per accepted
+    iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
+    energies and forces when float64, and they are left at the finished state), or None (NumPy terms)."""
     from .finish import BackendEnergy, NumpyEnergy, force_residual, newton
     from .terms import assembly
 
     sc = scales(model)
     # energies and forces from the run's own kernels when they are float64 (the acceptance test compares
     # energies to ~1e-14); the NumPy terms otherwise
-    ev = BackendEnergy(backend) if backend.precision == "f64" else NumpyEnergy(model)
+    ev = BackendEnergy(backend) if backend is not None and backend.precision == "f64" else NumpyEnergy(model)
 
     def callback(it, xi, r, E):
         fr = Frame(step=step + it, time=t_sim, s=1.0, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
@@ -402,16 +422,18 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
 
     nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
                 energy=ev)
-    backend.set_state(nr.x, np.zeros_like(nr.x))
     # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
-    backend_residual = force_residual(backend.forces(1.0), sc["force"])
+    backend_residual = None
+    if backend is not None:
+        backend.set_state(nr.x, np.zeros_like(nr.x))
+        backend_residual = force_residual(backend.forces(1.0), sc["force"])
     terms_residual = force_residual(assembly.gradient(model, nr.x, 1.0), sc["force"])
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,
             "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
             "residual": nr.residual, "backend_residual": backend_residual, "terms_residual": terms_residual,
-            "energy": nr.energy,
+            "energy": nr.energy, "parts": list(ev.parts(nr.x, 1.0)),
             "reason": nr.reason}
     energies = [h["energy"] for h in nr.history[-6:]]
     info["energy_decrease_last"] = [float(a - b) for a, b in zip(energies[:-1], energies[1:])]

@@ -17,5 +17,5 @@ patterns:
 interfaces:
   - {between: [A, P], family: plus, through: [0.5, 0.0]}
 regions: {A: [0.0, 0.5], P: [0.0, -0.5]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

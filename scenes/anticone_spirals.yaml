@@ -14,5 +14,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: bisector, through: [0.0, 0.0]}
 regions: {A: [-0.8, 0.0], B: [0.8, 0.0]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

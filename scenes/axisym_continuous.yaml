@@ -25,5 +25,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.12224771143574091]}
 regions: {A: [0.0, -0.2], B: [0.0, 0.6]}
-solver: {backend: taichi, precision: f64, ramp_steps: 2000}
+solver: {precision: f64, ramp_steps: 2000}
 output: {every: 200, record: true}

@@ -31,5 +31,7 @@ regions: {A: [0.8, 0.0], B: [-0.8, 0.0]}
 # (1.4656e-6, Hessian eigenvalues >= 1.2 omega_b^2 beyond the rigid modes), while FIRE keeps moving, through a
 # region of negative curvature, to the both-peaks state; finish_after 10000 (or 20000) lands on it
 # (energy 1.40992e-6, the dynamic run's state polished; p95 2.57e-3).
-solver: {backend: taichi, precision: f64, ramp_steps: 6000, finish_after: 10000}
+# NO COARSE RAMP: ramped on the coarse mesh (edge 0.04, solver.coarse: auto) the sheet lands in another state
+# (energy 1.5347e-6, 8.8 % higher, p95 3.69e-3 above the bar), so this scene ramps on its own mesh.
+solver: {precision: f64, ramp_steps: 6000, finish_after: 10000, coarse: off}
 output: {every: 200, record: true}

@@ -14,5 +14,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.0]}
 regions: {A: [0.0, 0.5], B: [0.0, -0.5]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

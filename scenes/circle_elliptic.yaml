@@ -16,5 +16,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: bisector, through: [0.0, 0.5]}
 regions: {A: [-0.2, 0.0], B: [0.9, 0.0]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

@@ -20,5 +20,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: orthogonal, through: [0.5, 0.0]}
 regions: {A: [0.614, -0.335], B: [-0.5, 0.0]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

@@ -8,5 +8,5 @@ domain: {disc: {radius: 1.0}}
 mesh: {edge: 0.02}
 patterns:
   A: {kind: circle, center: [0.0, 0.0], buckle: up}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

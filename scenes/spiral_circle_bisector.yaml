@@ -19,5 +19,5 @@ patterns:
   B: {kind: circle, center: [0.4, 0.0], buckle: up}
 interfaces:
   - {between: [A, B], family: bisector, through: [0.0, 0.0]}
-solver: {backend: taichi, precision: f64, max_steps: 500000}
+solver: {precision: f64, max_steps: 500000}
 output: {every: 200, record: true}

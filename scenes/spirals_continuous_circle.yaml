@@ -18,5 +18,5 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.15046813600840997]}
 regions: {A: [0.0, -0.3], B: [0.0, 0.7]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

@@ -18,5 +18,5 @@ interfaces:
   - {between: [A, B], family: orthogonal, through: [0.0, 0.0], towards: [-0.8660254037844386, 0.5]}
   - {between: [B, C], family: orthogonal, through: [0.0, 0.0], towards: [0.0, -1.0]}
   - {between: [C, A], family: orthogonal, through: [0.0, 0.0], towards: [0.8660254037844386, 0.5]}
-solver: {backend: taichi, precision: f64}
+solver: {precision: f64}
 output: {every: 200, record: true}

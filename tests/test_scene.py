@@ -30,7 +30,7 @@ def _with(path, value):
 def test_shipped_scenes_are_valid():
     s = load_scene("scenes/spirals.yaml")
     assert s.name == "spirals" and set(s.patterns) == {"A", "B"}
-    assert s.solver["backend"] == "taichi" and s.model["metric"] == "edge"
+    assert s.solver["backend"] == "warp" and s.model["metric"] == "edge"
     assert s.output["dir"].endswith("spirals")
     assert s.regions["A"] == (-0.8, 0.0)
     c = load_scene("scenes/cone.yaml")

@@ -144,6 +144,8 @@ def main(argv=None):
             ph = s.get("phases") or {}
             row[finish] = {"rc": r["rc"], "wall_s": r["wall_s"], "converged": s.get("converged"),
                            "steps": s.get("steps"), "newton_iterations": (ph.get("newton") or {}).get("iterations", 0),
+                           "coarse_newton_iterations": (ph.get("coarse_newton") or {}).get("iterations"),
+                           "coarse_triangles": (ph.get("coarse") or {}).get("triangles"),
                            "energy": (s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan)),
                            "p95": (s.get("strain") or {}).get("outside", {}).get("p95"),
                            "residual": s.get("residual"), "message": s.get("message", ""),
@@ -178,7 +180,9 @@ def _write(rows, args):
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     lines = [f"# finish: dynamic vs newton ({cpu}, {os.cpu_count()} cores, {args.threads} thread(s), "
              f"recording {'on' if args.record else 'off'})", "",
-             "Written by `python tools/finish_benchmark.py`.  Steps: dynamic steps (+ Newton iterations).  "
+             "Written by `python tools/finish_benchmark.py`.  Steps: dynamic steps (+ Newton iterations; with the "
+             "two-level start, `solver.coarse: auto`, the dynamic steps and the first Newton iterations are on the "
+             "coarse mesh of twice the edge, the last on the scene's mesh).  "
              "Shape: RMS distance of the two final shapes after the best rigid alignment / domain size.", "",
              "| scene | dynamic steps | dynamic s | newton steps + it | newton s | speed-up | energy dyn | energy newton "
              "| energy change | p95 dyn | p95 newton | residual newton | shape diff | same branch | same state "
@@ -200,7 +204,9 @@ def _write(rows, args):
               if r.get("polished_energy") else math.nan)
         same_min = r.get("polished_shape_diff", math.inf) <= 1e-3 and abs(pe) <= 1e-3
         r["same_minimum"] = bool(same_min)
-        lines.append(f"| {r['scene']} | {d['steps']} | {d['wall_s']:.1f} | {n['steps']} + {n['newton_iterations']} | "
+        it = (f"{n['steps']} + {n['newton_iterations']}" if n.get("coarse_triangles") is None else
+              f"{n['steps']} + {n['coarse_newton_iterations']} (coarse, {n['coarse_triangles']} tri) + {n['newton_iterations']}")
+        lines.append(f"| {r['scene']} | {d['steps']} | {d['wall_s']:.1f} | {it} | "
                      f"{n['wall_s']:.1f} | {r['speedup']:.2f} | {d['energy']:.6e} | {n['energy']:.6e} | {100 * de:+.3f} % | "
                      f"{p_d:.2e} | {p_n:.2e} | {(n['residual'] or math.nan):.1e} | "
                      f"{r.get('shape_diff', math.nan):.1e} | {r.get('same_branch', '?')} | {'yes' if same else 'NO'} | "

@@ -1,0 +1,121 @@
+"""The two-level start (``solver.coarse``, morphsim/coarse.py): ramp and Newton on a coarser mesh, the shape
+carried onto the scene's mesh, Newton there.
+
+* On a small stitched scene (spirals.yaml at edge 0.08, ramped on edge 0.16) it reaches the residual target
+  and the same minimum as the single-level path (``coarse: off``): same tips, same energy, same shape.
+* The recording holds the coarse frames on the coarse mesh and the finish on the scene's mesh (the triangles
+  are logged twice).
+* A coarse level that stops short hands over to the single-level path and says so.
+* Scene errors name the key, the value and what is allowed.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from morphsim.coarse import COARSE_MIN_TRIANGLES, coarse_edge
+from morphsim.run import run_scene
+from morphsim.scene import SceneError, parse_scene
+from morphsim.validate import shape_rms
+
+SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))
+
+
+def small_spirals(record=False, **solver):
+    raw = json.loads(json.dumps(SPIRALS))
+    raw["mesh"]["edge"] = 0.08
+    raw["solver"].update(solver)
+    raw["output"] = {"every": 200, "record": record, "vtu": False}
+    return parse_scene(raw)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("coarse")
+    two = run_scene(small_spirals(record=True, coarse=0.16), out_dir=str(out / "two"))
+    one = run_scene(small_spirals(coarse="off"), out_dir=str(out / "one"))
+    return two, one
+
+
+def test_two_level_reaches_the_target_and_the_single_level_minimum(runs):
+    two, one = runs
+    s = two.summary
+    assert s["converged"], s["message"]
+    assert s["residual"] <= 1e-8
+    ph = s["phases"]
+    assert ph["coarse"]["edge"] == 0.16 and ph["coarse"]["triangles"] < s["triangles"] / 3
+    assert ph["dynamic"]["mesh"] == "coarse" and ph["coarse_newton"]["reason"] == "converged"
+    assert ph["newton"]["iterations"] >= 1 and ph["newton"]["terms_residual"] <= 1e-8
+    assert one.summary["converged"] and "coarse" not in one.summary["phases"]
+    ea = s["stretch_energy"] + s["bend_energy"]
+    eb = one.summary["stretch_energy"] + one.summary["bend_energy"]
+    # measured: relative energy difference 1e-15 and shape difference 8e-9: one minimum, reached to residual
+    # 1e-8 from two sides; the bounds are the benchmark's "same minimum" (0.1 % energy, 1e-3 of the size)
+    # tightened to a few hundred times the measurement
+    assert abs(ea - eb) <= 1e-12 * eb
+    X = two.assembly.model.X
+    assert shape_rms(two.x, one.x, np.ones(len(X), bool)) < 1e-6 * 2.0      # domain size: the unit disc's diameter
+    for c in two.assembly.centers:                                             # buckle: up, both tips
+        i = int(np.argmin(np.hypot(*(X - c).T)))
+        for run in runs:
+            assert run.x[i, 2] - run.x[:, 2].mean() > 0
+
+
+def test_recording_shows_both_meshes(runs):
+    rrd = os.path.join(runs[0].out_dir, "recording.rrd")
+    rerun = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
+    assert rerun, "the rerun CLI (from rerun-sdk) is not on PATH nor next to sys.executable"
+    r = subprocess.run([rerun, "rrd", "print", rrd], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    chunks = [ln for ln in r.stdout.splitlines() if "/world/sheet" in ln and "triangle_indices" in ln]
+    assert len(chunks) == 2, r.stdout[-2000:]           # the coarse mesh's triangles, then the scene's
+
+
+def test_a_coarse_level_that_stops_short_falls_back_and_says_so(tmp_path):
+    # a ramp longer than the step limit: the coarse level stops at max_steps, the single-level path runs
+    res = run_scene(small_spirals(coarse=0.16, ramp_steps=3000, max_steps=50), out_dir=str(tmp_path))
+    s = res.summary
+    assert "coarse" not in (s["phases"] or {})
+    assert s["reason"] == "max_steps"
+    assert "coarse mesh (edge 0.16) stopped (max_steps" in s["message"]
+    assert "ramped again on the scene's mesh" in s["message"]
+    assert res.x.shape == (s["vertices"], 3)
+
+
+def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
+    sc = small_spirals()
+    assert coarse_edge(sc, COARSE_MIN_TRIANGLES - 1) is None
+    assert coarse_edge(sc, COARSE_MIN_TRIANGLES) == pytest.approx(2 * sc.edge)
+    assert coarse_edge(small_spirals(coarse="off"), 10 ** 6) is None
+    assert coarse_edge(small_spirals(finish="dynamic"), 10 ** 6) is None
+    assert coarse_edge(small_spirals(ramp_steps=0), 10 ** 6) is None
+    assert coarse_edge(small_spirals(coarse=0.3), 10) == 0.3
+
+
+@pytest.mark.parametrize("value, text", [
+    (0.05, "solver.coarse = 0.05: the ramp's mesh must be coarser than mesh.edge = 0.08"),
+    (-1, "solver.coarse = -1: must be > 0, or auto, or off"),
+    ("fine", "solver.coarse = 'fine': expected a number, or auto, or off"),
+])
+def test_bad_coarse_values_are_named(value, text):
+    with pytest.raises(SceneError) as err:
+        small_spirals(coarse=value)
+    assert text in str(err.value)
+
+
+def test_yaml_off_and_on_read_as_off_and_auto():
+    raw = yaml.safe_load("solver: {coarse: off}")          # YAML 1.1: a boolean
+    assert raw["solver"]["coarse"] is False
+    assert small_spirals(coarse=False).solver["coarse"] == "off"
+    assert small_spirals(coarse=True).solver["coarse"] == "auto"
+
+
+def test_coarse_with_the_dynamic_finish_is_refused():
+    with pytest.raises(SceneError) as err:
+        small_spirals(coarse=0.16, finish="dynamic")
+    assert "solver.coarse = 0.16: a coarse ramp needs solver.finish: newton" in str(err.value)
