@@ -51,6 +51,9 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         return _KERNELS[precision]
     if precision not in _PRECISIONS:
         raise ValueError(f"precision = {precision!r}: allowed 'f64' or 'f32'")
+    from morphsim._quiet import init_warp
+
+    init_warp()
     scalar = _PRECISIONS[precision][0]
     module = f"morphsim_warp_{precision}"
     wp.set_module_options({"enable_backward": False}, module)

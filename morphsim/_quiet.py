@@ -26,3 +26,15 @@ def quiet_fds():
         for fd, sv in zip(fds, saved):
             os.dup2(sv, fd)
             os.close(sv)
+
+
+def init_warp():
+    """Initialise Warp without its greeting, module-load lines and CUDA-driver notice (the CPU kernels need
+    no driver); returns the ``warp`` module."""
+    import warp as wp
+
+    wp.config.log_level = max(wp.config.log_level, wp.LOG_WARNING)
+    wp.config.quiet = True
+    with quiet_fds():
+        wp.init()
+    return wp

@@ -47,13 +47,18 @@ import numpy as np
 from ._quiet import quiet_fds
 from .terms import assembly
 
-__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER"]
+__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER",
+           "LAM_DEC", "LAM_DEC_LOCAL"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
 MAX_ITER = 200
 LAM0 = 1.0              # initial shift, units of the slowest bending mode's omega^2 (omega_b^2)
 LAM_UP = 4.0            # shift factor after a failed (not positive definite) factorisation
 LAM_DEC = 0.5           # largest decrease of the shift after a good step (Nielsen's rule uses 1/3)
+#: the same from a shape already near its minimum (a coarser mesh's equilibrium carried over,
+#: ``solver.finish_only``): the shift can go fast.  Measured from the carried coarse shapes: cone.yaml 6 -> 5
+#: iterations, spirals.yaml 9 -> 7 (0.25: 5 and 7), the same energies to 11 digits
+LAM_DEC_LOCAL = 0.1
 LAM_MIN = 1e-4          # units of omega_b^2: rigid-motion pivots stay above round-off (1e-8 made the full Hessian fail as "indefinite")
 LAM_MAX = 1e12          # give up above this shift
 ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
@@ -184,11 +189,11 @@ class BackendEnergy:
 
 def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER, lam0: Optional[float] = None,
            callback: Optional[Callable[[int, np.ndarray, float, float], None]] = None,
-           compiled: bool = True, energy=None) -> NewtonResult:
+           compiled: bool = True, energy=None, lam_dec: float = LAM_DEC) -> NewtonResult:
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
     springs and hinge Hessians from the Warp kernels of :mod:`morphsim.terms.compiled` (else NumPy).
     ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
-    :class:`BackendEnergy`)."""
+    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step."""
     from .solver import _bending_omega, scales
 
     t0 = time.perf_counter()
@@ -270,8 +275,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                     counts["backtracked"] += 1
                     q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
                 else:
-                    q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else LAM_DEC
-                lam = max(lam_min, lam * max(LAM_DEC, q))
+                    q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
+                lam = max(lam_min, lam * max(lam_dec, q))
                 nu = 2.0
                 history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
                                 "lam": lam / w2, "alpha": alpha,

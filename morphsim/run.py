@@ -137,12 +137,16 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
     level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
     then runs the single-level path)."""
-    from .coarse import carry_shape, coarse_scene
+    from .coarse import CARRIED_MAX_ITER, carry_shape, coarse_ramp_steps, coarse_scene
     from .solver import SolveResult, finish_only, solve
 
     t = time.perf_counter()
     asm_c = assemble(coarse_scene(scene, edge_c))
     mc = asm_c.model
+    ramp = coarse_ramp_steps(scene.solver, asm.model, mc)
+    if ramp is None:
+        return None, None, 0.0, ""
+    settings = dict(scene.solver, ramp_steps=ramp)
     backend, setup_s = make_backend(mc, scene.solver)
     log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
         f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
@@ -150,7 +154,7 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     if recorder is not None:
         recorder.set_mesh(mc.T)
         obs = [_observer(asm_c, recorder, backend.energies)]
-    rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"], observers=obs,
+    rc = solve(backend, mc, settings, scene_initial_shape(asm_c), every=scene.output["every"], observers=obs,
                progress=_progress_on(asm_c, progress))
     if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
         rc.x = carry_shape(mc, rc.x, asm.model)[0]
@@ -165,8 +169,9 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
         recorder.set_mesh(asm.model.T)
     last = rc.steps + rc.phases.get("newton", {}).get("iterations", 0)
     obs = [_observer(asm, recorder, None)] if recorder is not None else []
-    rf = finish_only(asm.model, scene.solver, x0, observers=obs, progress=_progress_on(asm, progress),
-                     step0=last, t0=rc.time)
+    local = dict(scene.solver, finish_max_iter=min(scene.solver["finish_max_iter"], CARRIED_MAX_ITER))
+    rf = finish_only(asm.model, local, x0, observers=obs, progress=_progress_on(asm, progress), step0=last,
+                     t0=rc.time)
     if not rf.converged and rf.reason != "interrupted":
         return None, backend, setup_s, (f"Newton on the scene's mesh from the coarse mesh's shape stopped "
                                         f"({rf.reason}: {rf.message}); ramped again on the scene's mesh")

@@ -43,7 +43,7 @@ import numpy as np
 
 from .model import Model, triangle_areas_from_lengths
 
-__all__ = ["stable_dt", "finish_only", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
+__all__ = ["stable_dt", "max_dt", "finish_only", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
            "bending_period", "auto_ramp_steps"]
 
 # FIRE parameters (Bitzek et al. 2006)
@@ -169,6 +169,18 @@ def viscous_gamma(model: Model, settings: dict) -> float:
     return settings["viscous"] if settings["viscous"] is not None else 2.0 * _bending_omega(model)
 
 
+def max_dt(model: Model, settings: dict) -> float:
+    """The largest time step of a run: ``dt_safety`` times :func:`stable_dt` (and at most the stable step
+    over sqrt(2) under kinetic damping)."""
+    dt_stable = stable_dt(model)
+    dt_max = settings["dt_safety"] * dt_stable
+    if settings["damping"] == "kinetic":
+        # after each velocity reset the next step is gradient descent, stable only below sqrt(2)/omega_max
+        # (measured: kinetic damping flip-flops at dt_safety 1.2 and converges at 0.7)
+        dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
+    return dt_max
+
+
 def auto_ramp_steps(model: Model, dt: float) -> int:
     """Ramp length for ``ramp_steps: auto``: ``RAMP_PERIODS`` slowest bending periods at step ``dt``, at
     least ``MIN_RAMP_STEPS``."""
@@ -236,11 +248,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     """Relax ``x0`` under the ramped actuation.  ``settings``: the scene's ``solver`` mapping."""
     sc = scales(model)
     dt_stable = stable_dt(model)
-    dt_max = settings["dt_safety"] * dt_stable
-    if settings["damping"] == "kinetic":
-        # after each velocity reset the next step is gradient descent, stable only below sqrt(2)/omega_max
-        # (measured: kinetic damping flip-flops at dt_safety 1.2 and converges at 0.7)
-        dt_max = min(dt_max, dt_stable / math.sqrt(2.0))
+    dt_max = max_dt(model, settings)
     damping = settings["damping"]
     finish = settings.get("finish", "dynamic")
     ramp = auto_ramp_steps(model, dt_max) if settings["ramp_steps"] == "auto" else int(settings["ramp_steps"])
@@ -387,8 +395,11 @@ def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequenc
     carried over, :mod:`morphsim.coarse`), on the NumPy terms; no kernel backend.  Frames count on from
     ``step0`` at simulated time ``t0``."""
     t = time.perf_counter()
+    from .finish import LAM_DEC_LOCAL
+
     x, v, reason, residual, kinetic, message, info, energies = _finish_newton(
-        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress)
+        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress,
+        lam_dec=LAM_DEC_LOCAL)
     result = SolveResult(x=x, v=v, steps=0, time=t0, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
                          wall_s=time.perf_counter() - t, message=message, phases={"newton": info},
@@ -400,7 +411,7 @@ def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequenc
     return result
 
 
-def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress):
+def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, **newton_options):
     """The second-order finish (``morphsim.finish.newton``) from ``x``; observers see one frame per accepted
     iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
     energies and forces when float64, and they are left at the finished state), or None (NumPy terms)."""
@@ -421,7 +432,7 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
             progress(fr)
 
     nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
-                energy=ev)
+                energy=ev, **newton_options)
     # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
     backend_residual = None
     if backend is not None:

@@ -10,6 +10,7 @@ carried onto the scene's mesh, Newton there.
 """
 import json
 import os
+from dataclasses import replace
 import shutil
 import subprocess
 import sys
@@ -18,7 +19,7 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.coarse import COARSE_MIN_TRIANGLES, coarse_edge
+from morphsim.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
 from morphsim.run import run_scene
 from morphsim.scene import SceneError, parse_scene
 from morphsim.validate import shape_rms
@@ -89,12 +90,19 @@ def test_a_coarse_level_that_stops_short_falls_back_and_says_so(tmp_path):
 
 def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     sc = small_spirals()
-    assert coarse_edge(sc, COARSE_MIN_TRIANGLES - 1) is None
-    assert coarse_edge(sc, COARSE_MIN_TRIANGLES) == pytest.approx(2 * sc.edge)
+    n_min = COARSE_TRIANGLES * COARSE_MIN_FACTOR ** 2          # the smallest scene mesh with a coarse level
+    assert coarse_edge(sc, int(n_min) - 1) is None
+    assert coarse_edge(sc, int(n_min) + 1) == pytest.approx(COARSE_MIN_FACTOR * sc.edge, rel=1e-3)
+    assert coarse_edge(sc, 4 * COARSE_TRIANGLES) == pytest.approx(2 * sc.edge)
+    h = sc.material.thickness
+    assert coarse_edge(sc, 10 ** 6) == pytest.approx(min(COARSE_FACTOR * sc.edge, COARSE_MAX_EDGE_H * h))
     assert coarse_edge(small_spirals(coarse="off"), 10 ** 6) is None
     assert coarse_edge(small_spirals(finish="dynamic"), 10 ** 6) is None
     assert coarse_edge(small_spirals(ramp_steps=0), 10 ** 6) is None
     assert coarse_edge(small_spirals(coarse=0.3), 10) == 0.3
+    for h, edge in ((0.005, None), (0.008, COARSE_MAX_EDGE_H * 0.008)):   # at most COARSE_MAX_EDGE_H thicknesses
+        thin = replace(sc, material=replace(sc.material, thickness=h))
+        assert coarse_edge(thin, 10 ** 6) == (pytest.approx(edge) if edge else None)
 
 
 @pytest.mark.parametrize("value, text", [

@@ -34,13 +34,9 @@ def available(term_name: str) -> bool:
 def _build():
     if _K:
         return _K
-    import warp as wp
+    from .._quiet import init_warp
 
-    from .._quiet import quiet_fds
-
-    wp.config.log_level = max(wp.config.log_level, wp.LOG_WARNING)    # no greeting, no module-load lines
-    with quiet_fds():
-        wp.init()                               # the CPU kernels need no CUDA driver: silence its notice
+    wp = init_warp()
     module = "morphsim_terms_hessian_f64"
     wp.set_module_options({"enable_backward": False}, module)
     f64 = wp.float64
