@@ -35,17 +35,3 @@ def load_backend(name: str):
         from .warp_backend import WarpBackend
         return WarpBackend
     raise ValueError(f"solver.backend = {name!r}: allowed {', '.join(BACKENDS)}")
-
-
-def benchmark_model(edge: float = 0.02, stretch: str = "springs"):
-    """The unit disc at ``edge`` (about 20k triangles at 0.02) with a 10 % isotropic stretch programmed:
-    the model the backends' ``python -m kernels.<backend>`` timings use."""
-    import numpy as np
-
-    from morphsim.domain import Disc
-    from morphsim.mesh import conforming_mesh
-    from morphsim.model import build_model
-
-    mesh = conforming_mesh(Disc(1.0), edge)
-    rest0 = np.linalg.norm(mesh.V[np.roll(mesh.T, -1, 1)] - mesh.V[mesh.T], axis=-1)
-    return build_model(mesh.V, mesh.T, 1.1 * rest0, thickness=0.02, stretch=stretch)

@@ -26,8 +26,7 @@ scalar SSE2 (generic x86-64 target), so the hinge loop (~150 flops, 5 divisions,
 precision and thread count, which frees the fields of every earlier instance; an earlier instance then
 raises ``RuntimeError`` when used.  Kernels are cached on disk (``offline_cache=True``).
 
-``python -m kernels.taichi_backend [threads]`` prints compile times and throughput for a 20k-triangle
-disc.
+Throughput and compile times: ``python tools/benchmark.py``.
 """
 # no ``from __future__ import annotations``: Taichi evaluates the annotations
 
@@ -406,47 +405,3 @@ class TaichiBackend:
     def zero_velocity(self):
         self._check()
         self._k_zero_velocity()
-
-
-# ---------------------------------------------------------------------- benchmark (python -m ...)
-from kernels import benchmark_model  # noqa: E402
-
-
-def _benchmark(device="cpu", threads=None, steps=40, repeats=15):
-    """Compile times (first call of each kernel; cold or warm depending on Taichi's offline cache) and
-    the best-of-``repeats`` time of ``steps`` steps, for the ~20k-triangle disc."""
-    import time
-    for stretch in ("springs", "neo_hookean"):
-        model = benchmark_model(stretch=stretch)
-        for precision in ("f64", "f32"):
-            t0 = time.perf_counter()
-            B = TaichiBackend(model, device=device, precision=precision, threads=threads)
-            init = time.perf_counter() - t0
-            rng = np.random.default_rng(0)
-            x = np.concatenate([model.X, 1e-3 * rng.standard_normal((model.n_vertices, 1))], 1)
-            B.set_state(x, np.zeros_like(x))
-            t0 = time.perf_counter()
-            B.step(0.5, 1e-4, 1.0)
-            first = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            B.forces(0.5)
-            B.energies(0.5)
-            B.mix(0.1, 0.0)
-            B.zero_velocity()
-            first_rest = time.perf_counter() - t0
-            best = np.inf
-            for _ in range(repeats):
-                t0 = time.perf_counter()
-                for _ in range(steps):
-                    B.step(0.5, 1e-4, 1.0)
-                best = min(best, (time.perf_counter() - t0) / steps)
-            print(f"{stretch:12s} {precision} threads={threads} m={model.n_triangles} H={len(model.hinges)} "
-                  f"init {init:.2f} s  first step {first:5.2f} s  other kernels {first_rest:5.2f} s  "
-                  f"step {best * 1e3:6.3f} ms  {model.n_triangles / best / 1e6:5.2f} M triangle-steps/s",
-                  flush=True)
-
-
-if __name__ == "__main__":
-    import sys
-    _benchmark(threads=int(sys.argv[1]) if len(sys.argv) > 1 else None,
-               device=sys.argv[2] if len(sys.argv) > 2 else "cpu")

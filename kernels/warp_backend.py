@@ -27,8 +27,7 @@ precisions.
 Warp's CPU backend runs each kernel on one thread: ``threads`` is accepted for the common interface and
 ignored.  The same kernels run on ``device="cuda"`` / ``"cuda:0"``.
 
-``python -m kernels.warp_backend [cpu|cuda]`` prints kernel-load times and step throughput on the
-benchmark disc (``Disc(1).boundary(0.02)``, ``triangle`` options ``'pq30a0.00017'``: 29,135 triangles).
+Throughput and kernel-load times: ``python tools/benchmark.py``.
 """
 # no ``from __future__ import annotations``: Warp evaluates the closure-typed annotations
 import numpy as np
@@ -422,37 +421,3 @@ class WarpBackend:
 
     def zero_velocity(self):
         self.v.zero_()
-
-
-# ---------------------------------------------------------------------- benchmark (python -m ...)
-from kernels import benchmark_model  # noqa: E402
-
-
-def _benchmark(device="cpu", steps=200):
-    """Construction (= kernel load: compile on a cold Warp cache, else cache read) and step throughput."""
-    import time
-    for stretch in ("springs", "neo_hookean"):
-        model = benchmark_model(stretch=stretch)
-        for precision in ("f64", "f32"):
-            t0 = time.perf_counter()
-            B = WarpBackend(model, device=device, precision=precision)
-            load = time.perf_counter() - t0
-            rng = np.random.default_rng(0)
-            x = np.concatenate([model.X, 1e-3 * rng.standard_normal((model.n_vertices, 1))], 1)
-            B.set_state(x, np.zeros_like(x))
-            for _ in range(5):
-                B.step(0.5, 1e-4, 1.0)
-            wp.synchronize_device(B._dev)
-            t0 = time.perf_counter()
-            for _ in range(steps):
-                B.step(0.5, 1e-4, 1.0)
-            wp.synchronize_device(B._dev)
-            dt = (time.perf_counter() - t0) / steps
-            print(f"{B.device} {stretch:12s} {precision}  n={model.n_vertices} m={model.n_triangles} "
-                  f"H={len(model.hinges)}  construct {load:6.3f} s  step {dt * 1e3:7.3f} ms  "
-                  f"{model.n_triangles / dt:.3e} triangle-steps/s", flush=True)
-
-
-if __name__ == "__main__":
-    import sys
-    _benchmark(sys.argv[1] if len(sys.argv) > 1 else "cpu")

@@ -45,6 +45,33 @@ class Assembly:
                                          self.model.thickness)
         return self._outside
 
+    def evaluate(self, x: np.ndarray, s: float = 1.0) -> dict:
+        """The state ``x`` (n, 3) at actuation ``s``: ``strain`` per triangle (RMS principal strain against
+        the programmed metric), ``mask`` (:meth:`outside_blunted`) and ``summary`` (its statistics inside and
+        outside the blunted zones, :func:`morphsim.analysis.strain_summary`)."""
+        from .analysis import strain, strain_summary, triangle_metric
+
+        model = self.model
+        eps = strain(triangle_metric(x, model.T, model.Dinv), model.programmed_metric(s))
+        mask = self.outside_blunted()
+        return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
+
+    def interface_curves_3d(self, x: np.ndarray) -> List[np.ndarray]:
+        """The traced interfaces on the deformed sheet ``x``: per curve, the mesh vertices on it in order."""
+        from scipy.spatial import cKDTree
+
+        out = []
+        mesh = self.mesh
+        for i, itf in enumerate(self.interfaces):
+            ids = np.unique(mesh.interface_edges[np.asarray(mesh.curve_id) == i].reshape(-1))
+            if len(ids) < 2:
+                continue
+            _, j = cKDTree(mesh.V[ids]).query(itf.points)
+            seq = ids[j]
+            seq = seq[np.concatenate([[True], seq[1:] != seq[:-1]])]
+            out.append(x[seq])
+        return out
+
 
 def _continue_through_centres(itf, trace, centres, size, max_pieces=4):
     """An interface that stops ("lost") at a pattern centre is continued on the far side of the centre

@@ -35,13 +35,13 @@ def _parser():
     return p
 
 
-def _progress_line(fr):
+def _progress_line(fr, p95):
     if fr.phase == "newton":
         return (f"\r  finish (Newton)  iteration {fr.step:8d}  residual {fr.residual:9.3e}  "
-                f"strain p95 {fr.strain_p95:8.2e}" + " " * 24)
+                f"strain p95 {p95:8.2e}" + " " * 24)
     ramp = f"ramp {100 * fr.s:5.1f}%"
     return (f"\r  {ramp}  step {fr.step:8d}  residual {fr.residual:9.3e}  kinetic {fr.kinetic:9.3e}  "
-            f"strain p95 {fr.strain_p95:8.2e}  dt {fr.dt:8.2e}")
+            f"strain p95 {p95:8.2e}  dt {fr.dt:8.2e}")
 
 
 def main(argv=None) -> int:
@@ -71,15 +71,15 @@ def main(argv=None) -> int:
     quiet = args.quiet or not sys.stderr.isatty()
     last = [0.0]
 
-    def progress(fr):
+    def progress(fr, p95):
         if quiet:
             now = time.perf_counter()
             if now - last[0] < 10.0:
                 return
             last[0] = now
-            print(_progress_line(fr).strip(), file=sys.stderr, flush=True)
+            print(_progress_line(fr, p95).strip(), file=sys.stderr, flush=True)
         else:
-            print(_progress_line(fr), end="", file=sys.stderr, flush=True)
+            print(_progress_line(fr, p95), end="", file=sys.stderr, flush=True)
 
     def log(msg):
         print(f"morphsim: {msg}", file=sys.stderr, flush=True)

@@ -394,28 +394,8 @@ def two_cone_isometry(center1, center2, material, family: str, through, up1: boo
     largest distance of hyperbola samples from the midpoint of the centres (default 4 x the half focal
     distance).  The region rule is documented in :class:`TwoConeIsometry`.
     """
-    c1 = np.asarray(center1, float).reshape(-1)
-    c2 = np.asarray(center2, float).reshape(-1)
-    for nm, c, raw in (("center1", c1, center1), ("center2", c2, center2)):
-        if c.shape != (2,) or not np.all(np.isfinite(c)):
-            raise ValueError(f"{nm} = {raw!r}: expected two finite coordinates (x, y)")
-    if np.linalg.norm(c1 - c2) == 0:
-        raise ValueError(f"center1 = center2 = {c1.tolist()}: the centres must differ (foci of the interface)")
-    _check_lce(material)
-    if family not in ("hyperbolic", "elliptic"):
-        raise ValueError(f"family = {family!r}: expected 'hyperbolic' or 'elliptic'")
-    p = np.asarray(through, float).reshape(-1)
-    if p.shape != (2,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"through = {through!r}: expected two finite coordinates (x, y)")
-    if not isinstance(n_points, (int, np.integer)) or n_points < 3:
-        raise ValueError(f"n_points = {n_points!r}: expected an integer >= 3")
-    f = 0.5 * np.linalg.norm(c1 - c2)
-    extent = 4.0 * f if extent is None else check_positive("extent", extent)
-    if not isinstance(up1, (bool, np.bool_)):
-        raise ValueError(f"up1 = {up1!r}: expected True (apex of cone 1 on top) or False")
-    if up2 is not None and not isinstance(up2, (bool, np.bool_)):
-        raise ValueError(f"up2 = {up2!r}: expected True, False or None (choose automatically)")
-
+    c1, c2, p, f, extent = _check_two_cone_args(center1, center2, material, family, through, up1, up2, n_points,
+                                                extent)
     k1 = cone(Circle(tuple(c1)), material, up=bool(up1))
     if k1.kind == "anticone":
         raise ValueError(f"material: lambda_par = {material.lambda_par!r} > lambda_perp = "
@@ -445,19 +425,7 @@ def two_cone_isometry(center1, center2, material, family: str, through, up1: boo
         iso = TwoConeIsometry(center1=c1, center2=c2, material=material, family=family, through=p, cone1=k1,
                               cone2=k2, rotation=R, translation=t, interface_points=pts,
                               interface_mismatch=mis, level=level)
-        # dihedral check: images of a step into each region, projected normal to the crease image
-        h = 1e-4 * f
-        side = iso.region_of(pts[idx] + h * nrm)
-        step1 = np.where((side == 1)[:, None], nrm, -nrm)
-        J1 = iso.jacobian(pts[idx], 1)
-        J2 = iso.jacobian(pts[idx], 2)
-        T3 = np.einsum("nij,nj->ni", J1, tan)
-        T3 /= np.linalg.norm(T3, axis=1)[:, None]
-        w1 = np.einsum("nij,nj->ni", J1, step1)
-        w2 = np.einsum("nij,nj->ni", J2, -step1)
-        w1 -= T3 * np.sum(w1 * T3, 1)[:, None]
-        w2 -= T3 * np.sum(w2 * T3, 1)[:, None]
-        cosd = np.sum(w1 * w2, 1) / (np.linalg.norm(w1, axis=1) * np.linalg.norm(w2, axis=1))
+        cosd = _crease_dihedral_cos(iso, pts[idx], tan, nrm, 1e-4 * f)
         folded = bool(np.any(cosd > 1.0 - 1e-6))
         angle = float(math.acos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
         candidates[u2] = {"mismatch": mis, "folded": folded, "max_cos_dihedral": float(cosd.max()),
@@ -471,3 +439,47 @@ def two_cone_isometry(center1, center2, material, family: str, through, up1: boo
     best = min(valid, key=lambda ai: ai[0])[1]
     best.candidates = candidates
     return best
+
+
+def _check_two_cone_args(center1, center2, material, family, through, up1, up2, n_points, extent):
+    """Validated ``(c1, c2, through, half focal distance, extent)`` of :func:`two_cone_isometry`."""
+    c1 = np.asarray(center1, float).reshape(-1)
+    c2 = np.asarray(center2, float).reshape(-1)
+    for nm, c, raw in (("center1", c1, center1), ("center2", c2, center2)):
+        if c.shape != (2,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"{nm} = {raw!r}: expected two finite coordinates (x, y)")
+    if np.linalg.norm(c1 - c2) == 0:
+        raise ValueError(f"center1 = center2 = {c1.tolist()}: the centres must differ (foci of the interface)")
+    _check_lce(material)
+    if family not in ("hyperbolic", "elliptic"):
+        raise ValueError(f"family = {family!r}: expected 'hyperbolic' or 'elliptic'")
+    p = np.asarray(through, float).reshape(-1)
+    if p.shape != (2,) or not np.all(np.isfinite(p)):
+        raise ValueError(f"through = {through!r}: expected two finite coordinates (x, y)")
+    if not isinstance(n_points, (int, np.integer)) or n_points < 3:
+        raise ValueError(f"n_points = {n_points!r}: expected an integer >= 3")
+    f = 0.5 * np.linalg.norm(c1 - c2)
+    extent = 4.0 * f if extent is None else check_positive("extent", extent)
+    if not isinstance(up1, (bool, np.bool_)):
+        raise ValueError(f"up1 = {up1!r}: expected True (apex of cone 1 on top) or False")
+    if up2 is not None and not isinstance(up2, (bool, np.bool_)):
+        raise ValueError(f"up2 = {up2!r}: expected True, False or None (choose automatically)")
+
+    return c1, c2, p, f, extent
+
+
+def _crease_dihedral_cos(iso, pts, tan, nrm, h) -> np.ndarray:
+    """Cosine of the angle between the two half-sheets leaving the crease at ``pts`` (reference tangents
+    ``tan``, normals ``nrm``): the images of a step ``h`` into each region, projected normal to the crease
+    image; 1 where the sheet folds back onto itself."""
+    side = iso.region_of(pts + h * nrm)
+    step1 = np.where((side == 1)[:, None], nrm, -nrm)
+    J1 = iso.jacobian(pts, 1)
+    J2 = iso.jacobian(pts, 2)
+    T3 = np.einsum("nij,nj->ni", J1, tan)
+    T3 /= np.linalg.norm(T3, axis=1)[:, None]
+    w1 = np.einsum("nij,nj->ni", J1, step1)
+    w2 = np.einsum("nij,nj->ni", J2, -step1)
+    w1 -= T3 * np.sum(w1 * T3, 1)[:, None]
+    w2 -= T3 * np.sum(w2 * T3, 1)[:, None]
+    return np.sum(w1 * w2, 1) / (np.linalg.norm(w1, axis=1) * np.linalg.norm(w2, axis=1))

@@ -233,16 +233,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             if H is None:
                 H = timed("hessian", pattern.data, x, s, False, compiled)
                 Hm = pattern.matrix(H)
-            ok = False
-            while lam <= LAM_MAX * w2:
-                A = H.copy()
-                A[pattern.diag] += lam * mdof
-                counts["factorisations"] += 1
-                ok = timed("factor", F.factor, A)
-                if ok:
-                    break
-                counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
-                lam *= LAM_UP
+            ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
             if not ok:
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -250,40 +241,9 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            gv = g.reshape(-1)
-            d = timed("solve", F.solve, -gv)
-            gd, dHd = float(gv @ d), float(d @ (Hm @ d))
-            accepted, alpha, rho, gt = False, 1.0, -math.inf, None
-            for alpha in (1.0,) + BACKTRACK:
-                pred = -(alpha * gd + 0.5 * alpha * alpha * dHd)
-                xt = x + alpha * d.reshape(-1, 3)
-                Et = timed("energy", ev.energy, xt, s)
-                rho = (E - Et) / pred if pred > 0 else -math.inf
-                accepted = math.isfinite(Et) and rho > ACCEPT_RHO
-                if not accepted and alpha == 1.0 and math.isfinite(Et) and abs(Et - E) <= ROUNDOFF * max(abs(E), 1e-300):
-                    gt = timed("energy", ev.gradient, xt, s)   # decrease below round-off: judge by the gradient
-                    accepted = np.linalg.norm(gt) < np.linalg.norm(g)
-                if accepted:
-                    break
-            if accepted:
-                dE = Et - E
-                x, E = xt, Et
-                g = timed("energy", ev.gradient, x, s) if gt is None else gt
-                r = force_residual(g, sc["force"])
-                H = None
-                if alpha < 1.0:
-                    counts["backtracked"] += 1
-                    q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
-                else:
-                    q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
-                lam = max(lam_min, lam * max(lam_dec, q))
-                nu = 2.0
-                history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
-                                "lam": lam / w2, "alpha": alpha,
-                                "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1))))})
-                if callback is not None:
-                    callback(it, x, r, E)
-            else:
+            d = timed("solve", F.solve, -g.reshape(-1))
+            step = _line_search(ev, x, s, E, g, d, Hm, timed)
+            if step is None:
                 counts["rejected"] += 1
                 lam *= nu
                 nu *= 2.0
@@ -292,6 +252,25 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                     message = (f"no energy decrease even with a shift of {lam / w2:.3g} omega_b^2 at iteration {it} "
                                f"(residual {r:.3g}); the state is the best found; {HINT}")
                     break
+                continue
+            alpha, rho, xt, Et, gt = step
+            dE = Et - E
+            x, E = xt, Et
+            g = timed("energy", ev.gradient, x, s) if gt is None else gt
+            r = force_residual(g, sc["force"])
+            H = None
+            if alpha < 1.0:
+                counts["backtracked"] += 1
+                q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
+            else:
+                q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
+            lam = max(lam_min, lam * max(lam_dec, q))
+            nu = 2.0
+            history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
+                            "lam": lam / w2, "alpha": alpha,
+                            "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1))))})
+            if callback is not None:
+                callback(it, x, r, E)
     except KeyboardInterrupt:
         reason = "interrupted"
         message = f"interrupted at Newton iteration {it}"
@@ -299,3 +278,39 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
         message = f"Newton stopped after {max_iter} iterations at residual {r:.3g} (target {tol:g})"
     return NewtonResult(x=x, iterations=it, converged=reason == "converged", reason=reason, residual=r, energy=E,
                         wall_s=time.perf_counter() - t0, history=history, message=message, timings=T, **counts)
+
+
+def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray, lam: float, w2: float,
+                    counts: dict, timed) -> tuple:
+    """Factorise ``H + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
+    definite (up to ``LAM_MAX omega_b^2``).  Returns ``(ok, lam)``."""
+    while lam <= LAM_MAX * w2:
+        A = H.copy()
+        A[diag] += lam * mdof
+        counts["factorisations"] += 1
+        if timed("factor", F.factor, A):
+            return True, lam
+        counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
+        lam *= LAM_UP
+    return False, lam
+
+
+def _line_search(ev, x, s, E, g, d, Hm, timed) -> Optional[tuple]:
+    """The full step ``d`` and its backtracked lengths (``BACKTRACK``) judged by ``rho``, the actual over the
+    quadratic model's predicted decrease; near the minimum (a change below ``ROUNDOFF``) by the gradient
+    norm.  Returns ``(alpha, rho, x_new, E_new, g_new or None)`` of the first accepted length, or None."""
+    gv = g.reshape(-1)
+    gd, dHd = float(gv @ d), float(d @ (Hm @ d))
+    for alpha in (1.0,) + BACKTRACK:
+        pred = -(alpha * gd + 0.5 * alpha * alpha * dHd)
+        xt = x + alpha * d.reshape(-1, 3)
+        Et = timed("energy", ev.energy, xt, s)
+        rho = (E - Et) / pred if pred > 0 else -math.inf
+        gt = None
+        accepted = math.isfinite(Et) and rho > ACCEPT_RHO
+        if not accepted and alpha == 1.0 and math.isfinite(Et) and abs(Et - E) <= ROUNDOFF * max(abs(E), 1e-300):
+            gt = timed("energy", ev.gradient, xt, s)   # decrease below round-off: judge by the gradient
+            accepted = np.linalg.norm(gt) < np.linalg.norm(g)
+        if accepted:
+            return alpha, rho, xt, Et, gt
+    return None

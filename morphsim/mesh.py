@@ -32,7 +32,7 @@ from typing import List
 
 import numpy as np
 
-from .analysis import closest_on_polyline
+from .polyline import closest_on_polyline
 from .domain import inside_polygon
 
 __all__ = ["Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
@@ -330,12 +330,35 @@ def _events(polys, tol):
     return ep, np.concatenate(ev_key), np.concatenate(ev_pt), np.where(ep == 0, 1, 2)
 
 
+@dataclass
+class _Merged:
+    """The PSLG's points after merging those closer than the snap tolerance (phase 4 of
+    :func:`_build_pslg`): ``lab`` maps each refined point to its merged label; ``coords`` (ncl, 2)."""
+    lab: np.ndarray
+    coords: np.ndarray
+    offs: np.ndarray
+    orig: np.ndarray
+    is_orig_boundary: np.ndarray
+    n_poly_of: np.ndarray
+    extra_label: np.ndarray
+    is_extra: np.ndarray
+    polys: list
+
+    @property
+    def ncl(self) -> int:
+        return len(self.coords)
+
+    def seq(self, j):
+        """The merged labels along polyline ``j``, without repeats (and without the closing repeat)."""
+        s = self.lab[self.offs[j]:self.offs[j + 1]]
+        s = s[np.r_[True, s[1:] != s[:-1]]]
+        if self.polys[j][1] and len(s) > 1 and s[0] == s[-1]:
+            s = s[:-1]
+        return s
+
+
 def _build_pslg(domain, edge, curves, points):
     """Vertices, segments and markers of the PSLG, the inserted pieces and the extra points' indices."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
     tol = SNAP * edge
     B0 = np.asarray(domain.boundary(edge), dtype=np.float64)
     turn = _turning(B0, True)
@@ -343,11 +366,22 @@ def _build_pslg(domain, edge, curves, points):
     parsed = _parse_curves(curves, tol)
     polys = [(B0, True)] + [(_densify(_decimate(p, c, 0.25 * edge), c, edge), c) for _, p, c in parsed]
     curve_index = [-1] + [i for i, _, _ in parsed]
+    events = _events(polys, tol)
+    events, free_pts, free_of, snap_of = _snap_extra_points(domain, polys, B0, points, events, tol)
+    refined = _refine_polylines(polys, events, free_pts)
+    mg = _merge_points(refined, polys, points, snap_of, free_of, tol)
+    on_b = np.zeros(mg.ncl, bool)
+    on_b[mg.seq(0)] = True
+    pieces = _curve_pieces(mg, polys, curve_index, B0, on_b, tol)
+    coords, out_pieces = _resample_pieces(mg, pieces, edge)
+    bs = _boundary_sequence(mg, coords, out_pieces, corner, on_b, edge)
+    return _segments_and_numbering(coords, bs, out_pieces, mg.extra_label)
 
-    ev_poly, ev_key, ev_pt, ev_prio = _events(polys, tol)
 
-    # extra points: snapped onto a polyline within tol, else free vertices if inside the polygon
-    P = points
+def _snap_extra_points(domain, polys, B0, P, events, tol):
+    """Extra points (pattern centres) snapped onto a polyline within ``tol`` (new events), else free vertices
+    if inside the polygon.  Returns ``(events, free_pts, free_of, snap_of)``."""
+    ev_poly, ev_key, ev_pt, ev_prio = events
     free_pts = np.zeros((0, 2))
     free_of = np.zeros(0, np.int64)
     snap_of = {}
@@ -379,7 +413,13 @@ def _build_pslg(domain, edge, curves, points):
             ev_pt = np.vstack([ev_pt, np.asarray(extra_pt)])
             ev_prio = np.r_[ev_prio, np.where(np.asarray(extra_poly) == 0, 1, 2)]
 
-    # refined polylines: original vertices + events, sorted by position
+    return (ev_poly, ev_key, ev_pt, ev_prio), free_pts, free_of, snap_of
+
+
+def _refine_polylines(polys, events, free_pts):
+    """Original vertices + events along each polyline, sorted by position, then the free points: ``(pts,
+    prio, owner, orig, evid, offs)``."""
+    ev_poly, ev_key, ev_pt, ev_prio = events
     pts, prio, owner, orig, evid = [], [], [], [], []
     for j, (p, closed) in enumerate(polys):
         sel = np.nonzero(ev_poly == j)[0]
@@ -404,7 +444,16 @@ def _build_pslg(domain, edge, curves, points):
     pts, prio, owner = np.vstack(pts), np.concatenate(prio), np.concatenate(owner)
     orig, evid = np.concatenate(orig), np.concatenate(evid)
 
-    # merge points closer than tol
+    return pts, prio, owner, orig, evid, offs
+
+
+def _merge_points(refined, polys, P, snap_of, free_of, tol) -> _Merged:
+    """Merge the refined points closer than ``tol`` (the lowest priority keeps its position)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pts, prio, owner, orig, evid, offs = refined
     close = cKDTree(pts).query_pairs(tol, output_type="ndarray")
     N = len(pts)
     g = coo_matrix((np.ones(len(close)), (close[:, 0], close[:, 1])), shape=(N, N)) if len(close) else \
@@ -427,16 +476,14 @@ def _build_pslg(domain, edge, curves, points):
     is_extra = np.zeros(ncl, bool)
     is_extra[extra_label[extra_label >= 0]] = True
 
-    def seq(j):
-        s = lab[offs[j]:offs[j + 1]]
-        s = s[np.r_[True, s[1:] != s[:-1]]]
-        if polys[j][1] and len(s) > 1 and s[0] == s[-1]:
-            s = s[:-1]
-        return s
+    return _Merged(lab=lab, coords=coords, offs=offs, orig=orig, is_orig_boundary=is_orig_boundary,
+                   n_poly_of=n_poly_of, extra_label=extra_label, is_extra=is_extra, polys=polys)
 
-    # curve pieces: sub-segments inside the polygon and not running along the boundary
-    on_b = np.zeros(ncl, bool)
-    on_b[seq(0)] = True
+
+def _curve_pieces(mg: _Merged, polys, curve_index, B0, on_b, tol) -> list:
+    """Sub-segments of the curves inside the polygon and not running along the boundary: ``(labels,
+    closed, curve index)``."""
+    coords, seq = mg.coords, mg.seq
     pieces = []         # (labels, closed, curve index)
     for j in range(1, len(polys)):
         s = seq(j)
@@ -462,7 +509,13 @@ def _build_pslg(domain, edge, curves, points):
         for a0, a1 in zip(starts, stops):
             pieces.append((s[a0:a1 + 1], False, curve_index[j]))
 
-    # resample the pieces between fixed points
+    return pieces
+
+
+def _resample_pieces(mg: _Merged, pieces, edge) -> tuple:
+    """The pieces resampled at spacing ``edge`` between their fixed points (ends, junctions, extra points,
+    corners): ``(coords with the new points, pieces)``."""
+    coords, ncl, n_poly_of, is_extra = mg.coords, mg.ncl, mg.n_poly_of, mg.is_extra
     new_coords = [coords]
     nxt = ncl
     out_pieces = []
@@ -496,12 +549,21 @@ def _build_pslg(domain, edge, curves, points):
         out_pieces.append((lab_seq, closed, ci))
     coords = np.vstack(new_coords)
 
-    # boundary: original vertices + inserted points that a piece or an extra point uses
+    return coords, out_pieces
+
+
+def _boundary_sequence(mg: _Merged, coords, out_pieces, corner, on_b, edge) -> np.ndarray:
+    """The boundary's labels: original vertices + inserted points that a piece or an extra point uses; original
+    vertices crowding an inserted point are dropped where no curve vertex would end up outside."""
+    from scipy.spatial import cKDTree
+
+    lab, offs, orig, ncl = mg.lab, mg.offs, mg.orig, mg.ncl
+    is_orig_boundary, extra_label = mg.is_orig_boundary, mg.extra_label
     used = np.zeros(len(coords), bool)
     for labels, _, _ in out_pieces:
         used[labels] = True
     used[extra_label[extra_label >= 0]] = True
-    bs = seq(0)
+    bs = mg.seq(0)
     corner_lab = np.zeros(len(coords), bool)
     corner_lab[lab[offs[0]:offs[1]][orig[offs[0]:offs[1]]][corner]] = True
     keepb = is_orig_boundary[bs] | used[bs]
@@ -545,7 +607,11 @@ def _build_pslg(domain, edge, curves, points):
                     k = (k + step) % nb
         bs = bs[~remove]
 
-    # segments and compact vertex numbering
+    return bs
+
+
+def _segments_and_numbering(coords, bs, out_pieces, extra_label) -> tuple:
+    """Segments (boundary marker, curve markers ``curve + 2``), de-duplicated, and a compact numbering."""
     segs = [np.c_[bs, np.roll(bs, -1)]]
     marks = [np.full(len(bs), BOUNDARY_MARKER)]
     for labels, closed, ci in out_pieces:
@@ -567,6 +633,8 @@ def _build_pslg(domain, edge, curves, points):
     piece_closed = np.array([c for _, c, _ in out_pieces], bool)
     point_vertex = np.where(extra_label >= 0, remap[np.maximum(extra_label, 0)], -1).astype(np.int32)
     return verts, remap[segs], marks, pieces_xy, piece_curve, piece_closed, point_vertex
+
+
 
 
 # ----------------------------------------------------------------------------------------------
@@ -652,38 +720,12 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     _check_domain(domain)
     edge = _check_edge(domain, edge)
     min_angle = _check_min_angle(min_angle)
-    if max_area is None:
-        # Triangle's refined triangles come out smaller than the area cap (mean edge ~ 0.82 of the
-        # equilateral edge of the cap, measured), so the cap is raised to make the mean edge ~ edge
-        max_area = AREA_FACTOR * math.sqrt(3.0) / 4.0 * edge ** 2
-    else:
-        try:
-            max_area = float(max_area)
-        except (TypeError, ValueError):
-            raise ValueError(f"max_area = {max_area!r}: expected a positive area") from None
-        if not math.isfinite(max_area) or max_area <= 0:
-            raise ValueError(f"max_area = {max_area!r}: must be a finite area > 0")
+    max_area = _check_max_area(max_area, edge)
     pts = _points(points, "points")
-    seed_arr = None if seeds is None else _points(seeds, "seeds")
-    if seed_arr is not None and len(seed_arr) == 0:
-        seed_arr = None
-    tol = SNAP * edge
-    if seed_arr is not None:
-        lev = np.asarray(domain.level(seed_arr))
-        for i, s in enumerate(seed_arr):
-            if not lev[i] > 0:
-                raise ValueError(f"seeds[{i}] = {_fmt_pt(s)}: outside the domain; allowed: points strictly "
-                                 "inside the domain, one per region")
-
+    seed_arr = _check_seeds(seeds, domain)
     verts, segs, marks, pieces, piece_curve, piece_closed, point_vertex = _build_pslg(domain, edge, curves, pts)
-
     if seed_arr is not None:
-        for i, s in enumerate(seed_arr):
-            for p, cl, ci in zip(pieces, piece_closed, piece_curve):
-                d, _, _ = closest_on_polyline(s[None], p, radius=tol, closed=bool(cl))
-                if d[0] <= tol:
-                    raise ValueError(f"seeds[{i}] = {_fmt_pt(s)}: lies on curves[{ci}]; allowed: a point "
-                                     "strictly inside one region, off the interface curves")
+        _check_seeds_off_curves(seed_arr, pieces, piece_closed, piece_curve, SNAP * edge)
 
     tri_in = {"vertices": verts, "segments": segs.astype(np.int32),
               "segment_markers": marks.astype(np.int32)[:, None]}
@@ -701,7 +743,54 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     omarks = np.asarray(out["segment_markers"]).reshape(-1).astype(np.int64)
     edges, boundary_edges, lookup, comp = _topology(V, T, osegs)
 
-    # interface edges, oriented along their curve
+    ie, cid, itris = _interface_edges(V, osegs, omarks, lookup, pieces, piece_closed, piece_curve)
+    region = _regions(out, V, T, comp, seed_arr, edge)
+    return Mesh(V=V, T=T, region=region, edges=edges, interface_edges=ie.astype(np.int32), curve_id=cid,
+                boundary_edges=boundary_edges, interface_tris=itris, component=comp, pieces=pieces,
+                piece_curve=piece_curve, piece_closed=piece_closed, point_vertex=point_vertex,
+                seeds=np.zeros((0, 2)) if seed_arr is None else seed_arr, edge=edge, min_angle=min_angle,
+                max_area=max_area)
+
+
+def _check_max_area(max_area, edge: float) -> float:
+    if max_area is None:
+        # Triangle's refined triangles come out smaller than the area cap (mean edge ~ 0.82 of the
+        # equilateral edge of the cap, measured), so the cap is raised to make the mean edge ~ edge
+        return AREA_FACTOR * math.sqrt(3.0) / 4.0 * edge ** 2
+    try:
+        max_area = float(max_area)
+    except (TypeError, ValueError):
+        raise ValueError(f"max_area = {max_area!r}: expected a positive area") from None
+    if not math.isfinite(max_area) or max_area <= 0:
+        raise ValueError(f"max_area = {max_area!r}: must be a finite area > 0")
+    return max_area
+
+
+def _check_seeds(seeds, domain):
+    """The region seeds as an (S, 2) array (None for none), each strictly inside the domain."""
+    seed_arr = None if seeds is None else _points(seeds, "seeds")
+    if seed_arr is None or len(seed_arr) == 0:
+        return None
+    lev = np.asarray(domain.level(seed_arr))
+    for i, s in enumerate(seed_arr):
+        if not lev[i] > 0:
+            raise ValueError(f"seeds[{i}] = {_fmt_pt(s)}: outside the domain; allowed: points strictly "
+                             "inside the domain, one per region")
+    return seed_arr
+
+
+def _check_seeds_off_curves(seed_arr, pieces, piece_closed, piece_curve, tol: float):
+    for i, s in enumerate(seed_arr):
+        for p, cl, ci in zip(pieces, piece_closed, piece_curve):
+            d, _, _ = closest_on_polyline(s[None], p, radius=tol, closed=bool(cl))
+            if d[0] <= tol:
+                raise ValueError(f"seeds[{i}] = {_fmt_pt(s)}: lies on curves[{ci}]; allowed: a point "
+                                 "strictly inside one region, off the interface curves")
+
+
+def _interface_edges(V, osegs, omarks, lookup, pieces, piece_closed, piece_curve) -> tuple:
+    """``(edges (k, 2), curve id (k,), triangles (k, 2))``: the mesh edges on the inserted curves, each
+    oriented along its curve, with the triangles on its left and right."""
     ie = osegs[omarks >= 2]
     cid = (omarks[omarks >= 2] - 2).astype(np.int32)
     if len(ie):
@@ -726,7 +815,12 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     else:
         itris = np.zeros((0, 2), np.int32)
 
-    # regions
+    return ie, cid, itris
+
+
+def _regions(out, V, T, comp, seed_arr, edge: float) -> np.ndarray:
+    """Per triangle the index of the seed of its region (Triangle's regional attributes, checked against
+    the components cut by the curves); 0 everywhere without seeds."""
     m = len(T)
     if seed_arr is None:
         region = np.zeros(m, np.int32)
@@ -750,11 +844,7 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
         if not np.array_equal(expect[comp], region):      # Triangle and our components must agree
             raise RuntimeError("mesh: Triangle's regional attributes disagree with the constrained components")
 
-    return Mesh(V=V, T=T, region=region, edges=edges, interface_edges=ie.astype(np.int32), curve_id=cid,
-                boundary_edges=boundary_edges, interface_tris=itris, component=comp, pieces=pieces,
-                piece_curve=piece_curve, piece_closed=piece_closed, point_vertex=point_vertex,
-                seeds=np.zeros((0, 2)) if seed_arr is None else seed_arr, edge=edge, min_angle=min_angle,
-                max_area=max_area)
+    return region
 
 
 def check_regions(mesh) -> None:

@@ -85,6 +85,12 @@ class Model:
     def hinge_weights(self, s: float) -> np.ndarray:
         return (1.0 - s) * self.hinge_w0 + s * self.hinge_w1
 
+    def programmed_metric(self, s: float = 1.0) -> np.ndarray:
+        """Each triangle's programmed metric at actuation ``s`` (m, 2, 2), from its rest lengths (reference
+        coordinates, dimensionless)."""
+        c = np.einsum("mij,mj->mi", self.len2metric, self.rest_lengths(s) ** 2)
+        return np.stack([np.stack([c[:, 0], c[:, 1]], -1), np.stack([c[:, 1], c[:, 2]], -1)], -2)
+
 
 def triangle_areas_from_lengths(L: np.ndarray) -> np.ndarray:
     """Heron's formula, ``L`` (m, 3) -> (m,); a violated triangle inequality gives 0."""

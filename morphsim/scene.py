@@ -251,24 +251,20 @@ def _section(raw, key, path=None):
 # ----------------------------------------------------------------------------------------------
 # the parser
 # ----------------------------------------------------------------------------------------------
-def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
-    """Validate a parsed YAML mapping and return a :class:`Scene`."""
-    _mapping(raw, "scene")
-    _keys(raw, "scene", _TOP_KEYS, required=("name", "material", "domain", "mesh", "patterns"))
-    name = raw["name"]
-    if not isinstance(name, str) or not name or any(c in name for c in "/\\ \t"):
-        _fail("name", name, "expected a non-empty name without spaces or slashes")
-
+def _parse_material(raw) -> MaterialSpec:
     m = _mapping(raw["material"], "material")
     _keys(m, "material", ("lambda_par", "lambda_perp", "thickness", "mu", "density"),
           required=("lambda_par", "thickness"))
-    material = MaterialSpec(
+    return MaterialSpec(
         lambda_par=_number(m["lambda_par"], "material.lambda_par", lo=0, lo_open=True),
         lambda_perp=_number(m.get("lambda_perp"), "material.lambda_perp", lo=0, lo_open=True, allow_none=True),
         thickness=_number(m["thickness"], "material.thickness", lo=0, lo_open=True),
         mu=_number(m.get("mu", 1.0), "material.mu", lo=0, lo_open=True),
         density=_number(m.get("density", 1.0), "material.density", lo=0, lo_open=True))
 
+
+
+def _parse_domain(raw) -> tuple:
     d = _mapping(raw["domain"], "domain")
     if len(d) != 1 or next(iter(d)) not in DOMAINS:
         _fail("domain", d, f"expected exactly one of: {', '.join(DOMAINS)}")
@@ -276,17 +272,18 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     if kind == "polygon":
         if not isinstance(spec, list) or len(spec) < 3:
             _fail("domain.polygon", spec, "expected a list of at least three [x, y] vertices")
-        domain = ("polygon", {"vertices": tuple(_point(p, f"domain.polygon[{i}]") for i, p in enumerate(spec))})
+        return ("polygon", {"vertices": tuple(_point(p, f"domain.polygon[{i}]") for i, p in enumerate(spec))})
     else:
         _mapping(spec, f"domain.{kind}")
         fields = {"disc": ("radius",), "rectangle": ("width", "height"), "ellipse": ("a", "b")}[kind]
         _keys(spec, f"domain.{kind}", fields + ("center",), required=fields)
         vals = {k: _number(spec[k], f"domain.{kind}.{k}", lo=0, lo_open=True) for k in fields}
         vals["center"] = _point(spec.get("center", [0.0, 0.0]), f"domain.{kind}.center")
-        domain = (kind, vals)
-    dom = make_domain(domain)
-    size = dom.bbox_diag()
+        return (kind, vals)
 
+
+def _parse_mesh(raw, size: float) -> tuple:
+    """``(edge, min_angle)``."""
     mesh = _mapping(raw["mesh"], "mesh")
     _keys(mesh, "mesh", ("edge", "min_angle"), required=("edge",))
     edge = _number(mesh["edge"], "mesh.edge", lo=0, lo_open=True)
@@ -294,6 +291,10 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         _fail("mesh.edge", mesh["edge"], f"must be well below the domain size ({size:.3g}): at most {size / 4:.3g}")
     min_angle = _number(mesh.get("min_angle", DEFAULTS["mesh"]["min_angle"]), "mesh.min_angle", lo=0, hi=34.0)
 
+    return edge, min_angle
+
+
+def _parse_patterns(raw) -> Dict[str, PatternSpec]:
     pats = _mapping(raw["patterns"], "patterns")
     if not pats:
         _fail("patterns", pats, "expected at least one pattern")
@@ -320,6 +321,10 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
             alpha_function(spec.alpha_of_r, f"{pp}.alpha_of_r")
         patterns[str(pname)] = spec
 
+    return patterns
+
+
+def _parse_interfaces(raw, patterns, dom) -> List[InterfaceSpec]:
     interfaces = []
     for i, itf in enumerate(raw.get("interfaces") or []):
         ip = f"interfaces[{i}]"
@@ -340,6 +345,10 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     if len(patterns) > 1 and not interfaces:
         raise SceneError(f"interfaces: missing; {len(patterns)} patterns need at least one interface between them")
 
+    return interfaces
+
+
+def _parse_regions(raw, patterns, dom) -> Dict[str, Tuple[float, float]]:
     regions = {}
     reg = raw.get("regions") or {}
     _mapping(reg, "regions")
@@ -353,6 +362,24 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
             path_ = f"regions.{pname}" if pname in reg else f"patterns.{pname}.center"
             _fail(path_, list(seed), "the region seed must lie inside the domain (give regions: "
                   f"{{{pname}: [x, y]}} when the centre is outside)")
+
+    return regions
+
+
+def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
+    """Validate a parsed YAML mapping and return a :class:`Scene`."""
+    _mapping(raw, "scene")
+    _keys(raw, "scene", _TOP_KEYS, required=("name", "material", "domain", "mesh", "patterns"))
+    name = raw["name"]
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\ \t"):
+        _fail("name", name, "expected a non-empty name without spaces or slashes")
+    material = _parse_material(raw)
+    domain = _parse_domain(raw)
+    dom = make_domain(domain)
+    edge, min_angle = _parse_mesh(raw, dom.bbox_diag())
+    patterns = _parse_patterns(raw)
+    interfaces = _parse_interfaces(raw, patterns, dom)
+    regions = _parse_regions(raw, patterns, dom)
 
     model = _section(raw, "model")
     _choice(model["metric"], "model.metric", ("edge", "centroid"))

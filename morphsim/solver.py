@@ -107,7 +107,6 @@ class Frame:
     residual: float
     kinetic: float
     final: bool = False
-    strain_p95: float = float("nan")     # set by run.py's progress display before it prints
     phase: str = "dynamic"               # dynamic | newton
     energies: Optional[tuple] = None     # (stretch, bend) at x when the driver has them (Newton frames)
 
@@ -242,88 +241,124 @@ def max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp=
     return f"{head}: the residual is still falling; raise solver.max_steps or --steps"
 
 
+class _Damping:
+    """The damping of the dynamic phase and the time step it controls: ``fire`` (adaptive step, velocity
+    mixing, reset on negative power), ``kinetic`` (reset at each peak of kinetic energy) or ``viscous``
+    (rate ``gamma``).  FIRE in a limit cycle hands over to viscous damping (:meth:`check_rescue`)."""
+
+    def __init__(self, model: Model, settings: dict, dt_max: float):
+        self.model, self.settings = model, settings
+        self.mode = settings["damping"]
+        self.dt_max = dt_max
+        self.dt = 0.5 * dt_max if self.mode == "fire" else dt_max
+        self.gamma = viscous_gamma(model, settings) if self.mode == "viscous" else 0.0
+        self.alpha, self.npos, self.ke_prev = FIRE_ALPHA0, 0, 0.0
+        self.rescue: Optional[dict] = None
+
+    def after_step(self, backend, ke: float, power: float, f2: float, v2: float):
+        if self.mode == "fire":
+            if power > 0.0:
+                self.npos += 1
+                if self.npos > FIRE_NMIN:
+                    self.dt = min(self.dt * FIRE_FINC, self.dt_max)
+                    self.alpha *= FIRE_FALPHA
+                if f2 > 0.0:
+                    backend.mix(self.alpha, self.alpha * math.sqrt(v2 / f2))
+            else:
+                self.npos = 0
+                self.dt = max(self.dt * FIRE_FDEC, 0.02 * self.dt_max)
+                self.alpha = FIRE_ALPHA0
+                backend.zero_velocity()
+        elif self.mode == "kinetic":
+            if ke < self.ke_prev:
+                backend.zero_velocity()
+                ke = 0.0
+            self.ke_prev = ke
+
+    def cap(self, dt_here: float):
+        """Lower the largest step to ``dt_here`` (a bound at the current state)."""
+        if dt_here < self.dt_max:
+            self.dt_max = dt_here
+            self.dt = min(self.dt, dt_here)
+
+    def check_rescue(self, history: List[dict], step: int, residual: float):
+        """FIRE in a limit cycle at full actuation -- the sheet keeps moving (kinetic ~1e-3) but the residual
+        no longer falls -- switches to fixed viscous damping, which relaxes such states (measured)."""
+        if self.mode != "fire":                      # after a rescue damping is "viscous"
+            return
+        st = stalled(history, min_logs=RESCUE_MIN_LOGS)
+        ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))
+        if st is not None and ke_med > RESCUE_KINETIC and st[1] > RESCUE_RESIDUAL:
+            self.rescue = {"step": step, "residual": residual, "kinetic": ke_med}
+            self.mode = "viscous"
+            self.gamma = viscous_gamma(self.model, self.settings)
+            self.dt = self.dt_max
+
+    def rescue_note(self) -> str:
+        r = self.rescue
+        return (f"FIRE stalled in a limit cycle at step {r['step']} (residual {r['residual']:.3g}, kinetic "
+                f"{r['kinetic']:.3g}); switched to viscous damping (gamma {self.gamma:.3g})")
+
+
+def _ramp_too_long(backend, model, settings, x, ramp, dt_max) -> Optional[SolveResult]:
+    """The result of a run whose automatic ramp exceeds ``max_steps`` because the programmed metric makes
+    slivers of the triangles (stopped at once, with the reason), else None."""
+    max_steps = int(settings["max_steps"])
+    if settings["ramp_steps"] != "auto" or ramp <= max_steps:
+        return None
+    aspects = sliver_aspects(model)
+    if aspects[0] <= SLIVER_FACTOR * aspects[1]:
+        return None
+    # measured: lambda_par 0.3 on an off-centre spiral, edge 0.04 (aspect 1.35e3 against 3.46 flat) asked
+    # for a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then said "still falling; raise max_steps"
+    backend.set_state(x, np.zeros_like(x))
+    return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
+                       residual=math.inf, kinetic=0.0, dt_stable=stable_dt(model), wall_s=0.0, ramp_steps=ramp,
+                       message=ramp_too_long_message(model, ramp, dt_max, max_steps, aspects),
+                       phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
+
+
+def _unstable(ke, power, f2, v2, fmax, kinetic, residual) -> bool:
+    """The blow-up guard: a non-finite scalar, a kinetic energy above 10 mu h area, a force above 1e6."""
+    return not all(math.isfinite(q) for q in (ke, power, f2, v2, fmax)) or kinetic > 10.0 or residual > 1e6
+
+
 def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 100,
           observers: Sequence[Callable[[Frame], None]] = (), progress: Optional[Callable[[Frame], None]] = None,
           v0: Optional[np.ndarray] = None) -> SolveResult:
     """Relax ``x0`` under the ramped actuation.  ``settings``: the scene's ``solver`` mapping."""
     sc = scales(model)
-    dt_stable = stable_dt(model)
-    dt_max = max_dt(model, settings)
-    damping = settings["damping"]
+    damp = _Damping(model, settings, max_dt(model, settings))
     finish = settings.get("finish", "dynamic")
-    ramp = auto_ramp_steps(model, dt_max) if settings["ramp_steps"] == "auto" else int(settings["ramp_steps"])
-    max_steps = int(settings["max_steps"])
-    tol_f = settings["tol_force"]
-    tol_k = settings["tol_kinetic"]
-    gamma = 0.0
-    if damping == "viscous":
-        gamma = viscous_gamma(model, settings)
-    dt = 0.5 * dt_max if damping == "fire" else dt_max
-    rescue = None
-    alpha = FIRE_ALPHA0
-    npos = 0
-    ke_prev = 0.0
-
+    ramp = (auto_ramp_steps(model, damp.dt_max) if settings["ramp_steps"] == "auto"
+            else int(settings["ramp_steps"]))
+    max_steps, tol_f, tol_k = int(settings["max_steps"]), settings["tol_force"], settings["tol_kinetic"]
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
-    if settings["ramp_steps"] == "auto" and ramp > max_steps:
-        aspects = sliver_aspects(model)
-        if aspects[0] > SLIVER_FACTOR * aspects[1]:
-            # measured: lambda_par 0.3 on an off-centre spiral, edge 0.04 (aspect 1.35e3 against 3.46 flat) asked
-            # for a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then said "still falling; raise max_steps"
-            backend.set_state(x, np.zeros_like(x))
-            return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
-                               residual=math.inf, kinetic=0.0, dt_stable=dt_stable, wall_s=0.0, ramp_steps=ramp,
-                               message=ramp_too_long_message(model, ramp, dt_max, max_steps, aspects),
-                               phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
+    early = _ramp_too_long(backend, model, settings, x, ramp, damp.dt_max)
+    if early is not None:
+        return early
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
     good_x = x.copy()
-    t_sim = 0.0
-    t0 = time.perf_counter()
-    last_progress = 0.0
+    t_sim, t0, last_progress = 0.0, time.perf_counter(), 0.0
     reason, message = "max_steps", ""
     residual = kinetic = math.inf
     history: List[dict] = []
-    step = 0
-    s = 0.0
-
-    def frame(final=False):
-        xs, _ = backend.get_state()
-        return Frame(step=step, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=final)
-
+    step, s = 0, 0.0
     try:
         for step in range(1, max_steps + 1):
             s = 1.0 if ramp <= 0 else min(1.0, step / ramp)
-            stats = backend.step(s, dt, gamma)
-            t_sim += dt
-            ke, power, f2, v2, fmax = (float(q) for q in stats)
-            residual = fmax / sc["force"]
-            kinetic = ke / sc["energy"]
-            if not all(math.isfinite(q) for q in (ke, power, f2, v2, fmax)) or kinetic > 10.0 or residual > 1e6:
+            ke, power, f2, v2, fmax = (float(q) for q in backend.step(s, damp.dt, damp.gamma))
+            t_sim += damp.dt
+            residual, kinetic = fmax / sc["force"], ke / sc["energy"]
+            if _unstable(ke, power, f2, v2, fmax, kinetic, residual):
                 reason = "blowup"
                 message = (f"the run became unstable at step {step} (kinetic {kinetic:.3g}, residual "
                            f"{residual:.3g}); the last good state is kept. Lower solver.dt_safety (now "
                            f"{settings['dt_safety']}), lengthen solver.ramp_steps (now {ramp}) or refine mesh.edge")
                 break
-            if damping == "fire":
-                if power > 0.0:
-                    npos += 1
-                    if npos > FIRE_NMIN:
-                        dt = min(dt * FIRE_FINC, dt_max)
-                        alpha *= FIRE_FALPHA
-                    if f2 > 0.0:
-                        backend.mix(alpha, alpha * math.sqrt(v2 / f2))
-                else:
-                    npos = 0
-                    dt = max(dt * FIRE_FDEC, 0.02 * dt_max)
-                    alpha = FIRE_ALPHA0
-                    backend.zero_velocity()
-            elif damping == "kinetic":
-                if ke < ke_prev:
-                    backend.zero_velocity()
-                    ke = 0.0
-                ke_prev = ke
+            damp.after_step(backend, ke, power, f2, v2)
             if s >= 1.0 and residual < tol_f and kinetic < tol_k:
                 reason = "converged"
                 break
@@ -333,38 +368,25 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
             if state_checks and step % STATE_CHECK_EVERY == 0:
                 # the neo-Hookean membrane stiffens as triangles are compressed below their rest area: the
                 # rest bound alone let lambda_par 0.45 blow up (measured); bound the step at this state
-                dt_here = settings["dt_safety"] * state_dt(model, backend.get_state()[0], s)
-                if dt_here < dt_max:
-                    dt_max = dt_here
-                    dt = min(dt, dt_max)
+                damp.cap(settings["dt_safety"] * state_dt(model, backend.get_state()[0], s))
             if step % every == 0:
-                fr = frame()
+                fr = Frame(step=step, time=t_sim, s=s, dt=damp.dt, x=backend.get_state()[0], residual=residual,
+                           kinetic=kinetic)
                 good_x = fr.x
                 history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
                 for ob in observers:
                     ob(fr)
-                if damping == "fire" and s >= 1.0:      # after a rescue damping is "viscous"
-                    st = stalled(history, min_logs=RESCUE_MIN_LOGS)
-                    ke_med = float(np.median([h["kinetic"] for h in history[-4:]]))
-                    if st is not None and ke_med > RESCUE_KINETIC and st[1] > RESCUE_RESIDUAL:
-                        # FIRE in a limit cycle: the sheet keeps moving (kinetic ~1e-3) but the residual
-                        # no longer falls; fixed viscous damping relaxes such states (measured)
-                        rescue = {"step": step, "residual": residual, "kinetic": ke_med}
-                        damping = "viscous"
-                        gamma = viscous_gamma(model, settings)
-                        dt = dt_max
-            if progress is not None:
-                now = time.perf_counter()
-                if now - last_progress > 0.5:
-                    last_progress = now
-                    progress(Frame(step, t_sim, s, dt, backend.get_state()[0], residual, kinetic))
+                if s >= 1.0:
+                    damp.check_rescue(history, step, residual)
+            if progress is not None and time.perf_counter() - last_progress > 0.5:
+                last_progress = time.perf_counter()
+                progress(Frame(step, t_sim, s, damp.dt, backend.get_state()[0], residual, kinetic))
     except KeyboardInterrupt:
         reason = "interrupted"
         message = f"interrupted at step {step}; the state reached so far is written"
 
     xs, vs = backend.get_state()
-    dyn_wall = time.perf_counter() - t0
-    phases = {"dynamic": {"steps": step, "wall_s": dyn_wall}}
+    phases = {"dynamic": {"steps": step, "wall_s": time.perf_counter() - t0}}
     energy_history: List[float] = []
     if reason == "blowup":
         xs, vs = good_x, np.zeros_like(good_x)
@@ -372,18 +394,15 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         message = max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp)
     elif finish == "newton" and reason in ("converged", "handover"):
         xs, vs, reason, residual, kinetic, message, phases["newton"], energy_history = _finish_newton(
-            backend, model, settings, xs, step, t_sim, dt, observers, progress)
-    if rescue is not None:
-        note = (f"FIRE stalled in a limit cycle at step {rescue['step']} (residual {rescue['residual']:.3g}, "
-                f"kinetic {rescue['kinetic']:.3g}); switched to viscous damping (gamma {gamma:.3g})")
-        message = f"{note}; {message}" if message else note
+            backend, model, settings, xs, step, t_sim, damp.dt, observers, progress)
+    if damp.rescue is not None:
+        message = f"{damp.rescue_note()}; {message}" if message else damp.rescue_note()
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
-                         residual=residual, kinetic=kinetic, dt_stable=dt_stable,
+                         residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
                          wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp,
-                         rescue=rescue, phases=phases, energy_history=energy_history)
-    last = step + phases.get("newton", {}).get("iterations", 0)
-    fr = Frame(step=last, time=t_sim, s=s, dt=dt, x=xs, residual=residual, kinetic=kinetic, final=True,
-               phase="newton" if "newton" in phases else "dynamic")
+                         rescue=damp.rescue, phases=phases, energy_history=energy_history)
+    fr = Frame(step=step + phases.get("newton", {}).get("iterations", 0), time=t_sim, s=s, dt=damp.dt, x=xs,
+               residual=residual, kinetic=kinetic, final=True, phase="newton" if "newton" in phases else "dynamic")
     for ob in observers:
         ob(fr)
     return result

@@ -13,7 +13,7 @@ import yaml
 
 import morphsim as ms
 from morphsim.assemble import assemble, scene_initial_shape
-from morphsim.run import evaluate, run_scene
+from morphsim.run import run_scene
 from morphsim.scene import load_scene, parse_scene
 from morphsim.solver import solve, stable_dt
 from morphsim.validate import fit_cone_half_angle, shape_rms
@@ -46,7 +46,7 @@ def test_cone_converges_to_the_exact_cone(cone_run):
     fit = fit_cone_half_angle(X, cone_run.x, r_min=0.2)
     assert abs(math.degrees(fit["half_angle"] - exact.half_angle)) < 0.3
     # distance to the exact isometry (outside the blunted tip), after the best rigid alignment
-    ev = evaluate(cone_run.assembly, cone_run.x)
+    ev = cone_run.assembly.evaluate(cone_run.x)
     vmask = np.zeros(len(X), bool)
     vmask[np.unique(cone_run.assembly.model.T[ev["mask"]])] = True
     assert shape_rms(cone_run.x, exact.map(X), vmask) < 0.005
@@ -152,7 +152,7 @@ def test_stable_step_estimate_against_measured_limit():
 def test_interrupt_writes_what_was_computed(tmp_path):
     scene = coarse_cone(0.1)
 
-    def progress(fr):
+    def progress(fr, strain_p95):
         if fr.step > 300:
             raise KeyboardInterrupt
 
@@ -170,7 +170,7 @@ def test_cli_run_is_lean_and_exit_status(tmp_path):
     p = tmp_path / "c.yaml"
     p.write_text(yaml.safe_dump(raw))
     code = ("import sys; from morphsim.cli import main; rc = main(['scene', %r, '--steps', '50', '--no-record', "
-            "'--quiet', '--out', %r]); bad = [m for m in ('warp', 'rerun', 'morphsim.interface', "
+            "'--quiet', '--out', %r]); bad = [m for m in ('taichi', 'rerun', 'morphsim.interface', "
             "'scipy.integrate') if m in sys.modules]; print('LOADED', bad); sys.exit(rc)") % (str(p), str(tmp_path / "o"))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert "LOADED []" in r.stdout, r.stdout + r.stderr[-2000:]

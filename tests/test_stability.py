@@ -148,7 +148,8 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     5.9e-3 -- an equilibrium above the 0.003 bar, which the summary must flag (strain_ok false, message)."""
     import numpy as np
 
-    from morphsim.run import _judge_strain, run_scene
+    from morphsim.output import judge_strain
+    from morphsim.run import run_scene
     from morphsim.scene import load_scene
 
     scene = load_scene(os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml"))
@@ -158,10 +159,10 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     assert np.all(np.isfinite(res.x))
     # the strain judgement on an equilibrium summary above the bar
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 5.9e-3, "count": 10}}}
-    _judge_strain(summ, scene)
+    judge_strain(summ, scene)
     assert summ["strain_ok"] is False and "0.003" in summ["message"] and "mesh.edge" in summ["message"]
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}
-    _judge_strain(summ, scene)
+    judge_strain(summ, scene)
     assert summ["strain_ok"] is True and summ["message"] == ""
 
 

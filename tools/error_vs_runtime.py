@@ -211,7 +211,7 @@ def crease_error(asm, x, strip=None, bin_len=None, return_profile=False):
 
 
 def errors(asm, x, ev) -> dict:
-    """All error measures of a final state ``x`` (``ev``: ``morphsim.run.evaluate``)."""
+    """All error measures of a final state ``x`` (``ev``: ``Assembly.evaluate``)."""
     from morphsim.validate import shape_rms
 
     out = {k: math.nan for k in ERRORS}
@@ -242,7 +242,7 @@ def run_one(cfg: dict, max_steps: int) -> dict:
     import numpy as np
 
     from morphsim.assemble import assemble, scene_initial_shape
-    from morphsim.run import evaluate, make_backend
+    from morphsim.run import make_backend
     from morphsim.scene import parse_scene
     from morphsim.solver import solve
 
@@ -262,7 +262,7 @@ def run_one(cfg: dict, max_steps: int) -> dict:
     be.get_state()
     setup = time.perf_counter() - t
     res = solve(be, asm.model, scene.solver, x0, every=10 ** 9)
-    ev = evaluate(asm, res.x, 1.0)
+    ev = asm.evaluate(res.x, 1.0)
     row = dict(cfg)
     row.update(triangles=asm.model.n_triangles, steps=res.steps, wall_s=res.wall_s, setup_s=setup, prep_s=prep,
                converged=bool(res.converged), reason=res.reason, source=source)

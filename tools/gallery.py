@@ -187,7 +187,6 @@ def main(argv=None) -> int:
     out = args.out or (os.path.join(vs.DOCS_DIR, "gallery") if args.edge is None
                        else os.path.join(ROOT, "out", f"coarse-{args.edge:g}", "gallery"))
     os.makedirs(out, exist_ok=True)
-    from morphsim.run import evaluate
 
     entries = []
     for p in vs.scene_paths(args.scenes):
@@ -197,7 +196,7 @@ def main(argv=None) -> int:
         d = os.path.join(out, name)
         os.makedirs(d, exist_ok=True)
         draw_reference_png(asm, os.path.join(d, "reference.png"), f"{name}: reference")
-        ev = evaluate(asm, x)
+        ev = asm.evaluate(x)
         draw_surface_png(asm, x, ev["strain"], os.path.join(d, "surface.png"), f"{name}: actuated")
         if res.get("crease"):
             n = len(res["crease"])

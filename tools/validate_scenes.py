@@ -94,7 +94,7 @@ def load(path: str, edge: Optional[float] = None, backend: Optional[str] = None,
 # helpers on an assembled scene and a deformed state
 # ----------------------------------------------------------------------------------------------
 def vertex_outside_mask(asm, tri_mask) -> np.ndarray:
-    """Vertices of the triangles outside the blunted zones (``evaluate(...)["mask"]``)."""
+    """Vertices of the triangles outside the blunted zones (``Assembly.evaluate(...)["mask"]``)."""
     v = np.zeros(asm.model.n_vertices, bool)
     v[np.unique(asm.model.T[np.asarray(tri_mask, bool)])] = True
     return v
@@ -488,9 +488,8 @@ def crease_profiles(asm, x, strip: Optional[float] = None, bin_len: float = BIN)
 
 def analyse(asm, x, summary: Optional[dict] = None, crease: bool = True) -> dict:
     """All comparisons of one deformed state ``x`` of an assembled scene (see the module docstring)."""
-    from morphsim.run import evaluate
 
-    ev = evaluate(asm, x)
+    ev = asm.evaluate(x)
     vmask = vertex_outside_mask(asm, ev["mask"])
     res = {"scene": asm.scene.name, "edge": asm.scene.edge, "thickness": asm.scene.material.thickness,
            "triangles": int(asm.model.n_triangles), "strain_outside": ev["summary"]["outside"],
@@ -638,9 +637,8 @@ def fig9_plot(res: dict, asm, x, path: str):
     light = np.array([-0.4, -0.5, 0.77]) / np.linalg.norm([-0.4, -0.5, 0.77])
     col[:, :3] *= (0.35 + 0.65 * np.abs(n @ light))[:, None]
     ax3.add_collection3d(Poly3DCollection(xc[T], facecolors=col, edgecolors=col, linewidths=0.3))
-    from morphsim.run import _interface_polylines_3d
 
-    for line in _interface_polylines_3d(asm, xc + 0.5 * (x.min(axis=0) + x.max(axis=0))):
+    for line in asm.interface_curves_3d(xc + 0.5 * (x.min(axis=0) + x.max(axis=0))):
         q = line - 0.5 * (x.min(axis=0) + x.max(axis=0))
         ax3.plot(q[:, 0], q[:, 1], q[:, 2], color="red", lw=1.0, zorder=5)
     lo, hi = xc.min(axis=0), xc.max(axis=0)
