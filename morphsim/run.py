@@ -95,6 +95,7 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     backend, setup_s = make_backend(mc, scene.solver)
     log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
         f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
+    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {setup_s:.2f} s)")
     if recorder is not None:
         recorder.set_mesh(mc.T)
     watch = _Watch(asm_c, recorder, progress, backend.energies)

@@ -103,3 +103,24 @@ def test_equilateral_mesh_hinge_sum(axis, radius):
     X, T = equilateral_mesh()
     ratio, _ = cylinder_ratio(X, T, radius, axis)
     assert 0.97 < ratio / (6.0 * HINGE_C) < 1.0
+
+
+@pytest.mark.parametrize("domain", ["disc", "ellipse", "rectangle"])
+def test_hinge_calibration_holds_on_meshes_it_was_not_fitted_on(domain):
+    """HINGE_C was fitted on the rectangle mesh above; on the scene mesher's meshes of other domains the
+    bending energy of the wrapped cylinder is within 5 % of the plate energy at edge 0.02 and closer at
+    edge 0.01.  Measured (radii 0.5 along x, 1.0 along y): disc 1.004 / 0.994 at edge 0.02, 1.005 / 1.003
+    at 0.01; ellipse 1.004 / 0.972, 1.002 / 0.985; rectangle 0.958 / 0.970, 0.986 / 0.975.  What is
+    missing are the boundary triangles' hinges (a fraction ~ perimeter x edge / area): at edge 0.04 the
+    rectangle is 9 % low (0.913)."""
+    from morphsim.domain import Disc, Ellipse, Rectangle
+    from morphsim.mesh import conforming_mesh
+
+    dom = {"disc": Disc(0.5), "ellipse": Ellipse(0.6, 0.3), "rectangle": Rectangle(1.0, 0.5)}[domain]
+    errors = {}
+    for edge in (0.02, 0.01):
+        m = conforming_mesh(dom, edge)
+        ratios = [cylinder_ratio(m.V, m.T, radius, axis)[0] for radius, axis in ((0.5, 0), (1.0, 1))]
+        errors[edge] = max(abs(r - 1.0) for r in ratios)
+        assert errors[edge] < 0.05, (domain, edge, ratios)
+    assert errors[0.01] < errors[0.02] or errors[0.01] < 0.01, errors
