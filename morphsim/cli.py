@@ -1,4 +1,5 @@
-"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``.
+"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``;
+``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.check_scenes`).
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
 interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
@@ -32,6 +33,10 @@ def _parser():
     s.add_argument("--quiet", action="store_true", help="no progress display")
     v = sub.add_parser("validate", help="check a scene file without running it")
     v.add_argument("file")
+    from .check_scenes import add_arguments
+
+    add_arguments(sub.add_parser("check-scenes", help="run scenes and compare them with the exact references and "
+                                 "crease_gc (the validation table)"))
     return p
 
 
@@ -46,6 +51,10 @@ def _progress_line(fr, p95):
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "check-scenes":
+        from .check_scenes import run
+
+        return run(args)
     from .scene import SceneError, load_scene
 
     try:

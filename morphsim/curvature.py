@@ -46,6 +46,17 @@ The paper prints eq. 4.5 with ``-xi'``; with its own definition ``phi = xi / 2``
 the angle from ``n1`` to ``t``) the sign must be ``+``, and eq. 4.9 itself is consistent with ``+`` (the
 paper's ``-xi'`` holds only if ``xi`` is the angle from ``n2`` to ``n1``).  On a continuous-metric interface
 (``n1 = +-n2`` all along) ``xi' = 0`` and the first term is dropped (eq. 4.7).
+
+Active/passive interfaces (section 2.2.3, eq. 2.10: ``|U t| = 1``, the passive side keeps ``U = I``), per
+unit reference length, with pattern 1 on the left (either side may be the passive one):
+
+    dOmega/dl = (kappa_g1 - kappa_g2) sqrt(t.a t),     sqrt(t.a t) = |U t| = 1 on a compatible curve,
+
+the active side's ``kappa_g`` by eq. 4.4, the passive side's the plane curvature ``k`` of the reference
+curve (its metric is the reference one, so its geodesic curvature is the plane curvature and its
+actuated length is the reference length).  This is eq. 4.3 with nothing else assumed; the paper gives
+no closed form for it.  Checked in the tests against the Christoffel-symbol route and the angle
+deficits of a triangulation.
 """
 from __future__ import annotations
 
@@ -120,11 +131,21 @@ def _material(material):
     return material.lambda_par, material.lambda_perp
 
 
-def _pattern(pattern, name):
-    if not isinstance(pattern, Pattern) or isinstance(pattern, Passive):
+def _pattern(pattern, name, passive: bool = False):
+    if not isinstance(pattern, Pattern) or (isinstance(pattern, Passive) and not passive):
         raise ValueError(f"{name} = {pattern!r}: expected a director pattern (Circle, Radial, LogSpiral, "
-                         "Axisymmetric, Uniform)")
+                         "Axisymmetric, Uniform)" + (" or Passive" if passive else ""))
     return pattern
+
+
+def _pair(pattern1, pattern2):
+    """Both patterns checked; at most one of them :class:`Passive`."""
+    _pattern(pattern1, "pattern1", passive=True)
+    _pattern(pattern2, "pattern2", passive=True)
+    if isinstance(pattern1, Passive) and isinstance(pattern2, Passive):
+        raise ValueError(f"pattern1 = {pattern1!r}, pattern2 = {pattern2!r}: two passive regions; allowed: at "
+                         "least one director pattern")
+    return isinstance(pattern1, Passive) or isinstance(pattern2, Passive)
 
 
 def _local(pattern, p, t):
@@ -151,7 +172,8 @@ def geodesic_curvature(pattern, material, curve_points):
 
     Parameters
     ----------
-    pattern : a director pattern (any, with ``angle``/``angle_gradient``; singular points give NaN).
+    pattern : a director pattern (any, with ``angle``/``angle_gradient``; singular points give NaN), or
+        :class:`~morphsim.Passive` (``U = I``: the plane curvature of the reference curve).
     material : :class:`~morphsim.LCE`.
     curve_points : ``(N, 2)`` ordered polyline (or an object with ``.points``), ``N >= 3``.
 
@@ -159,15 +181,24 @@ def geodesic_curvature(pattern, material, curve_points):
     actuated surface (1 / actuated length), positive when the curve, traversed in point order, turns
     left w.r.t. the push-forward orientation (normal ``nu = d_x y x d_y y``).
     """
-    _pattern(pattern, "pattern")
+    _pattern(pattern, "pattern", passive=True)
     lp, lq = _material(material)
     p = _curve_points(curve_points, "curve_points")
     l, t, k = curve_frame(p)
+    kg, _ = _kg_stretch(pattern, lp, lq, p, t, k)
+    return l, kg
+
+
+def _kg_stretch(pattern, lp, lq, p, t, k):
+    """Geodesic curvature (eq. 4.4, 1 / actuated length) and actuated stretch ``sqrt(t.a t)`` of the curve
+    in the region of ``pattern``; a :class:`Passive` region: the plane curvature ``k`` and stretch 1."""
+    if isinstance(pattern, Passive):
+        return k, np.ones_like(k)
     n, m, g, btp, stp = _local(pattern, p, t)
     tat = _tat(lp, lq, n, m, t)
     dphi = k - np.sum(t * g, 1)
     kg = lp * lq / tat ** 1.5 * dphi + ((lp / lq) * btp - (lq / lp) * stp) / np.sqrt(tat)
-    return l, kg
+    return kg, np.sqrt(tat)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -175,60 +206,90 @@ def geodesic_curvature(pattern, material, curve_points):
 # ----------------------------------------------------------------------------------------------
 def interface_kind(pattern1, pattern2, material, interface, tol: float = 1e-4) -> str:
     """``"continuous"`` if ``n1 = +-n2`` along the whole interface (``max |n1 x n2| <= tol``),
-    ``"twinning"`` if ``| |n1.t| - |n2.t| | <= tol`` everywhere (eq. 2.8); ValueError otherwise."""
-    _pattern(pattern1, "pattern1")
-    _pattern(pattern2, "pattern2")
-    _material(material)
+    ``"twinning"`` if ``| |n1.t| - |n2.t| | <= tol`` everywhere (eq. 2.8); with a :class:`~morphsim.Passive`
+    region on one side ``"active_passive"`` if ``| |U t| - 1 | <= tol`` everywhere (eq. 2.10); ValueError
+    otherwise."""
+    _pair(pattern1, pattern2)
+    lp, lq = _material(material)
     p = _curve_points(interface, "interface")
     _, t, _ = curve_frame(p)
-    return _kind(pattern1, pattern2, p, t, tol)
+    return _kind(pattern1, pattern2, p, t, tol, lp, lq)
 
 
-def _kind(pattern1, pattern2, p, t, tol):
+def _kind(pattern1, pattern2, p, t, tol, lp, lq):
+    if isinstance(pattern1, Passive) or isinstance(pattern2, Passive):
+        return _kind_active_passive(pattern2 if isinstance(pattern1, Passive) else pattern1, p, t, tol, lp, lq)
     n1 = pattern1.director(p)
     n2 = pattern2.director(p)
-    cross = np.abs(n1[:, 0] * n2[:, 1] - n1[:, 1] * n2[:, 0])
-    if not np.all(np.isfinite(cross)):
-        raise ValueError("interface: passes through a pattern centre (director undefined); allowed: curves "
-                         "avoiding the singular points")
+    cross = _finite(np.abs(n1[:, 0] * n2[:, 1] - n1[:, 1] * n2[:, 0]))
     if cross.max() <= tol:
         return "continuous"
     twin = np.abs(np.abs(np.sum(n1 * t, 1)) - np.abs(np.sum(n2 * t, 1)))
     if twin.max() <= tol:
         return "twinning"
     i = int(np.argmax(twin))
-    raise ValueError(
-        f"interface: not metric-compatible: at point {i} ({p[i].tolist()}) | |n1.t| - |n2.t| | = {twin[i]:.3g} "
-        f"and |n1 x n2| = {cross[i]:.3g} exceed tol = {tol:g}; allowed: a twinning interface (|n1.t| = |n2.t|) "
-        "or a continuous-metric one (n1 = +-n2), sampled finely enough for the spline tangent")
+    _incompatible(p, i, f"| |n1.t| - |n2.t| | = {twin[i]:.3g} and |n1 x n2| = {cross[i]:.3g} exceed tol = {tol:g}",
+                  "a twinning interface (|n1.t| = |n2.t|) or a continuous-metric one (n1 = +-n2)")
+
+
+def _kind_active_passive(active, p, t, tol, lp, lq):
+    n = active.director(p)
+    stretch = _finite(np.sqrt(_tat(lp, lq, n, np.stack([-n[:, 1], n[:, 0]], 1), t)))
+    dev = np.abs(stretch - 1.0)
+    if dev.max() <= tol:
+        return "active_passive"
+    i = int(np.argmax(dev))
+    _incompatible(p, i, f"the active stretch |U t| = {stretch[i]:.6g} differs from 1 by more than tol = {tol:g}",
+                  "an active/passive interface (|U t| = 1, eq. 2.10)")
+
+
+def _finite(values):
+    if not np.all(np.isfinite(values)):
+        raise ValueError("interface: passes through a pattern centre (director undefined); allowed: curves "
+                         "avoiding the singular points")
+    return values
+
+
+def _incompatible(p, i, what, allowed):
+    raise ValueError(f"interface: not metric-compatible: at point {i} ({p[i].tolist()}) {what}; allowed: {allowed}, "
+                     "sampled finely enough for the spline tangent")
 
 
 def crease_gc(pattern1, pattern2, material, interface, kind: Optional[str] = None, tol: float = 1e-4):
     """Gaussian curvature concentrated on a metric-compatible interface, per unit reference length
-    (eq. 4.5 twinning / eq. 4.7 continuous metric, sign of the ``xi'`` term corrected, see module doc).
+    (eq. 4.5 twinning / eq. 4.7 continuous metric, sign of the ``xi'`` term corrected; eq. 4.3 on an
+    active/passive interface; see the module doc).
 
     Parameters
     ----------
-    pattern1, pattern2 : director patterns; **pattern1 is the region on the left** of the interface
-        traversed in its point order, pattern2 the region on the right.
-    material : :class:`~morphsim.LCE` shared by both regions.
+    pattern1, pattern2 : director patterns, or one of them :class:`~morphsim.Passive`; **pattern1 is the
+        region on the left** of the interface traversed in its point order, pattern2 the region on the right.
+    material : :class:`~morphsim.LCE` shared by both regions (a Passive region keeps ``U = I``).
     interface : ``(N, 2)`` ordered polyline or an object with ``.points`` (``N >= 3``), interpolated by a
         spline for the tangents (:func:`curve_frame`).
     kind : ``None`` (detect: ``"continuous"`` if ``n1 = +-n2`` within ``tol`` along the whole curve, else
-        ``"twinning"`` if ``| |n1.t| - |n2.t| | <= tol``; ValueError if neither), or force one.
+        ``"twinning"`` if ``| |n1.t| - |n2.t| | <= tol``; ValueError if neither), or force one.  With a
+        :class:`~morphsim.Passive` pattern on one side the kind is ``"active_passive"`` (detected: ValueError
+        unless ``| |U t| - 1 | <= tol`` along the curve, eq. 2.10; forced: no check), see the module doc.
 
     Returns ``(l, dOmega_dl)``: reference arc length at the points and ``dOmega/dl`` (1/length), so
     that ``total_gc(l, dOmega_dl)`` is the total Gaussian curvature (radians) on that stretch of crease.
     """
-    _pattern(pattern1, "pattern1")
-    _pattern(pattern2, "pattern2")
+    passive = _pair(pattern1, pattern2)
     lp, lq = _material(material)
     p = _curve_points(interface, "interface")
     check_positive("tol", tol)
-    l, t, _ = curve_frame(p)
-    detected = _kind(pattern1, pattern2, p, t, tol) if kind is None else kind
-    if detected not in ("twinning", "continuous"):
-        raise ValueError(f"kind = {kind!r}: expected None, 'twinning' or 'continuous'")
+    l, t, k = curve_frame(p)
+    detected = _kind(pattern1, pattern2, p, t, tol, lp, lq) if kind is None else kind
+    allowed = ("active_passive",) if passive else ("twinning", "continuous")
+    if detected not in allowed:
+        raise ValueError(f"kind = {kind!r}: expected None or " + " or ".join(repr(a) for a in allowed)
+                         + (" (a Passive pattern on one side)" if passive else ""))
+    if passive:
+        kg1, st1 = _kg_stretch(pattern1, lp, lq, p, t, k)
+        kg2, st2 = _kg_stretch(pattern2, lp, lq, p, t, k)
+        stretch = st2 if isinstance(pattern1, Passive) else st1     # the active side's |U t| (1 if compatible)
+        return l, (kg1 - kg2) * stretch
     n1, m1, g1, b1, s1 = _local(pattern1, p, t)
     _, _, g2, b2, s2 = _local(pattern2, p, t)
     out = (lp / lq) * (b1 - b2) - (lq / lp) * (s1 - s2)

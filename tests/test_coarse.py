@@ -22,7 +22,7 @@ import yaml
 from morphsim.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
 from morphsim.run import run_scene
 from morphsim.scene import SceneError, parse_scene
-from morphsim.validate import shape_rms
+from morphsim.validation import shape_rms
 
 SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))
 

@@ -22,6 +22,12 @@ Paper formulas found wrong or ambiguous (derivation + these tests win):
 * eq. 4.10's sign depends on which spiral lies above the axis (not stated); it holds as printed when the
   spiral centred at (-c, 0) occupies y > 0 and flips otherwise.
 * (aside, section 3.2) with c1 = (c, 0), r1 = c (cosh u - cos v), not c (cosh u + cos v).
+
+Active/passive interfaces (eq. 2.10, ``crease_gc`` with a ``Passive`` side): the paper gives no closed
+form; the prediction is eq. 4.3 with eq. 4.4 on the active side and the plane curvature on the passive
+one.  It is checked by route (b) (the passive metric is the identity: no Christoffel symbols) on curved
+compatible lines (log-spiral curves at the angle +-theta_c to a log-spiral director) and by route (c) on
+the straight one (``test_active_passive_angle_deficit_route``).
 """
 import math
 
@@ -377,6 +383,78 @@ def test_angle_deficit_route_for_spiral_twinning():
 
 
 # ----------------------------------------------------------------------------------------------
+# active/passive interfaces
+# ----------------------------------------------------------------------------------------------
+def _compatible_spiral_curve(alpha, center, mat, sign, r0=0.6, th0=0.3):
+    """A compatible active/passive line of LogSpiral(alpha, center): its tangent makes the angle
+    beta = alpha + sign theta_c with the radial direction, so it is the log-spiral curve
+    r = r0 exp((theta - th0) cot beta) (tangent ~ cos(beta) e_r + sin(beta) e_theta, director
+    cos(alpha) e_r + sin(alpha) e_theta: angle sign theta_c between them, |U t| = 1 exactly)."""
+    from morphsim.compat import active_passive_angle
+
+    beta = alpha + sign * active_passive_angle(mat.lambda_par, mat.lambda_perp)
+    cot = math.cos(beta) / math.sin(beta)
+    c = np.asarray(center, float)
+    return lambda th: c + r0 * np.exp((th - th0) * cot)[:, None] * np.stack([np.cos(th), np.sin(th)], 1)
+
+
+@pytest.mark.parametrize("mat", [MAT_A, MAT_B, MAT_C])
+@pytest.mark.parametrize("alpha,sign", [(1.0, 1), (1.0, -1), (math.pi / 2, 1), (-0.4, -1)])
+def test_active_passive_crease_matches_christoffel(mat, alpha, sign):
+    active = ms.LogSpiral(alpha, (0.1, -0.2))
+    curve = _compatible_spiral_curve(alpha, (0.1, -0.2), mat, sign)
+    th = np.linspace(0.3, 1.8, 1501)
+    pts = curve(th)
+    assert interface_kind(active, ms.Passive(), mat, pts) == "active_passive"
+    ref = _crease_christoffel(active, ms.Passive(), mat, curve, th)     # asserts |U t| = 1 as well
+    _, g = crease_gc(active, ms.Passive(), mat, pts)
+    # same tolerance as the twinning routes above (spline tangents of 1501 points, 5-point differences)
+    _rel_close(g[5:-5], ref[5:-5], 1e-5)
+    assert np.max(np.abs(ref)) > 0.01       # a crease that carries curvature (0.031 - 1.4 on these curves)
+    # the passive side on the left: the traversal reversed with the sides swapped gives the same profile
+    _, g_rev = crease_gc(ms.Passive(), active, mat, pts[::-1])
+    # (the spline through the reversed points differs in rounding: 6e-8 of the scale measured)
+    np.testing.assert_allclose(g_rev[::-1], g, rtol=0, atol=1e-6 * np.max(np.abs(g)))
+    # and the passive side's term really is the plane curvature: dropping it changes the result
+    _, kg = geodesic_curvature(active, mat, pts)
+    assert np.max(np.abs(kg - g)) > 0.1 * np.max(np.abs(g))
+
+
+def test_active_passive_angle_deficit_route():
+    """Route (c) on the scene's straight crease: LogSpiral(-theta_c) about the origin, whose compatible
+    'plus' line is the radial x axis; active above (on the left of the traversal towards +x), passive
+    below; the band x in [0.3, 0.9] away from the centre."""
+    import triangle
+
+    from morphsim.compat import active_passive_angle
+
+    mat = ms.LCE(0.9)
+    active = ms.LogSpiral(-active_passive_angle(mat.lambda_par, mat.lambda_perp), (0.0, 0.0))
+    X0, X1, H, A, B = 0.15, 1.05, 0.3, 0.3, 0.9
+    xi = np.linspace(X0, X1, 46)
+    verts = np.concatenate([[[X0, -H], [X1, -H], [X1, H], [X0, H]], np.stack([xi, np.zeros_like(xi)], 1)])
+    segs = [[0, 1], [1, 2], [2, 3], [3, 0]] + [[4 + i, 5 + i] for i in range(len(xi) - 1)]
+    mesh = triangle.triangulate({"vertices": verts, "segments": np.array(segs)}, "pq30a0.0006")
+    V, T = mesh["vertices"], mesh["triangles"]
+    reg = np.where(V[T].mean(1)[:, 1] > 0, 1, 2)
+    deficit = _angle_deficits(V, T, {1: active, 2: ms.Passive()}, reg, mat)
+    interior = (V[:, 0] > X0 + 1e-9) & (V[:, 0] < X1 - 1e-9) & (np.abs(V[:, 1]) < H - 1e-9)
+    line = interior & (np.abs(V[:, 1]) < 1e-12)
+    measured = deficit[line & (V[:, 0] >= A) & (V[:, 0] <= B)].sum()
+    x = np.linspace(A, B, 2001)
+    l, g = crease_gc(active, ms.Passive(), mat, np.stack([x, np.zeros_like(x)], 1))
+    expected = total_gc(l, g)
+    assert abs(expected) > 0.1
+    # the interface vertices 0.31 .. 0.89 (spacing 0.02) have dual segments covering exactly [A, B];
+    # measured relative difference 7.2e-5 (total 0.1683 rad), x4
+    assert measured == pytest.approx(expected, rel=3e-4)
+    # off the crease both metrics are flat (a log-spiral away from its centre, the identity): measured
+    # 0.0097 of the largest crease deficit, x2
+    off = interior & (np.abs(V[:, 1]) > 0.05)
+    assert np.abs(deficit[off]).max() < 0.02 * np.abs(deficit[line]).max()
+
+
+# ----------------------------------------------------------------------------------------------
 # bad input
 # ----------------------------------------------------------------------------------------------
 def test_bad_input():
@@ -390,8 +468,14 @@ def test_bad_input():
         crease_gc(pat1, pat2, MAT_A, line + [0.3, 0.0])
     with pytest.raises(ValueError, match="material"):
         crease_gc(pat1, pat2, ms.Gel(1.1), line)
+    with pytest.raises(ValueError, match="two passive regions"):
+        crease_gc(ms.Passive(), ms.Passive(), MAT_A, line)
+    with pytest.raises(ValueError, match=r"not metric-compatible: .*\|U t\|"):
+        crease_gc(pat1, ms.Passive(), MAT_A, line)                  # x = 0 is no active/passive line of pat1
+    with pytest.raises(ValueError, match="kind = 'twinning'"):
+        crease_gc(pat1, ms.Passive(), MAT_A, line, kind="twinning")
     with pytest.raises(ValueError, match="pattern2"):
-        crease_gc(pat1, ms.Passive(), MAT_A, line)
+        crease_gc(pat1, "passive", MAT_A, line)
     with pytest.raises(ValueError, match="kind"):
         crease_gc(pat1, pat2, MAT_A, line, kind="smooth")
     with pytest.raises(ValueError, match="coincide"):

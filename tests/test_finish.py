@@ -20,7 +20,7 @@ from morphsim.finish import Factor, newton
 from morphsim.run import run_scene
 from morphsim.scene import parse_scene
 from morphsim.terms import assembly
-from morphsim.validate import shape_rms
+from morphsim.validation import shape_rms
 from test_reference import random_config, random_model
 
 SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))

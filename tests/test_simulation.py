@@ -16,7 +16,7 @@ from morphsim.assemble import assemble, scene_initial_shape
 from morphsim.run import run_scene
 from morphsim.scene import load_scene, parse_scene
 from morphsim.solver import solve, stable_dt
-from morphsim.validate import fit_cone_half_angle, shape_rms
+from morphsim.validation import fit_cone_half_angle, shape_rms
 
 CONE = yaml.safe_load(open("scenes/cone.yaml"))
 

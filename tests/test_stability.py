@@ -29,7 +29,7 @@ from morphsim.assemble import assemble, scene_initial_shape
 from morphsim.run import make_backend, run_scene
 from morphsim.scene import parse_scene
 from morphsim.solver import solve, stable_dt
-from morphsim.validate import fit_cone_half_angle
+from morphsim.validation import fit_cone_half_angle
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

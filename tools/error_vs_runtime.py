@@ -7,20 +7,22 @@
     python tools/error_vs_runtime.py --plot-only     # redo the figure, orders and Markdown from the CSV
     python tools/error_vs_runtime.py --edges 0.08 0.04 0.02 0.01 --scenes cone   # a custom edge sweep
 
-Scenes with exact references:
+Scenes with exact references (the error measures are ``morphsim.validation``'s, the same definitions as
+in docs/validation.md):
 
 * ``cone`` (``scenes/cone.yaml``): one circle pattern -> the exact cone ``morphsim.cone``; errors: the
-  fitted half-angle (``morphsim.validate.fit_cone_half_angle``) and the RMS distance to the exact cone
-  after the best rigid alignment (``shape_rms``).
+  fitted half-angle (``validation.cone_check``: rings from ``r_min = max(0.2, 12 h)``) and the RMS
+  distance to the exact cone after the best rigid alignment (``shape_rms``).
 * ``circles_hyperbolic`` / ``circles_elliptic`` (``scenes/circle_hyperbolic.yaml``,
   ``scenes/circle_elliptic.yaml`` with A started down, ``BUCKLE``): two circle patterns at (+-0.4, 0) on
-  the unit disc stitched along the hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse (bisector family through (0, 0.5),
-  A inside); exact shapes from ``morphsim.cones.two_cone_isometry`` (every assignment of the centres and
-  both ``up`` choices are tried, the closest kept); errors: ``shape_rms`` and the crease curvature
-  ``crease_gc_err`` -- the relative L2 difference of the measured concentrated Gaussian curvature per
-  reference length (``morphsim.analysis.crease_curvature_profile``, angle deficits binned along the
-  interface) and eq. 4.5 (``morphsim.curvature.crease_gc``), over the bins outside the blunted zones.
-* ``spirals`` (``scenes/spirals.yaml``): no exact shape; errors: the strain measures only.
+  the unit disc stitched along the hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse
+  (bisector family through (0, 0.5), A inside); exact shapes from ``morphsim.cones.two_cone_isometry``
+  (``validation.two_cone_check``: every assignment of the centres and both ``up`` choices, the closest
+  kept); errors: ``shape_rms`` and the crease curvature ``crease_gc_err`` (``validation.crease_profile``:
+  angle deficits within ``max(10 h, 3 edge)`` of the interface in bins of ``max(0.1, 3 edge)`` against
+  ``crease_gc``, the length-weighted relative L2 error over the bins clear of the tips and the boundary).
+* ``spirals`` (``scenes/spirals.yaml``): no exact shape; errors: the strain measures and the crease
+  curvature.
 
 Every run records ``strain_p95`` / ``strain_rms`` (outside the blunted zones, 10 thicknesses from
 centres and interfaces), ``wall_s`` (the solver loop only) and ``setup_s`` (backend construction and
@@ -43,10 +45,8 @@ import csv
 import json
 import math
 import os
-import platform
 import subprocess
 import sys
-import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -102,135 +102,27 @@ def configure(raw: dict, cfg: dict, max_steps: int) -> dict:
 # ----------------------------------------------------------------------------------------------
 # error measures against the exact references
 # ----------------------------------------------------------------------------------------------
-def outside_vertices(asm, tri_mask):
-    import numpy as np
-
-    vm = np.zeros(asm.model.n_vertices, bool)
-    vm[np.unique(asm.model.T[tri_mask])] = True
-    return vm
-
-
-def cone_errors(asm, x, tri_mask) -> dict:
-    """Half-angle error (degrees) and RMS distance to the exact cone of a single constant-alpha pattern."""
-    import numpy as np
-
-    import morphsim as ms
-    from morphsim.validate import fit_cone_half_angle, shape_rms
-
-    (pat,) = asm.patterns.values()
-    exact = ms.cone(pat, asm.material)
-    X = asm.model.X
-    h = asm.model.thickness
-    out = {"cone_angle_err_deg": math.nan, "shape_rms": math.nan}
-    if exact.kind == "cone":
-        r_min = max(0.2, 12.0 * h)
-        fit = fit_cone_half_angle(X, x, center=tuple(pat.center), r_min=r_min)
-        out["cone_angle_err_deg"] = abs(math.degrees(fit["half_angle"] - exact.half_angle))
-        vm = outside_vertices(asm, tri_mask)
-        if vm.sum() >= 3:
-            out["shape_rms"] = shape_rms(x, exact.map(X), vm)
-    return out
-
-
-def two_cone_reference(asm):
-    """The exact two-cone isometry of a circle-circle scene: every centre order, up1 and up2 (the region
-    of each vertex follows the isometry's own rule); returns the candidates (lazily evaluated later)."""
-    from morphsim.cones import two_cone_isometry
-
-    (spec,) = asm.scene.interfaces
-    a, b = spec.between
-    family = {"orthogonal": "hyperbolic", "bisector": "elliptic"}[spec.family]
-    ca, cb = asm.patterns[a].center, asm.patterns[b].center
-    out = []
-    for c1, c2 in ((ca, cb), (cb, ca)):
-        for up1 in (True, False):
-            for up2 in (True, False):
-                try:
-                    out.append(two_cone_isometry(c1, c2, asm.material, family, spec.through, up1=up1, up2=up2))
-                except ValueError:
-                    pass
-    return out
-
-
-def crease_error(asm, x, strip=None, bin_len=None, return_profile=False):
-    """Relative L2 error of the measured crease curvature per reference length against eq. 4.5.
-
-    Angle deficits of the deformed mesh within ``strip`` (default ``max(10 h, 3 edge)``) of the traced
-    interface are binned along it (bins ``max(0.1, 3 edge)`` long) by ``crease_curvature_profile``;
-    vertices within ``max(10 h, 2 edge)`` of a pattern centre (the apices' own curvature) are left out,
-    and bins within ``10 h + strip`` of a centre or of an open curve's ends (the boundary) are dropped.
-    The reference ``crease_gc`` (pattern 1 = the region on the left of the curve's point order, from the
-    mesh's ``interface_tris``) is averaged over the same bins."""
-    import numpy as np
-
-    from morphsim.analysis import crease_curvature_profile, interior_vertices
-    from morphsim.curvature import crease_gc
-
-    itf = asm.interfaces[0]
-    mesh, model = asm.mesh, asm.model
-    h, edge = model.thickness, asm.scene.edge
-    strip = strip or max(10 * h, 3 * edge)
-    bin_len = bin_len or max(0.1, 3 * edge)
-    C = np.asarray(itf.points, float)
-    closed = bool(itf.closed)
-    seg = np.linalg.norm(np.diff(C, axis=0), axis=1)
-    keep_pts = np.r_[True, seg > 1e-12]
-    C = C[keep_pts]
-    arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(C, axis=0), axis=1))]
-    total = arc[-1]
-    nb = max(1, int(round(total / bin_len)))
-    edges = np.linspace(0.0, total, nb + 1)
-    # left / right patterns of the curve from the mesh
-    sel = np.asarray(mesh.curve_id) == 0
-    left = np.bincount(mesh.region[mesh.interface_tris[sel, 0]]).argmax()
-    right = np.bincount(mesh.region[mesh.interface_tris[sel, 1]]).argmax()
-    p1, p2 = asm.region_pattern(int(left)), asm.region_pattern(int(right))
-    # measured
-    interior = interior_vertices(model.T, model.n_vertices)
-    rc = max(10 * h, 2 * edge)
-    for c in asm.centers:
-        interior &= np.hypot(*(model.X - c).T) > rc
-    lc, meas = crease_curvature_profile(model.X, x, model.T, C, strip, edges, interior_mask=interior,
-                                        closed=closed)
-    # reference, averaged over the bins (trapezoid integral on the polyline's arc length)
-    _, ref_pts = crease_gc(p1, p2, asm.material, C, kind="twinning")
-    cum = np.r_[0.0, np.cumsum(0.5 * (ref_pts[1:] + ref_pts[:-1]) * np.diff(arc))]
-    ref = np.diff(np.interp(edges, arc, cum)) / np.diff(edges)
-    # bins outside the blunted zones
-    mid = np.stack([np.interp(lc, arc, C[:, 0]), np.interp(lc, arc, C[:, 1])], 1)
-    ok = np.ones(len(lc), bool)
-    for c in asm.centers:
-        ok &= np.hypot(*(mid - c).T) > 10 * h + strip
-    if not closed:
-        ok &= (lc > 10 * h + strip + 0.5 * bin_len) & (lc < total - 10 * h - strip - 0.5 * bin_len)
-    w = np.diff(edges)[ok]
-    err = float(np.sqrt(np.sum(w * (meas[ok] - ref[ok]) ** 2) / np.sum(w * ref[ok] ** 2))) if ok.any() else math.nan
-    if return_profile:
-        return err, {"l": lc, "measured": meas, "reference": ref, "kept": ok}
-    return err
-
-
 def errors(asm, x, ev) -> dict:
-    """All error measures of a final state ``x`` (``ev``: ``Assembly.evaluate``)."""
-    from morphsim.validate import shape_rms
+    """All error measures of a final state ``x`` (``ev``: ``Assembly.evaluate``), by ``morphsim.validation``:
+    the strain statistics outside the blunted zones; a single cone's |half-angle error| (degrees) and
+    distance to the exact cone; a two-circle scene's distance to the closest exact two-cone isometry; the
+    crease error of the first interface (``crease_profile``; NaN where the prediction is ~0)."""
+    from morphsim import validation
 
     out = {k: math.nan for k in ERRORS}
     summ = ev["summary"]["outside"]
     out["strain_p95"], out["strain_rms"] = summ["p95"], summ["rms"]
-    kinds = {p.__class__.__name__ for p in asm.patterns.values()}
-    if len(asm.patterns) == 1 and not asm.interfaces:
-        try:
-            out.update(cone_errors(asm, x, ev["mask"]))
-        except ValueError:
-            pass
-    elif kinds == {"Circle"} and len(asm.interfaces) == 1 and asm.scene.interfaces[0].family in ("orthogonal", "bisector"):
-        vm = outside_vertices(asm, ev["mask"])
-        X = asm.model.X
-        best = math.inf
-        for iso in two_cone_reference(asm):
-            best = min(best, shape_rms(x, iso.map(X), vm))
-        out["shape_rms"] = best
-        out["crease_gc_err"] = crease_error(asm, x)
+    vm = validation.outside_vertices(asm, ev["mask"])
+    c = validation.cone_check(asm, x, vm)
+    if c is not None:
+        out["cone_angle_err_deg"], out["shape_rms"] = abs(c.half_angle_error_deg), c.shape_rms
+    t = validation.two_cone_check(asm, x, vm)
+    if t is not None:
+        out["shape_rms"] = t.shape_rms
+    if asm.interfaces:
+        cr = validation.crease_profile(asm, x, 0)
+        if cr is not None and cr.l2_rel is not None:
+            out["crease_gc_err"] = cr.l2_rel
     return out
 
 
@@ -238,7 +130,6 @@ def errors(asm, x, ev) -> dict:
 # one run (in a subprocess)
 # ----------------------------------------------------------------------------------------------
 def run_one(cfg: dict, max_steps: int) -> dict:
-    sys.path.insert(0, ROOT)
     import numpy as np
 
     from morphsim.assemble import assemble, scene_initial_shape
@@ -518,19 +409,9 @@ def fmt(v, spec=".3g"):
     return str(v)
 
 
-def machine() -> str:
-    name = platform.processor() or platform.machine()
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in out.splitlines():
-            if line.startswith("Model name"):
-                name = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return f"{name}, {os.cpu_count()} CPU cores (shared)"
-
-
 def write_markdown(rows, ords, path, png, ords_coarse=None):
+    from morphsim.check_scenes import machine
+
     lines = ["# Error against run time", "",
              f"Machine: {machine()}; Taichi 1.7.4 / Warp 1.19 on the CPU.  Generated by "
              "`tools/error_vs_runtime.py` (rows: `docs/error_vs_runtime.csv`).  `wall_s` is the solver loop "
@@ -542,10 +423,13 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
              "`scenes/circle_elliptic.yaml` starts both up (the pointed-cap branch).", "",
              "Errors: `strain_p95` / `strain_rms` -- strain relative to the programmed metric outside the "
              "blunted zones (10 thicknesses from centres and interfaces); `cone_angle_err_deg` -- fitted "
-             "half-angle minus the exact one (single cone); `shape_rms` -- RMS distance to the exact isometry "
-             "after the best rigid alignment, over the vertices outside the blunted zones (unit: the disc "
-             "radius); `crease_gc_err` -- relative L2 error of the measured crease curvature per reference "
-             "length (binned angle deficits) against eq. 4.5, outside the blunted zones.", "",
+             "half-angle minus the exact one (single cone; rings from r = max(0.2, 12 h)); `shape_rms` -- RMS "
+             "distance to the exact isometry after the best rigid alignment, over the vertices outside the "
+             "blunted zones (unit: the disc radius; two circle patterns: the closest of every centre assignment "
+             "and up choice); `crease_gc_err` -- relative L2 error of the measured crease curvature per reference length against `crease_gc` "
+             "(`morphsim.validation.crease_profile`, the definition of docs/validation.md: angle deficits within "
+             "max(10 h, 3 edge) of the interface in bins of max(0.1, 3 edge), length-weighted, over the bins clear "
+             "of the tips and the rim; empty where no bin is clear, e.g. the hyperbola at edge 0.08).", "",
              "## Observed order in the edge length", "",
              "Least-squares slope of log(error) against log(edge), base settings (thickness 0.01), converged "
              "runs.  The errors do not go to zero with the edge: the exact references are the h -> 0 "
@@ -592,27 +476,26 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
 GUIDE_PLACEHOLDER = "<!-- guide -->"
 
 
-def guide_text(rows, ords) -> str:
-    """The 'what to choose' section, written from the measured rows (every number is quoted from the CSV;
-    a statement whose rows are missing is left out)."""
-    def get(scene, **kw):
-        want = dict(BASE, **kw)
-        for r in rows:
-            if r["scene"] != scene:
-                continue
-            if all((abs(float(r[k]) - float(v)) < 1e-9) if k in ("edge", "thickness", "dt_safety") else
-                   str(r[k]) == str(v) for k, v in want.items()):
-                return r
-        return None
+def _get(rows, scene, **kw):
+    """The row of ``scene`` with the base settings changed by ``kw``, or None."""
+    want = dict(BASE, **kw)
+    for r in rows:
+        if r["scene"] != scene:
+            continue
+        if all((abs(float(r[k]) - float(v)) < 1e-9) if k in ("edge", "thickness", "dt_safety") else
+               str(r[k]) == str(v) for k, v in want.items()):
+            return r
+    return None
 
-    def ratio(a, b, key="wall_s"):
-        return a[key] / b[key] if a and b and b[key] else math.nan
 
-    L = ["## What to choose", "",
-         "Numbers below are from the table (h = 0.01 unless said; wall times of the solve on this shared "
-         "2-core CPU, +-20 %).", ""]
-    c08, c04, c028, c02 = (get("cone", edge=e) for e in (0.08, 0.04, 0.028, 0.02))
-    s04, s02 = get("spirals"), get("spirals", edge=0.02)
+def _ratio(a, b, key="wall_s"):
+    return a[key] / b[key] if a and b and b[key] else math.nan
+
+
+def _guide_edge(rows) -> list:
+    c08, c04, c028, c02 = (_get(rows, "cone", edge=e) for e in (0.08, 0.04, 0.028, 0.02))
+    s04, s02 = _get(rows, "spirals"), _get(rows, "spirals", edge=0.02)
+    L = []
     if c08 and c04 and c028:
         L.append(f"* **Mesh edge -- the main knob.**  Cone: edge 0.08 ({c08['triangles']} triangles) takes "
                  f"{c08['wall_s']:.1f} s for a half-angle within {c08['cone_angle_err_deg']:.2f} deg and a shape within "
@@ -626,20 +509,26 @@ def guide_text(rows, ords) -> str:
         L.append(f"* **Stitched patterns** (circle-circle, spirals): the strain outside the blunted zones and the "
                  f"distance to the exact two-cone isometry hardly change with the edge (spirals p95 "
                  f"{s04['strain_p95']:.4f} at edge 0.04"
-                 + (f", {s02['strain_p95']:.4f} at 0.02 for {ratio(s02, s04):.0f} x the time" if s02 else "") +
+                 + (f", {s02['strain_p95']:.4f} at 0.02 for {_ratio(s02, s04):.0f} x the time" if s02 else "") +
                  "): they are set by the thickness, and the two-cone isometry is one of a family of isometries "
                  "(cones over non-circular base curves are developable too), of which the relaxed sheet picks "
                  "another, so `shape_rms` there is not a discretisation error.  The crease curvature, an "
                  "intrinsic quantity, is the measure that converges; edge 0.04 gets it within ~10-15 %, with "
                  "~+-30 % noise from the binning of angle deficits.  Use edge <= 0.04 for stitched scenes, "
                  "0.02 (the shipped scenes) for figures.")
-    nh, cen = get("cone", stretch="neo_hookean"), get("cone", metric="centroid")
-    nhs = get("spirals", stretch="neo_hookean")
+    return L
+
+
+def _guide_model(rows) -> list:
+    c04, s04 = _get(rows, "cone"), _get(rows, "spirals")
+    L = []
+    nh, cen = _get(rows, "cone", stretch="neo_hookean"), _get(rows, "cone", metric="centroid")
+    nhs = _get(rows, "spirals", stretch="neo_hookean")
     if nh and c04:
         L.append(f"* **model.stretch: neo_hookean** on a single cone: {nh['steps']} steps instead of {c04['steps']} "
                  f"and {c04['cone_angle_err_deg'] / nh['cone_angle_err_deg']:.0f} x smaller angle error "
                  f"({nh['cone_angle_err_deg']:.4f} deg) at edge 0.04 -- the best accuracy per second for one-pattern "
-                 "cones." + (f"  On the stitched scenes it costs {ratio(nhs, s04, 'steps'):.1f} x the steps (spirals) "
+                 "cones." + (f"  On the stitched scenes it costs {_ratio(nhs, s04, 'steps'):.1f} x the steps (spirals) "
                              "for the same errors: keep springs there." if nhs and s04 else ""))
     if cen and c04:
         L.append(f"* **model.metric: centroid** (one constant metric per triangle, from its centroid) needs fewer "
@@ -651,7 +540,13 @@ def guide_text(rows, ords) -> str:
                  f"{cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's, and across a stitched "
                  "interface the two sides no longer agree on the shared edges' lengths.  Keep the default "
                  "`edge` metric; `centroid` only for quick single-pattern shape estimates.")
-    f32 = get("cone", precision="f32")
+    return L
+
+
+def _guide_numerics(rows) -> list:
+    c04, s04 = _get(rows, "cone"), _get(rows, "spirals")
+    L = []
+    f32 = _get(rows, "cone", precision="f32")
     if f32:
         L.append(f"* **precision: f32** never reaches the default tolerance (tol_force 1e-5): the residual stalls "
                  f"at ~1e-4 and the shape drifts while the run goes on (cone: {f32['reason']} after {f32['steps']} "
@@ -659,8 +554,8 @@ def guide_text(rows, ords) -> str:
                  f"per step it is no faster on this CPU ({1e6 * f32['wall_s'] / (f32['triangles'] * f32['steps']):.2f} "
                  f"vs {1e6 * c04['wall_s'] / (c04['triangles'] * c04['steps']):.2f} us per triangle-step, Taichi's "
                  "CPU code is scalar).  Use f64.")
-    w, t1 = get("cone", backend="warp"), get("cone", threads=1)
-    ws, t1s = get("spirals", backend="warp"), get("spirals", threads=1)
+    w, t1 = _get(rows, "cone", backend="warp"), _get(rows, "cone", threads=1)
+    ws = _get(rows, "spirals", backend="warp")
     if w and t1:
         L.append(f"* **Backend and threads** change the time only: identical steps and errors.  Warp (one CPU "
                  f"thread) {w['wall_s']:.1f} s vs Taichi {c04['wall_s']:.1f} s on the cone"
@@ -668,18 +563,25 @@ def guide_text(rows, ords) -> str:
                  f"; Taichi with 1 thread {t1['wall_s']:.1f} s vs 2 threads {c04['wall_s']:.1f} s -- on this shared "
                  "2-core machine the second thread does not help at these sizes.  Set-up (compilation or cache "
                  f"read): Warp {w['setup_s']:.1f} s, Taichi {c04['setup_s']:.1f} s.  Either is fine on a CPU.")
-    kin, kin7, vis = get("cone", damping="kinetic"), get("cone", damping="kinetic", dt_safety=0.7), get("cone", damping="viscous")
+    kin, vis = _get(rows, "cone", damping="kinetic"), _get(rows, "cone", damping="viscous")
+    kin7 = _get(rows, "cone", damping="kinetic", dt_safety=0.7)
     if kin and kin7 and vis:
         L.append(f"* **solver.damping: fire** (default) is the fastest everywhere.  viscous: "
-                 f"{ratio(vis, c04, 'steps'):.1f} x the steps on the cone.  **kinetic at the default dt_safety 1.2 "
+                 f"{_ratio(vis, c04, 'steps'):.1f} x the steps on the cone.  **kinetic at the default dt_safety 1.2 "
                  f"does not converge** ({kin['reason']} after {kin['steps']} steps, strain p95 "
                  f"{kin['strain_p95']:.3f}: it locks into a flip-flop, see docs/stability.md); with "
-                 f"`solver.dt_safety: 0.7` it converges in {kin7['steps']} steps ({ratio(kin7, c04, 'steps'):.1f} x "
+                 f"`solver.dt_safety: 0.7` it converges in {kin7['steps']} steps ({_ratio(kin7, c04, 'steps'):.1f} x "
                  "FIRE).")
-    th3, th3r, th3r2 = get("cone", thickness=0.003), get("cone", thickness=0.003, edge=0.028, ramp_steps=12000), \
-        get("cone", thickness=0.003, edge=0.02, ramp_steps=12000)
-    th3d = get("cone", thickness=0.003, edge=0.028)
-    th30 = get("cone", thickness=0.03)
+    return L
+
+
+def _guide_thin(rows) -> list:
+    c04 = _get(rows, "cone")
+    L = []
+    th3 = _get(rows, "cone", thickness=0.003)
+    th3r = _get(rows, "cone", thickness=0.003, edge=0.028, ramp_steps=12000)
+    th3r2 = _get(rows, "cone", thickness=0.003, edge=0.02, ramp_steps=12000)
+    th3d = _get(rows, "cone", thickness=0.003, edge=0.028)
     if th3:
         msg = (f"* **Thin sheets need finer meshes and slower ramps.**  At edge 0.04 the h = 0.003 cone is off by "
                f"{th3['cone_angle_err_deg']:.2f} deg (h = 0.01: {c04['cone_angle_err_deg']:.3f})")
@@ -694,6 +596,17 @@ def guide_text(rows, ords) -> str:
         msg += (".  Rule of thumb: edge <= ~5 h for a sub-0.1-degree cone, and `solver.ramp_steps` of a fifth of "
                 "the slowest bending period (docs/stability.md) when h < 0.005.")
         L.append(msg)
+    return L
+
+
+def guide_text(rows, ords) -> str:
+    """The 'what to choose' section, written from the measured rows (every number is quoted from the CSV;
+    a statement whose rows are missing is left out): the mesh edge, the model options, the numerical
+    settings, thin sheets."""
+    L = ["## What to choose", "",
+         "Numbers below are from the table (h = 0.01 unless said; wall times of the solve on this shared "
+         "2-core CPU, +-20 %).", ""]
+    L += _guide_edge(rows) + _guide_model(rows) + _guide_numerics(rows) + _guide_thin(rows)
     L += ["", "In short: **edge 0.08** to explore (seconds), **edge 0.04** for numbers to ~0.05 deg / 0.5 % "
           "(~5-10 s), **edge 0.028-0.02** for figures (tens of seconds to a few minutes); neo_hookean for "
           "single-pattern cones, springs for stitched ones; f64, FIRE; backend and threads as convenient."]

@@ -60,7 +60,7 @@ def _compare(out_a, out_b):
     import numpy as np
 
     sys.path.insert(0, ROOT)
-    from morphsim.validate import shape_rms
+    from morphsim.validation import shape_rms
 
     ma, mb = meshio.read(os.path.join(out_a, "final.vtu")), meshio.read(os.path.join(out_b, "final.vtu"))
     X = ma.point_data["reference"][:, :2]
@@ -84,7 +84,7 @@ def _polish(scene_path, dyn_out, new_out, size):
     from morphsim.finish import newton
     from morphsim.scene import load_scene
     from morphsim.terms import assembly
-    from morphsim.validate import shape_rms
+    from morphsim.validation import shape_rms
 
     model = assemble(load_scene(scene_path)).model
     xd = np.asarray(meshio.read(os.path.join(dyn_out, "final.vtu")).points, dtype=np.float64)

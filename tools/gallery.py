@@ -11,7 +11,8 @@ Per scene, into ``docs/gallery/<name>/``:
 * ``surface.png`` — the actuated sheet from two views (oblique and side), faces coloured by the strain
   measure (log scale) and lightly shaded by their orientation, equal aspect;
 * ``crease.png`` (scenes with interfaces between director patterns) — measured vs predicted
-  dOmega/dl along each interface (``tools/validate_scenes.crease_profiles``).
+  dOmega/dl along each interface (``morphsim.validation.crease_profiles``, drawn by
+  ``morphsim.check_scenes.crease_plot``).
 
 and ``docs/gallery/index.md`` with every picture and each scene's summary numbers.  PNGs at dpi 100,
 about 100 KB each.
@@ -26,12 +27,11 @@ import time
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-for p in (ROOT, os.path.join(ROOT, "tools")):
-    if p not in sys.path:
-        sys.path.insert(0, p)
+from morphsim import check_scenes as vs
 
-import validate_scenes as vs  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DOCS_DIR = os.path.join(ROOT, "docs")
+SCENES_DIR = os.path.join(ROOT, "scenes")
 
 DPI = 100
 
@@ -144,10 +144,10 @@ def draw_surface_png(asm, x, strain, path, title=""):
 
 def _row(res):
     so = res["strain_outside"]
-    shape = vs._exact_rms(res)
+    shape = vs.exact_rms(res)
     cr = "; ".join(vs.crease_text(c) for c in res.get("crease", [])) or "–"
-    return (f"| {'yes' if res.get('converged') else 'NO'} | {res.get('steps')} | {vs._fmt(res.get('wall_s'), '{:.0f}')} | "
-            f"{res['triangles']} | {so['rms']:.1e} / {so['p95']:.1e} / {so['max']:.1e} | {vs._fmt(shape)} | {cr} |")
+    return (f"| {'yes' if res.get('converged') else 'NO'} | {res.get('steps')} | {vs.fmt(res.get('wall_s'), '{:.0f}')} | "
+            f"{res['triangles']} | {so['rms']:.1e} / {so['p95']:.1e} / {so['max']:.1e} | {vs.fmt(shape)} | {cr} |")
 
 
 def write_index(entries, path, note=""):
@@ -184,14 +184,15 @@ def main(argv=None) -> int:
     ap.add_argument("--backend", choices=("taichi", "warp"), default=None)
     ap.add_argument("--out", default=None, help="gallery folder (default docs/gallery)")
     args = ap.parse_args(argv)
-    out = args.out or (os.path.join(vs.DOCS_DIR, "gallery") if args.edge is None
+    out = args.out or (os.path.join(DOCS_DIR, "gallery") if args.edge is None
                        else os.path.join(ROOT, "out", f"coarse-{args.edge:g}", "gallery"))
     os.makedirs(out, exist_ok=True)
 
     entries = []
-    for p in vs.scene_paths(args.scenes):
+    for p in vs.scene_paths(args.scenes, SCENES_DIR):
         t = time.perf_counter()
-        res, asm, x = vs.run_one(p, edge=args.edge, backend=args.backend, reuse=args.reuse)
+        res, asm, x = vs.run_one(p, edge=args.edge, backend=args.backend, reuse=args.reuse,
+                                 out_root=os.path.join(ROOT, "out"))
         name = res["scene"]
         d = os.path.join(out, name)
         os.makedirs(d, exist_ok=True)
@@ -211,14 +212,14 @@ def main(argv=None) -> int:
         import json
 
         known = dict(entries)
-        jp = os.path.join(vs.DOCS_DIR, "validation.json") if args.edge is None else os.path.join(
+        jp = os.path.join(DOCS_DIR, "validation.json") if args.edge is None else os.path.join(
             ROOT, "out", f"coarse-{args.edge:g}", "validation.json")
         if os.path.isfile(jp):
             with open(jp) as fh:
                 for r in json.load(fh):
                     if r["scene"] not in known and os.path.isdir(os.path.join(out, r["scene"])):
                         known[r["scene"]] = r
-        order = {os.path.splitext(os.path.basename(q))[0]: i for i, q in enumerate(vs.scene_paths())}
+        order = {os.path.splitext(os.path.basename(q))[0]: i for i, q in enumerate(vs.scene_paths(None, SCENES_DIR))}
         write_index(sorted(known.items(), key=lambda kv: order.get(kv[0], 1e9)), os.path.join(out, "index.md"),
                     "shipped resolution" if args.edge is None else f"mesh.edge {args.edge}")
     return 0

@@ -153,7 +153,7 @@ def coarse_start(args):
     sys.path.insert(0, ROOT)
     import numpy as np
 
-    from morphsim.validate import shape_rms
+    from morphsim.validation import shape_rms
     ma = meshio.read(os.path.join(d, "final.vtu"))
     a, b = ma.points, meshio.read(os.path.join(rf["dir"], "final.vtu")).points
     Xr, tri = ma.point_data["reference"][:, :2], ma.cells_dict["triangle"]
