@@ -34,9 +34,12 @@ __all__ = ["coarse_edge", "auto_factor", "coarse_scene", "coarse_ramp_steps", "c
 COARSE_FACTOR = 3.0            # at most this many times the scene's edge
 COARSE_TRIANGLES = 2000        # the coarse mesh keeps about this many triangles or more
 COARSE_MIN_FACTOR = 1.5        # below this a coarse level does not pay (scenes under ~4,500 triangles)
-#: the coarse edge is at most this many thicknesses: scenes/stability/thin.yaml (h 0.001, edge 0.04) ramped at
-#: 63 h did not converge from the carried shape in 300 iterations; the shipped scenes ramp at 6-12 h
-COARSE_MAX_EDGE_H = 20.0
+#: the coarse edge is at most this many thicknesses (the width of the blunted zones: the coarse mesh still
+#: resolves a tip's or a crease's bending layer with one element).  Measured: scenes/stability/thin.yaml
+#: (h 0.001, edge 0.04) ramped at 63 h did not converge from the carried shape in 300 iterations;
+#: spirals_pm125_twinning (h 0.005) at 12 h stopped at residual 3.8e-4 after 40 (and ramped again: 46 s),
+#: at 10 h it converges in 16 (9.5 s, the same energy 6.282934e-7); h = 0.01 scenes ramp at 6 h
+COARSE_MAX_EDGE_H = 10.0
 #: Newton iterations on the scene's mesh from the carried shape before the single-level path takes over.
 #: Measured: 5-11 where the coarse shape is near the scene mesh's minimum; scenes/stability/thin.yaml
 #: (h 0.001, coarse edge 63 h) was at residual 2.6e-3 after 300 (its single-level run: 128 iterations)

@@ -90,6 +90,7 @@ def test_a_coarse_level_that_stops_short_falls_back_and_says_so(tmp_path):
 
 def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     sc = small_spirals()
+    sc = replace(sc, material=replace(sc.material, thickness=0.03))    # thick: no cap from the thickness here
     n_min = COARSE_TRIANGLES * COARSE_MIN_FACTOR ** 2          # the smallest scene mesh with a coarse level
     assert coarse_edge(sc, int(n_min) - 1) is None
     assert coarse_edge(sc, int(n_min) + 1) == pytest.approx(COARSE_MIN_FACTOR * sc.edge, rel=1e-3)
@@ -100,7 +101,7 @@ def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     assert coarse_edge(small_spirals(finish="dynamic"), 10 ** 6) is None
     assert coarse_edge(small_spirals(ramp_steps=0), 10 ** 6) is None
     assert coarse_edge(small_spirals(coarse=0.3), 10) == 0.3
-    for h, edge in ((0.005, None), (0.008, COARSE_MAX_EDGE_H * 0.008)):   # at most COARSE_MAX_EDGE_H thicknesses
+    for h, edge in ((0.01, None), (0.016, COARSE_MAX_EDGE_H * 0.016)):   # at most COARSE_MAX_EDGE_H thicknesses
         thin = replace(sc, material=replace(sc.material, thickness=h))
         assert coarse_edge(thin, 10 ** 6) == (pytest.approx(edge) if edge else None)
 
