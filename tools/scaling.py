@@ -67,6 +67,9 @@ def _row(res, edge):
             "rc": res["rc"], "converged": s.get("converged"), "residual": s.get("residual"),
             "dynamic_steps": (ph.get("dynamic") or {}).get("steps"), "dynamic_s": (ph.get("dynamic") or {}).get("wall_s"),
             "newton_iterations": nw.get("iterations"), "newton_s": nw.get("wall_s"),
+            "coarse_triangles": (ph.get("coarse") or {}).get("triangles"),
+            "coarse_newton_iterations": (ph.get("coarse_newton") or {}).get("iterations"),
+            "coarse_newton_s": (ph.get("coarse_newton") or {}).get("wall_s"),
             "factorisations": nw.get("factorisations"), "timings": nw.get("timings_s"),
             "energy": s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan),
             "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "message": s.get("message", "")}
@@ -100,11 +103,17 @@ def scaling(args):
              f"{os.cpu_count()} cores, {args.threads} threads, no recording)", "",
              "Written by `python tools/scaling.py`.  Whole `morphsim scene` jobs (meshing, compilation, ramp, "
              "Newton finish, outputs).", "",
-             "| edge | triangles | wall s | dynamic steps | dynamic s | Newton it | Newton s | factorisations | "
-             "residual | energy | strain p95 | converged |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "Newton finish, outputs).  With the default `solver.coarse: auto` the dynamic steps and the first Newton "
+             "iterations run on the coarse mesh (its triangles in the column).", "",
+             "| edge | triangles | coarse triangles | wall s | dynamic steps | dynamic s | coarse Newton it, s | Newton it "
+             "| Newton s | factorisations | residual | energy | strain p95 | converged |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['edge']:g} | {r['triangles']} | {r['wall_s']:.1f} | {r['dynamic_steps']} | "
-                     f"{(r['dynamic_s'] or math.nan):.1f} | {r['newton_iterations']} | {(r['newton_s'] or math.nan):.1f} | "
+        cn = (f"{r['coarse_newton_iterations']}, {r['coarse_newton_s']:.1f}" if r.get("coarse_newton_iterations")
+              is not None else "-")
+        lines.append(f"| {r['edge']:g} | {r['triangles']} | {r.get('coarse_triangles') or '-'} | {r['wall_s']:.1f} | "
+                     f"{r['dynamic_steps']} | {(r['dynamic_s'] or math.nan):.1f} | {cn} | {r['newton_iterations']} | "
+                     f"{(r['newton_s'] or math.nan):.1f} | "
                      f"{r['factorisations']} | {(r['residual'] or math.nan):.1e} | {r['energy']:.6e} | "
                      f"{(r['p95'] or math.nan):.2e} | {r['converged']} |")
     lines += ["", f"Observed exponent (least squares, wall ~ triangles^p over the converged runs): p = {slope:.2f}."]
@@ -119,8 +128,11 @@ def scaling(args):
         ax.loglog(N, W, "o-", label="wall (whole job)")
         nd = np.array([r["dynamic_s"] for r in ok], float)
         nn = np.array([r["newton_s"] or 0.0 for r in ok], float)
-        ax.loglog(N, nd, "s--", label="dynamic ramp")
-        ax.loglog(N, np.maximum(nn, 1e-2), "^--", label="Newton finish")
+        nc = np.array([r.get("coarse_newton_s") or 0.0 for r in ok], float)
+        ax.loglog(N, nd, "s--", label="dynamic ramp (coarse mesh where used)")
+        if np.any(nc > 0):
+            ax.loglog(N, np.maximum(nc, 1e-2), "v--", label="Newton on the coarse mesh")
+        ax.loglog(N, np.maximum(nn, 1e-2), "^--", label="Newton on the scene's mesh")
         ax.set_xlabel("triangles")
         ax.set_ylabel("seconds")
         ax.set_title(f"{base['name']}: time to solution, p = {slope:.2f}")
