@@ -102,7 +102,6 @@ def scaling(args):
     lines = [f"# Time to solution against triangle count ({os.path.relpath(args.scene, ROOT)}; {cpu}, "
              f"{os.cpu_count()} cores, {args.threads} threads, no recording)", "",
              "Written by `python tools/scaling.py`.  Whole `morphsim scene` jobs (meshing, compilation, ramp, "
-             "Newton finish, outputs).", "",
              "Newton finish, outputs).  With the default `solver.coarse: auto` the dynamic steps and the first Newton "
              "iterations run on the coarse mesh (its triangles in the column).", "",
              "| edge | triangles | coarse triangles | wall s | dynamic steps | dynamic s | coarse Newton it, s | Newton it "
