@@ -18,12 +18,23 @@ __all__ = ["Recorder", "strain_colors"]
 SCALARS = ("residual", "kinetic", "stretch_energy", "bend_energy", "strain_rms", "strain_p95", "s")
 
 
+#: matplotlib's viridis sampled at 17 equally spaced points (``colormaps["viridis"](np.linspace(0, 1, 17))``);
+#: linear interpolation between them is within 5.3 / 255 of the full map.  Tabulated so that a recording does
+#: not import matplotlib (0.3 s of a 5 s run)
+VIRIDIS_17 = np.array([
+    [0.267, 0.0049, 0.3294], [0.2823, 0.095, 0.4173], [0.2788, 0.1755, 0.4834], [0.259, 0.2515, 0.5247],
+    [0.2297, 0.3224, 0.5457], [0.1994, 0.3876, 0.5546], [0.1727, 0.4488, 0.5579], [0.149, 0.5081, 0.5572],
+    [0.1276, 0.5669, 0.5506], [0.1206, 0.6258, 0.5335], [0.1579, 0.6838, 0.5017], [0.2461, 0.7389, 0.452],
+    [0.3692, 0.7889, 0.3829], [0.516, 0.8312, 0.2943], [0.6785, 0.8637, 0.1895], [0.8456, 0.8873, 0.0997],
+    [0.9932, 0.9062, 0.1439]])
+
+
 def strain_colors(strain_per_vertex: np.ndarray, vmax: float = 0.01) -> np.ndarray:
     """RGBA uint8 colours, viridis from 0 to ``vmax`` (strain)."""
-    from matplotlib import colormaps
-
     q = np.clip(np.nan_to_num(strain_per_vertex) / vmax, 0.0, 1.0)
-    return (colormaps["viridis"](q) * 255).astype(np.uint8)
+    knots = np.linspace(0.0, 1.0, len(VIRIDIS_17))
+    rgb = np.stack([np.interp(q, knots, VIRIDIS_17[:, k]) for k in range(3)], axis=-1)
+    return np.concatenate([np.round(rgb * 255), np.full((len(q), 1), 255)], axis=1).astype(np.uint8)
 
 
 class Recorder:

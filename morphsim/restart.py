@@ -55,13 +55,9 @@ def interpolate_shape(start: Start, X_new: np.ndarray, size: float) -> tuple:
     counts the points outside every old triangle (extrapolated from a triangle at the nearest old vertex).  Raises
     :class:`StartError` when the two sheets do not cover each other (a point farther than 5 % of ``size``,
     the domain size, from every old vertex)."""
-    from matplotlib.tri import LinearTriInterpolator, Triangulation
     from scipy.spatial import cKDTree
 
-    tri = Triangulation(start.X[:, 0], start.X[:, 1], start.T)
-    x = np.empty((len(X_new), 3))
-    for k in range(3):
-        x[:, k] = np.ma.filled(LinearTriInterpolator(tri, start.x[:, k])(X_new[:, 0], X_new[:, 1]), np.nan)
+    x = _linear_on_triangles(start, X_new)
     bad = ~np.all(np.isfinite(x), axis=1)
     if bad.any():
         dist, j = cKDTree(start.X).query(X_new[bad])
@@ -71,6 +67,32 @@ def interpolate_shape(start: Start, X_new: np.ndarray, size: float) -> tuple:
                              f"{size:.3g})")
         x[bad] = [_extrapolate(start, X_new[i], v) for i, v in zip(np.nonzero(bad)[0], j)]
     return x, int(bad.sum())
+
+
+def _linear_on_triangles(start: Start, P: np.ndarray, k: int = 8) -> np.ndarray:
+    """The start's shape at the points ``P`` (k, 2), linear on the old triangle that contains each point
+    (searched among the ``k`` triangles with the nearest centroids); NaN rows where none contains it."""
+    from scipy.spatial import cKDTree
+
+    T = start.T
+    k = min(k, len(T))
+    _, cand = cKDTree(start.X[T].mean(axis=1)).query(P, k=k)
+    cand = np.asarray(cand).reshape(len(P), k)
+    a, b, c = (start.X[T[cand, j]] for j in range(3))                  # (n, k, 2) corners
+    u, v, w = b - a, c - a, P[:, None, :] - a
+    det = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        l1 = (w[..., 0] * v[..., 1] - w[..., 1] * v[..., 0]) / det
+        l2 = (u[..., 0] * w[..., 1] - u[..., 1] * w[..., 0]) / det
+    bc = np.stack([1.0 - l1 - l2, l1, l2], axis=-1)                    # (n, k, 3)
+    inside = np.all(bc >= -1e-12, axis=-1) & (np.abs(det) > 0)
+    first = np.argmax(inside, axis=1)
+    found = inside[np.arange(len(P)), first]
+    rows = np.arange(len(P))
+    t = cand[rows, first]
+    x = np.einsum("nj,njd->nd", bc[rows, first], start.x[T[t]])
+    x[~found] = np.nan
+    return x
 
 
 def _extrapolate(start: Start, p: np.ndarray, vertex: int) -> np.ndarray:

@@ -38,7 +38,17 @@ def small_spirals(record=False, **solver):
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     out = tmp_path_factory.mktemp("coarse")
-    two = run_scene(small_spirals(record=True, coarse=0.16), out_dir=str(out / "two"))
+    # one row per chunk in the recording (rerun's batcher otherwise merges rows by time and size), so that
+    # the chunks that carry triangles can be counted
+    old = os.environ.get("RERUN_FLUSH_NUM_ROWS")
+    os.environ["RERUN_FLUSH_NUM_ROWS"] = "1"
+    try:
+        two = run_scene(small_spirals(record=True, coarse=0.16), out_dir=str(out / "two"))
+    finally:
+        if old is None:
+            del os.environ["RERUN_FLUSH_NUM_ROWS"]
+        else:
+            os.environ["RERUN_FLUSH_NUM_ROWS"] = old
     one = run_scene(small_spirals(coarse="off"), out_dir=str(out / "one"))
     return two, one
 
