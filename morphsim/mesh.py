@@ -757,13 +757,9 @@ def _check_max_area(max_area, edge: float) -> float:
         # Triangle's refined triangles come out smaller than the area cap (mean edge ~ 0.82 of the
         # equilateral edge of the cap, measured), so the cap is raised to make the mean edge ~ edge
         return AREA_FACTOR * math.sqrt(3.0) / 4.0 * edge ** 2
-    try:
-        max_area = float(max_area)
-    except (TypeError, ValueError):
-        raise ValueError(f"max_area = {max_area!r}: expected a positive area") from None
-    if not math.isfinite(max_area) or max_area <= 0:
-        raise ValueError(f"max_area = {max_area!r}: must be a finite area > 0")
-    return max_area
+    from .patterns import check_positive
+
+    return check_positive("max_area", max_area)
 
 
 def _check_seeds(seeds, domain):

@@ -8,12 +8,11 @@ carried onto the scene's mesh, Newton there.
 * A coarse level that stops short hands over to the single-level path and says so.
 * Scene errors name the key, the value and what is allowed.
 """
-import json
 import os
-from dataclasses import replace
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -21,18 +20,9 @@ import yaml
 
 from morphsim.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
 from morphsim.run import run_scene
-from morphsim.scene import SceneError, parse_scene
+from morphsim.scene import SceneError
 from morphsim.validation import shape_rms
-
-SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))
-
-
-def small_spirals(record=False, **solver):
-    raw = json.loads(json.dumps(SPIRALS))
-    raw["mesh"]["edge"] = 0.08
-    raw["solver"].update(solver)
-    raw["output"] = {"every": 200, "record": record, "vtu": False}
-    return parse_scene(raw)
+from scene_helpers import small_spirals
 
 
 @pytest.fixture(scope="module")

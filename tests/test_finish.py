@@ -10,28 +10,15 @@
   for a second matrix on the same pattern; its "not positive definite" answer for an indefinite one.
 * The compiled (Warp) springs and hinge Hessians against the NumPy ones, entry by entry.
 """
-import json
-
 import numpy as np
 import pytest
-import yaml
 
 from morphsim.finish import Factor, newton
 from morphsim.run import run_scene
-from morphsim.scene import parse_scene
 from morphsim.terms import assembly
 from morphsim.validation import shape_rms
+from scene_helpers import small_spirals
 from test_reference import random_config, random_model
-
-SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))
-
-
-def small_spirals(**solver):
-    raw = json.loads(json.dumps(SPIRALS))
-    raw["mesh"]["edge"] = 0.08
-    raw["solver"].update(solver)
-    raw["output"] = {"every": 200, "record": False, "vtu": False}
-    return parse_scene(raw)
 
 
 @pytest.fixture(scope="module")
