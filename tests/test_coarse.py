@@ -128,3 +128,15 @@ def test_coarse_with_the_dynamic_finish_is_refused():
     with pytest.raises(SceneError) as err:
         small_spirals(coarse=0.16, finish="dynamic")
     assert "solver.coarse = 0.16: a coarse ramp needs solver.finish: newton" in str(err.value)
+
+
+def test_two_level_on_taichi_reaches_the_same_minimum(runs, tmp_path):
+    """The coarse ramp on the other backend (Taichi) ends in the same minimum: the ramp runs on different
+    kernels, the finish on the same NumPy terms (measured: relative energy difference ~1e-15)."""
+    two = runs[0]
+    t = run_scene(small_spirals(coarse=0.16, backend="taichi"), out_dir=str(tmp_path))
+    assert t.summary["converged"] and t.summary["backend"] == "taichi"
+    ea = two.summary["stretch_energy"] + two.summary["bend_energy"]
+    et = t.summary["stretch_energy"] + t.summary["bend_energy"]
+    assert abs(et - ea) <= 1e-12 * ea
+    assert shape_rms(t.x, two.x, np.ones(len(t.x), bool)) < 1e-6 * 2.0
