@@ -97,7 +97,8 @@ class Branch:
     ``height``: above the rim plane (length); ``side``: ``"up"`` / ``"down"`` (its sign); ``local_height``:
     its height minus the mean height of the ring of vertices at reference distance 0.1 - 0.2 of the
     sheet's half-size around it; ``local``: ``"peak"`` / ``"pit"`` when that exceeds ``flat`` (default
-    the thickness) either way, else ``"flat"``; ``region``: the pattern whose region contains the point
+    the thickness) either way, else ``"flat"`` (a centre within one sheet thickness of its surroundings
+    neither sticks out nor dips in: the flat spirals' centres, the wavy anticone centres); ``region``: the pattern whose region contains the point
     (another one's: its centre is covered, no tip of its own), or ``"interface"`` when it lies on an
     interface (within 1.5 edges), as a junction does."""
 

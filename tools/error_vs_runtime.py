@@ -1,8 +1,8 @@
 """Error against run time: how accurate is a run for the time it takes, and which settings are worth it.
 
-    python tools/error_vs_runtime.py                 # the full sweep (79 runs, ~30 min on a shared 2-core CPU)
-    python tools/error_vs_runtime.py --fine          # ... plus the cone at edge 0.01 (~6 min more)
-    python tools/error_vs_runtime.py --quick         # the reduced sweep (62 runs, ~20 min)
+    python tools/error_vs_runtime.py                 # the full sweep (78 runs, ~12 min on a shared 2-core CPU)
+    python tools/error_vs_runtime.py --fine          # ... plus the cone at edge 0.01 (~7 min more)
+    python tools/error_vs_runtime.py --quick         # the reduced sweep (62 runs)
     python tools/error_vs_runtime.py --resume        # only the configurations missing from the CSV
     python tools/error_vs_runtime.py --plot-only     # redo the figure, orders and Markdown from the CSV
     python tools/error_vs_runtime.py --edges 0.08 0.04 0.02 0.01 --scenes cone   # a custom edge sweep
@@ -188,7 +188,7 @@ def plan(quick: bool, scenes, edges=None, fine: bool = False):
         if sc == "cone" and not quick and default_edges:
             add("edge", sc, edge=0.014)
             if fine:
-                add("edge", sc, edge=0.01)           # 80k triangles, ~6 min here
+                add("edge", sc, edge=0.01)           # 80k triangles, ~7 min here
         thick = [0.03, 0.005, 0.003] if quick else [0.03, 0.02, 0.005, 0.003]
         for h in thick:
             add("thickness", sc, thickness=h)
@@ -492,124 +492,163 @@ def _ratio(a, b, key="wall_s"):
     return a[key] / b[key] if a and b and b[key] else math.nan
 
 
+def _f(r, key, spec=".3g"):
+    return fmt(r[key], spec) if r else ""
+
+
+def _same(a, b, keys=("cone_angle_err_deg", "shape_rms", "crease_gc_err", "strain_p95"), rel=0.02) -> bool:
+    """Do two rows have the same errors (within ``rel``, NaN matching NaN)?"""
+    for k in keys:
+        x, y = a[k], b[k]
+        if math.isfinite(x) != math.isfinite(y) or (math.isfinite(x) and abs(x - y) > rel * max(abs(x), abs(y), 1e-12)):
+            return False
+    return True
+
+
 def _guide_edge(rows) -> list:
     c08, c04, c028, c02 = (_get(rows, "cone", edge=e) for e in (0.08, 0.04, 0.028, 0.02))
     s04, s02 = _get(rows, "spirals"), _get(rows, "spirals", edge=0.02)
     L = []
     if c08 and c04 and c028:
+        floor = c02 and c02["cone_angle_err_deg"] > 0.5 * c028["cone_angle_err_deg"]
         L.append(f"* **Mesh edge -- the main knob.**  Cone: edge 0.08 ({c08['triangles']} triangles) takes "
                  f"{c08['wall_s']:.1f} s for a half-angle within {c08['cone_angle_err_deg']:.2f} deg and a shape within "
                  f"{c08['shape_rms']:.3f} of the radius -- enough to see what a pattern does.  Edge 0.04 "
                  f"({c04['wall_s']:.1f} s): {c04['cone_angle_err_deg']:.3f} deg, {c04['shape_rms']:.4f}.  Edge 0.028 "
                  f"({c028['wall_s']:.1f} s): {c028['cone_angle_err_deg']:.3f} deg, {c028['shape_rms']:.4f}"
-                 + (f"; finer meshes (edge 0.02: {c02['wall_s']:.0f} s) stay at that level" if c02 else "") +
-                 " -- at h = 0.01 the errors reach a floor set by the thickness (the exact cone is the h -> 0 "
-                 "limit), so below edge ~3 h a finer mesh buys nothing for the shape.")
+                 + (f"; edge 0.02 ({c02['wall_s']:.0f} s): {c02['cone_angle_err_deg']:.3f} deg, {c02['shape_rms']:.4f}"
+                    if c02 else "")
+                 + (" -- the half-angle error has reached a floor of ~0.01 deg set by the thickness (the exact cone "
+                    "is the h -> 0 limit), so below edge ~3 h a finer mesh buys little for the cone." if floor else "."))
     if s04:
+        scenes = [sc for sc in ("circles_hyperbolic", "circles_elliptic", "spirals") if _get(rows, sc)]
+        crease = "; ".join(f"{sc} " + " / ".join(_f(_get(rows, sc, edge=e), "crease_gc_err", ".2f") or "-"
+                                                 for e in (0.08, 0.04, 0.02)) for sc in scenes)
         L.append(f"* **Stitched patterns** (circle-circle, spirals): the strain outside the blunted zones and the "
                  f"distance to the exact two-cone isometry hardly change with the edge (spirals p95 "
                  f"{s04['strain_p95']:.4f} at edge 0.04"
                  + (f", {s02['strain_p95']:.4f} at 0.02 for {_ratio(s02, s04):.0f} x the time" if s02 else "") +
                  "): they are set by the thickness, and the two-cone isometry is one of a family of isometries "
                  "(cones over non-circular base curves are developable too), of which the relaxed sheet picks "
-                 "another, so `shape_rms` there is not a discretisation error.  The crease curvature, an "
-                 "intrinsic quantity, is the measure that converges; edge 0.04 gets it within ~10-15 %, with "
-                 "~+-30 % noise from the binning of angle deficits.  Use edge <= 0.04 for stitched scenes, "
-                 "0.02 (the shipped scenes) for figures.")
+                 "another, so `shape_rms` there is not a discretisation error.  The crease curvature error at "
+                 f"edges 0.08 / 0.04 / 0.02: {crease} ('-': no bin clear of the tips and the rim).  Use edge <= 0.04 "
+                 "for stitched scenes, 0.02 (the shipped scenes) for figures.")
     return L
 
 
-def _guide_model(rows) -> list:
+def _guide_neo_hookean(rows):
     c04, s04 = _get(rows, "cone"), _get(rows, "spirals")
-    L = []
-    nh, cen = _get(rows, "cone", stretch="neo_hookean"), _get(rows, "cone", metric="centroid")
-    nhs = _get(rows, "spirals", stretch="neo_hookean")
-    if nh and c04:
-        L.append(f"* **model.stretch: neo_hookean** on a single cone: {nh['steps']} steps instead of {c04['steps']} "
-                 f"and {c04['cone_angle_err_deg'] / nh['cone_angle_err_deg']:.0f} x smaller angle error "
-                 f"({nh['cone_angle_err_deg']:.4f} deg) at edge 0.04 -- the best accuracy per second for one-pattern "
-                 "cones." + (f"  On the stitched scenes it costs {_ratio(nhs, s04, 'steps'):.1f} x the steps (spirals) "
-                             "for the same errors: keep springs there." if nhs and s04 else ""))
-    if cen and c04:
-        L.append(f"* **model.metric: centroid** (one constant metric per triangle, from its centroid) needs fewer "
-                 f"steps on the cone ({cen['steps']} vs {c04['steps']}) and even fits the exact cone better "
-                 f"({cen['cone_angle_err_deg']:.4f} deg, shape {cen['shape_rms']:.4f}: the edge-integrated lengths "
-                 "are the lengths of the actuated images of the straight reference edges, a little longer than "
-                 "the chords, an O(edge^2) bias), but its metrics are not compatible across edges: the relaxed "
-                 f"sheet keeps a built-in strain, p95 {cen['strain_p95']:.4f} = "
-                 f"{cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's, and across a stitched "
-                 "interface the two sides no longer agree on the shared edges' lengths.  Keep the default "
-                 "`edge` metric; `centroid` only for quick single-pattern shape estimates.")
-    return L
+    nh, nhs = _get(rows, "cone", stretch="neo_hookean"), _get(rows, "spirals", stretch="neo_hookean")
+    if not (nh and c04):
+        return None
+    better = nh["cone_angle_err_deg"] < 0.5 * c04["cone_angle_err_deg"] and _ratio(nh, c04) < 2
+    return (f"* **model.stretch: neo_hookean** on a single cone at edge 0.04: angle error "
+            f"{nh['cone_angle_err_deg']:.4f} deg against {c04['cone_angle_err_deg']:.4f} (springs) in "
+            f"{_ratio(nh, c04):.1f} x the time -- "
+            + ("the better accuracy per second for one-pattern cones." if better else "no gain: keep springs.")
+            + (f"  On the spirals: {_ratio(nhs, s04):.1f} x the time, crease error {_f(nhs, 'crease_gc_err', '.3f')} "
+               f"against {_f(s04, 'crease_gc_err', '.3f')}." if nhs and s04 else ""))
 
 
-def _guide_numerics(rows) -> list:
+def _guide_centroid(rows):
+    c04, cen = _get(rows, "cone"), _get(rows, "cone", metric="centroid")
+    if not (cen and c04):
+        return None
+    return (f"* **model.metric: centroid** (one constant metric per triangle, from its centroid) on the cone: "
+            f"{cen['cone_angle_err_deg']:.4f} deg, shape {cen['shape_rms']:.4f} (edge metric "
+            f"{c04['cone_angle_err_deg']:.4f}, {c04['shape_rms']:.4f}), but its metrics are not compatible "
+            f"across edges: the relaxed sheet keeps a built-in strain, p95 {cen['strain_p95']:.4f} = "
+            f"{cen['strain_p95'] / c04['strain_p95']:.0f} x the edge metric's, and across a stitched interface the "
+            "two sides no longer agree on the shared edges' lengths.  Keep the default `edge` metric.")
+
+
+def _guide_precision(rows):
+    c04, f32 = _get(rows, "cone"), _get(rows, "cone", precision="f32")
+    if not (f32 and c04):
+        return None
+    per = (f"{1e6 * f32['wall_s'] / (f32['triangles'] * f32['steps']):.2f} vs "
+           f"{1e6 * c04['wall_s'] / (c04['triangles'] * c04['steps']):.2f} us per triangle-step")
+    if f32["converged"] and _same(f32, c04):
+        return (f"* **precision: f32** (the dynamic phase; the Newton finish is f64) ends in the same state as f64 "
+                f"(angle error {f32['cone_angle_err_deg']:.4f} deg against {c04['cone_angle_err_deg']:.4f}) in "
+                f"{f32['wall_s']:.1f} s against {c04['wall_s']:.1f} s ({per}): no reason to leave f64.")
+    return (f"* **precision: f32** does not reach the f64 result (cone: {f32['reason']} after {f32['steps']} steps, "
+            f"angle error {f32['cone_angle_err_deg']:.3f} deg against {c04['cone_angle_err_deg']:.3f}; {per}).  Use f64.")
+
+
+def _guide_backend(rows):
     c04, s04 = _get(rows, "cone"), _get(rows, "spirals")
-    L = []
-    f32 = _get(rows, "cone", precision="f32")
-    if f32:
-        L.append(f"* **precision: f32** never reaches the default tolerance (tol_force 1e-5): the residual stalls "
-                 f"at ~1e-4 and the shape drifts while the run goes on (cone: {f32['reason']} after {f32['steps']} "
-                 f"steps, angle error {f32['cone_angle_err_deg']:.3f} deg against {c04['cone_angle_err_deg']:.3f}); "
-                 f"per step it is no faster on this CPU ({1e6 * f32['wall_s'] / (f32['triangles'] * f32['steps']):.2f} "
-                 f"vs {1e6 * c04['wall_s'] / (c04['triangles'] * c04['steps']):.2f} us per triangle-step, Taichi's "
-                 "CPU code is scalar).  Use f64.")
-    w, t1 = _get(rows, "cone", backend="warp"), _get(rows, "cone", threads=1)
-    ws = _get(rows, "spirals", backend="warp")
-    if w and t1:
-        L.append(f"* **Backend and threads** change the time only: identical steps and errors.  Warp (one CPU "
-                 f"thread) {w['wall_s']:.1f} s vs Taichi {c04['wall_s']:.1f} s on the cone"
-                 + (f", {ws['wall_s']:.1f} vs {s04['wall_s']:.1f} s on the spirals" if ws and s04 else "") +
-                 f"; Taichi with 1 thread {t1['wall_s']:.1f} s vs 2 threads {c04['wall_s']:.1f} s -- on this shared "
-                 "2-core machine the second thread does not help at these sizes.  Set-up (compilation or cache "
-                 f"read): Warp {w['setup_s']:.1f} s, Taichi {c04['setup_s']:.1f} s.  Either is fine on a CPU.")
-    kin, vis = _get(rows, "cone", damping="kinetic"), _get(rows, "cone", damping="viscous")
+    w, t1, ws = _get(rows, "cone", backend="warp"), _get(rows, "cone", threads=1), _get(rows, "spirals", backend="warp")
+    if not (w and t1 and c04):
+        return None
+    second = ("does not help at these sizes" if t1["wall_s"] < 1.2 * c04["wall_s"] else
+              f"saves {100 * (1 - c04['wall_s'] / t1['wall_s']):.0f} %")
+    return ("* **Backend and threads** change the time only: " + ("identical errors.  " if _same(w, c04) else
+            "(errors differ: see the table).  ") + f"Warp (one CPU thread) {w['wall_s']:.1f} s vs Taichi "
+            f"{c04['wall_s']:.1f} s on the cone" + (f", {ws['wall_s']:.1f} vs {s04['wall_s']:.1f} s on the spirals"
+                                                    if ws and s04 else "")
+            + f"; Taichi with 1 thread {t1['wall_s']:.1f} s vs 2 threads {c04['wall_s']:.1f} s -- on this shared 2-core "
+            f"machine the second thread {second}.  Set-up (compilation or cache read): Warp {w['setup_s']:.1f} s, "
+            f"Taichi {c04['setup_s']:.1f} s.")
+
+
+def _guide_damping(rows):
+    c04, kin, vis = _get(rows, "cone"), _get(rows, "cone", damping="kinetic"), _get(rows, "cone", damping="viscous")
     kin7 = _get(rows, "cone", damping="kinetic", dt_safety=0.7)
-    if kin and kin7 and vis:
-        L.append(f"* **solver.damping: fire** (default) is the fastest everywhere.  viscous: "
-                 f"{_ratio(vis, c04, 'steps'):.1f} x the steps on the cone.  **kinetic at the default dt_safety 1.2 "
-                 f"does not converge** ({kin['reason']} after {kin['steps']} steps, strain p95 "
-                 f"{kin['strain_p95']:.3f}: it locks into a flip-flop, see docs/stability.md); with "
-                 f"`solver.dt_safety: 0.7` it converges in {kin7['steps']} steps ({_ratio(kin7, c04, 'steps'):.1f} x "
-                 "FIRE).")
-    return L
+    if not (kin and kin7 and vis and c04):
+        return None
+    if all(r["converged"] and _same(r, c04) for r in (kin, kin7, vis)):
+        return (f"* **solver.damping** only shapes the ramp: with the Newton finish FIRE ({c04['wall_s']:.1f} s), "
+                f"viscous ({vis['wall_s']:.1f} s), kinetic ({kin['wall_s']:.1f} s; {kin7['wall_s']:.1f} s at "
+                "`dt_safety: 0.7`) end in the same state on the cone.  Keep FIRE (the default).")
+    return (f"* **solver.damping: fire** (default); viscous: {vis['reason']} in {vis['wall_s']:.1f} s, kinetic at "
+            f"dt_safety 1.2: {kin['reason']} after {kin['steps']} steps (strain p95 {kin['strain_p95']:.3f}; see "
+            f"docs/stability.md), at 0.7: {kin7['reason']} in {kin7['wall_s']:.1f} s.")
 
 
 def _guide_thin(rows) -> list:
     c04 = _get(rows, "cone")
-    L = []
     th3 = _get(rows, "cone", thickness=0.003)
+    th3d = _get(rows, "cone", thickness=0.003, edge=0.028)
     th3r = _get(rows, "cone", thickness=0.003, edge=0.028, ramp_steps=12000)
     th3r2 = _get(rows, "cone", thickness=0.003, edge=0.02, ramp_steps=12000)
-    th3d = _get(rows, "cone", thickness=0.003, edge=0.028)
-    if th3:
-        msg = (f"* **Thin sheets need finer meshes and slower ramps.**  At edge 0.04 the h = 0.003 cone is off by "
-               f"{th3['cone_angle_err_deg']:.2f} deg (h = 0.01: {c04['cone_angle_err_deg']:.3f})")
-        if th3d:
-            msg += (f"; on the finer edge 0.028 with the default 2000-step ramp it wrinkles and stalls "
-                    f"({th3d['reason']} after {th3d['steps']} steps)")
-        if th3r:
-            msg += (f", while a 12000-step ramp converges in {th3r['steps']} steps ({th3r['wall_s']:.0f} s, "
-                    f"{th3r['cone_angle_err_deg']:.3f} deg)")
-        if th3r2:
-            msg += f" and at edge 0.02 in {th3r2['steps']} steps ({th3r2['cone_angle_err_deg']:.3f} deg)"
-        msg += (".  Rule of thumb: edge <= ~5 h for a sub-0.1-degree cone, and `solver.ramp_steps` of a fifth of "
-                "the slowest bending period (docs/stability.md) when h < 0.005.")
-        L.append(msg)
-    return L
+    if not th3:
+        return []
+    msg = (f"* **Thin sheets** (h = 0.003): at edge 0.04 the cone is off by {th3['cone_angle_err_deg']:.4f} deg (h = "
+           f"0.01: {c04['cone_angle_err_deg']:.4f})")
+    if th3d:
+        msg += (f"; at edge 0.028 the default 2000-step ramp " + (
+            f"converges ({th3d['wall_s']:.1f} s, {th3d['cone_angle_err_deg']:.4f} deg)" if th3d["converged"] else
+            f"stalls ({th3d['reason']} after {th3d['steps']} steps)"))
+    if th3r:
+        msg += (f", a 12000-step ramp {'converges' if th3r['converged'] else 'ends: ' + th3r['reason']} in "
+                f"{th3r['wall_s']:.0f} s ({th3r['cone_angle_err_deg']:.4f} deg)")
+    if th3r2:
+        msg += f" and at edge 0.02 in {th3r2['wall_s']:.0f} s ({th3r2['cone_angle_err_deg']:.4f} deg)"
+    slow = th3d and th3r and th3d["converged"] and _same(th3d, th3r)
+    msg += (".  The longer ramp lands on the same state here: keep the default ramp, and `solver.ramp_steps` of a "
+            "fifth of the slowest bending period (docs/stability.md) only where a thin sheet wrinkles." if slow else
+            ".  Rule of thumb: edge <= ~5 h, and `solver.ramp_steps` of a fifth of the slowest bending period "
+            "(docs/stability.md) when h < 0.005.")
+    return [msg]
 
 
 def guide_text(rows, ords) -> str:
-    """The 'what to choose' section, written from the measured rows (every number is quoted from the CSV;
-    a statement whose rows are missing is left out): the mesh edge, the model options, the numerical
-    settings, thin sheets."""
+    """The 'what to choose' section, written from the measured rows (every number is quoted from the CSV,
+    every verdict follows from them; a statement whose rows are missing is left out): the mesh edge, the
+    model options, the numerical settings, thin sheets."""
     L = ["## What to choose", "",
          "Numbers below are from the table (h = 0.01 unless said; wall times of the solve on this shared "
          "2-core CPU, +-20 %).", ""]
-    L += _guide_edge(rows) + _guide_model(rows) + _guide_numerics(rows) + _guide_thin(rows)
-    L += ["", "In short: **edge 0.08** to explore (seconds), **edge 0.04** for numbers to ~0.05 deg / 0.5 % "
-          "(~5-10 s), **edge 0.028-0.02** for figures (tens of seconds to a few minutes); neo_hookean for "
-          "single-pattern cones, springs for stitched ones; f64, FIRE; backend and threads as convenient."]
+    L += _guide_edge(rows)
+    L += [t for t in (g(rows) for g in (_guide_neo_hookean, _guide_centroid, _guide_precision, _guide_backend,
+                                        _guide_damping)) if t]
+    L += _guide_thin(rows)
+    c08, c04, c02 = (_get(rows, "cone", edge=e) for e in (0.08, 0.04, 0.02))
+    if c08 and c04 and c02:
+        L += ["", f"In short: **edge 0.08** to explore ({c08['wall_s']:.0f} s for the cone), **edge 0.04** for "
+              f"numbers ({c04['wall_s']:.0f} s, {c04['cone_angle_err_deg']:.3f} deg), **edge 0.02** for figures "
+              f"({c02['wall_s']:.0f} s); the default model and solver settings; the backend as convenient."]
     return "\n".join(L)
 
 
@@ -638,7 +677,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--quick", action="store_true", help="the reduced sweep (edges down to 0.028, fewer variations)")
     p.add_argument("--scenes", nargs="+", default=list(SCENE_FILES), choices=list(SCENE_FILES))
-    p.add_argument("--fine", action="store_true", help="also the cone at edge 0.01 (80k triangles, ~6 min more)")
+    p.add_argument("--fine", action="store_true", help="also the cone at edge 0.01 (80k triangles, ~7 min more)")
     p.add_argument("--edges", nargs="+", type=float, help="edge lengths of the edge sweeps (default: 0.08 .. 0.02)")
     p.add_argument("--csv", default=os.path.join(DOCS, "error_vs_runtime.csv"))
     p.add_argument("--resume", action="store_true", help="keep the CSV's rows and run only the missing ones")
