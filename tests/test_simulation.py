@@ -16,7 +16,7 @@ from morphsim.assemble import assemble, scene_initial_shape
 from morphsim.run import run_scene
 from morphsim.scene import load_scene, parse_scene
 from morphsim.solver import solve, stable_dt
-from morphsim.validation import fit_cone_half_angle, shape_rms
+from morphsim.validation import fit_cone_half_angle, outside_vertices, shape_rms
 
 CONE = yaml.safe_load(open("scenes/cone.yaml"))
 
@@ -46,9 +46,7 @@ def test_cone_converges_to_the_exact_cone(cone_run):
     fit = fit_cone_half_angle(X, cone_run.x, r_min=0.2)
     assert abs(math.degrees(fit["half_angle"] - exact.half_angle)) < 0.3
     # distance to the exact isometry (outside the blunted tip), after the best rigid alignment
-    ev = cone_run.assembly.evaluate(cone_run.x)
-    vmask = np.zeros(len(X), bool)
-    vmask[np.unique(cone_run.assembly.model.T[ev["mask"]])] = True
+    vmask = outside_vertices(cone_run.assembly)
     assert shape_rms(cone_run.x, exact.map(X), vmask) < 0.005
     # buckle: up -> the tip is the highest point
     tip = np.argmin(np.hypot(*X.T))

@@ -10,9 +10,10 @@ Each run is ``morphsim scene FILE`` in a fresh subprocess (Taichi's runtime is p
 ``out/finish_benchmark/<scene>/<finish>/``; wall time is the whole job (meshing, compilation, solve,
 outputs).  Per scene the table gives steps (dynamic steps + Newton iterations), wall seconds, the speed-up,
 the total energy of both, the strain p95 outside the blunted zones of both, the final residual, and the
-distance between the two final shapes after the best rigid alignment (``morphsim.validate.shape_rms``,
+distance between the two final shapes after the best rigid alignment (``morphsim.validation.shape_rms``,
 in units of the domain size: the square root of the reference area), and whether both ended on the same
-branch (height of every pattern centre above the sheet's mean, same sign in both).  Writes
+branch (``morphsim.validation.centre_branches`` of every pattern centre and junction: side of the rim plane
+and peak / pit / flat, the same in both).  Writes
 ``docs/finish_benchmark.md`` and ``.json``.
 """
 from __future__ import annotations
@@ -95,22 +96,23 @@ def _polish(scene_path, dyn_out, new_out, size):
             "polished_shape_diff": shape_rms(xn, nr.x) / size}
 
 
-def _branch(out, centers):
+def _branches(scene_path, outs):
+    """The branch of every pattern centre and junction in each run's final state
+    (:func:`morphsim.validation.centre_branches`: up / down above the rim plane, peak / pit / flat by one
+    thickness against the surrounding ring), per run."""
     import meshio
     import numpy as np
 
-    m = meshio.read(os.path.join(out, "final.vtu"))
-    X = m.point_data["reference"][:, :2]
-    x = m.points
-    # height of each centre along the sheet's mean normal (PCA of the positions), signed by the up side
-    c = x - x.mean(axis=0)
-    _, _, vt = np.linalg.svd(c, full_matrices=False)
-    nrm = vt[2]
-    out_sign = []
-    for p in centers:
-        i = int(np.argmin(np.hypot(*(X - np.asarray(p)).T)))
-        out_sign.append(float(c[i] @ nrm))
-    return out_sign
+    from morphsim.assemble import assemble
+    from morphsim.scene import load_scene
+    from morphsim.validation import centre_branches
+
+    asm = assemble(load_scene(scene_path))
+    res = []
+    for out in outs:
+        x = np.asarray(meshio.read(os.path.join(out, "final.vtu")).points, dtype=np.float64)
+        res.append([(b.pattern, b.side, b.local, round(b.height, 6)) for b in centre_branches(asm, x)])
+    return res
 
 
 def main(argv=None):
@@ -123,8 +125,7 @@ def main(argv=None):
                     help="take these runs from out/finish_benchmark/ when an earlier run of the tool left them")
     args = ap.parse_args(argv)
     sys.path.insert(0, ROOT)
-    from morphsim.assemble import centres_inside
-    from morphsim.scene import load_scene, make_domain, make_pattern
+    from morphsim.scene import load_scene
 
     # names relative to scenes/ without .yaml (stability/contraction_0.3 for the stability suite)
     names = args.scenes or sorted(os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "scenes", "*.yaml")))
@@ -154,15 +155,9 @@ def main(argv=None):
         new_out = os.path.join(ROOT, "out", "finish_benchmark", name, "newton")
         try:
             row.update(_compare(new_out, dyn_out))
-            pats = {k: make_pattern(v) for k, v in scene.patterns.items()}
-            centers = [c for _, c in centres_inside(pats, list(pats), make_domain(scene.domain))]
-            ba, bb = _branch(new_out, centers), _branch(dyn_out, centers)
-            # a centre is up (+1) or down (-1) when it stands more than one thickness off the sheet's mean
-            # plane, else flat (0): the flat patterns leave their centres within ~0.5 h of it
-            h = scene.material.thickness
-            cls = lambda z: 0 if abs(z) <= h else (1 if z > 0 else -1)      # noqa: E731
-            row["centre_heights"] = {"newton": ba, "dynamic": bb}
-            row["same_branch"] = all(cls(a) == cls(b) for a, b in zip(ba, bb))
+            ba, bb = _branches(path, (new_out, dyn_out))
+            row["centre_branches"] = {"newton": ba, "dynamic": bb}
+            row["same_branch"] = [q[1:3] for q in ba] == [q[1:3] for q in bb]
             row.update(_polish(path, dyn_out, new_out, row["size"]))
         except Exception as exc:          # a failed run has no final.vtu: the row says so
             row["compare_error"] = str(exc)
@@ -216,8 +211,9 @@ def _write(rows, args):
               "Same state: the issue's test against the dynamic run as it stops (shape within 1e-3 of the domain size, "
               "energy at most 0.1 % higher, strain p95 not higher, same branch).  Same minimum: the dynamic run's final "
               "state polished by Newton (it stops at its force tolerance while still creeping) against the default "
-              "run: shape within 1e-3, energy within 0.1 %.  A centre's branch is up / down when it stands more than "
-              "one thickness off the sheet's mean plane, else flat."]
+              "run: shape within 1e-3, energy within 0.1 %.  A centre's branch (`morphsim.validation.centre_branches`): "
+              "peak / pit when it stands more than one thickness off its surrounding ring, else flat, and up / down "
+              "by its side of the rim plane."]
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows,
                "total_dynamic_s": tot_d, "total_newton_s": tot_n}, open(args.out + ".json", "w"), indent=1)
     open(args.out + ".md", "w").write("\n".join(lines) + "\n")
