@@ -268,18 +268,10 @@ def fig9_plot(res: dict, asm, x, path: str):
 # reports
 # ----------------------------------------------------------------------------------------------
 def machine() -> str:
-    """The CPU's model name (``lscpu``, else ``platform``) and core count, for the reports' notes."""
-    import platform
-    import subprocess
+    """The CPU's model name and core count, for the reports' notes."""
+    from .timing import cpu_name
 
-    name = platform.processor() or platform.machine()
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in out.splitlines():
-            if line.startswith("Model name"):
-                name = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
+    name = cpu_name()
     return f"{name}, {os.cpu_count()} CPU cores (shared)"
 
 

@@ -17,9 +17,6 @@ import argparse
 import json
 import math
 import os
-import subprocess
-import sys
-import time
 
 import yaml
 
@@ -36,6 +33,8 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--tag", default="", help="suffix of the output names (docs/extreme<tag>.md)")
     args = ap.parse_args(argv)
+    from morphsim.timing import scene_job
+
     base = yaml.safe_load(open(BASE))
     rows = []
     for stretch in args.stretch:
@@ -52,17 +51,10 @@ def main(argv=None):
                 os.makedirs(d, exist_ok=True)
                 path = os.path.join(d, "scene.yaml")
                 yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
-                t = time.perf_counter()
-                p = subprocess.run([sys.executable, "-m", "morphsim", "scene", path, "--out", d, "--quiet",
-                                    "--no-record", "--threads", str(args.threads)], cwd=ROOT, capture_output=True,
-                                   text=True)
-                wall = time.perf_counter() - t
-                try:
-                    s = json.load(open(os.path.join(d, "summary.json")))
-                except (OSError, ValueError):
-                    s = {"message": p.stderr[-500:]}
+                res = scene_job(path, d, ["--no-record", "--threads", str(args.threads)], cwd=ROOT)
+                wall, s = res["wall_s"], res["summary"] or {"message": res["stderr"][-500:]}
                 nw = (s.get("phases") or {}).get("newton") or {}
-                row = {"case": name, "stretch": stretch, "lambda_par": lam, "thickness": h, "rc": p.returncode,
+                row = {"case": name, "stretch": stretch, "lambda_par": lam, "thickness": h, "rc": res["rc"],
                        "wall_s": wall, "converged": s.get("converged"), "reason": s.get("reason"),
                        "steps": s.get("steps"), "newton_iterations": nw.get("iterations"),
                        "residual": s.get("residual"), "triangles": s.get("triangles"),

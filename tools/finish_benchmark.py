@@ -23,25 +23,16 @@ import glob
 import json
 import math
 import os
-import platform
-import subprocess
 import sys
-import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _run(scene, finish, out, threads, record):
-    cmd = [sys.executable, "-m", "morphsim", "scene", scene, "--out", out, "--quiet", "--threads", str(threads),
-           "--finish", finish]
-    if not record:
-        cmd.append("--no-record")
-    t = time.perf_counter()
-    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    wall = time.perf_counter() - t
-    summ = json.load(open(os.path.join(out, "summary.json"))) if os.path.exists(os.path.join(out, "summary.json")) else {}
-    res = {"rc": p.returncode, "wall_s": wall, "summary": summ, "stderr": p.stderr[-2000:]}
-    os.makedirs(out, exist_ok=True)
+    from morphsim.timing import scene_job
+
+    args = ["--threads", str(threads), "--finish", finish] + ([] if record else ["--no-record"])
+    res = scene_job(scene, out, args, cwd=ROOT)
     json.dump({k: v for k, v in res.items() if k != "summary"}, open(os.path.join(out, "run.json"), "w"))
     return res
 
@@ -167,11 +158,9 @@ def main(argv=None):
 
 
 def _write(rows, args):
-    cpu = platform.processor() or platform.machine()
-    try:
-        cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
+    from morphsim.timing import cpu_name
+
+    cpu = cpu_name()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     lines = [f"# finish: dynamic vs newton ({cpu}, {os.cpu_count()} cores, {args.threads} thread(s), "
              f"recording {'on' if args.record else 'off'})", "",

@@ -23,10 +23,7 @@ import argparse
 import json
 import math
 import os
-import platform
-import subprocess
 import sys
-import time
 
 import yaml
 
@@ -34,29 +31,16 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT = os.path.join(ROOT, "out", "scaling")
 
 
-def _cpu():
-    try:
-        return next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
-    except (OSError, StopIteration):
-        return platform.processor() or platform.machine()
-
-
 def _job(raw, name, threads, extra=()):
     """Run ``raw`` (a scene mapping) as ``morphsim scene``; returns wall seconds, rc and the summary."""
+    from morphsim.timing import scene_job
+
     d = os.path.join(OUT, name)
     os.makedirs(d, exist_ok=True)
     path = os.path.join(d, "scene.yaml")
     yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
-    cmd = [sys.executable, "-m", "morphsim", "scene", path, "--out", d, "--quiet", "--no-record",
-           "--threads", str(threads), *extra]
-    t = time.perf_counter()
-    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    wall = time.perf_counter() - t
-    try:
-        summ = json.load(open(os.path.join(d, "summary.json")))
-    except (OSError, ValueError):
-        summ = {}
-    return {"wall_s": wall, "rc": p.returncode, "summary": summ, "stderr": p.stderr[-1500:], "dir": d}
+    res = scene_job(path, d, ["--no-record", "--threads", str(threads), *extra], cwd=ROOT)
+    return dict(res, dir=d)
 
 
 def _row(res, edge):
@@ -95,7 +79,9 @@ def scaling(args):
     N = np.array([r["triangles"] for r in ok], float)
     W = np.array([r["wall_s"] for r in ok], float)
     slope = float(np.polyfit(np.log(N), np.log(W), 1)[0]) if len(ok) >= 2 else math.nan
-    cpu = _cpu()
+    from morphsim.timing import cpu_name
+
+    cpu = cpu_name()
     out = os.path.join(ROOT, "docs", "scaling")
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, "rows": rows,
                "exponent": slope}, open(out + ".json", "w"), indent=1)
@@ -173,7 +159,9 @@ def coarse_start(args):
     rows = {"coarse": _row(rc, args.coarse_edge), "flat_start": _row(rf, base["mesh"]["edge"]),
             "from_coarse": dict(_row(rs, base["mesh"]["edge"]), start=start_line),
             "shape_diff_vs_flat": float(shape_rms(a, b, np.ones(len(a), bool)) / size)}
-    cpu = _cpu()
+    from morphsim.timing import cpu_name
+
+    cpu = cpu_name()
     out = os.path.join(ROOT, "docs", "coarse_start")
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, **rows},
               open(out + ".json", "w"), indent=1)

@@ -14,21 +14,10 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def _cpu() -> str:
-    try:
-        return next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
-    except (OSError, StopIteration):
-        import platform
-
-        return platform.processor() or platform.machine()
 
 
 def _phases(s: dict) -> str:
@@ -49,25 +38,24 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "time_to_solution"))
     ap.add_argument("--args", nargs=argparse.REMAINDER, default=[], help="more arguments for morphsim scene")
     args = ap.parse_args(argv)
+    from morphsim.timing import cpu_name, scene_job
+
     rows = []
     for name in args.scenes:
         walls, summaries = [], []
         for _ in range(args.runs):
             with tempfile.TemporaryDirectory() as out:
-                cmd = [sys.executable, "-m", "morphsim", "scene", os.path.join("scenes", name + ".yaml"), "--out", out,
-                       "--quiet"] + list(args.args)
-                t = time.perf_counter()
-                p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-                walls.append(time.perf_counter() - t)
-                s = json.load(open(os.path.join(out, "summary.json")))
-                summaries.append({"rc": p.returncode, "converged": s["converged"], "residual": s["residual"],
+                res = scene_job(os.path.join("scenes", name + ".yaml"), out, list(args.args), cwd=ROOT)
+                walls.append(res["wall_s"])
+                s = res["summary"]
+                summaries.append({"rc": res["rc"], "converged": s["converged"], "residual": s["residual"],
                                   "energy": s["stretch_energy"] + s["bend_energy"], "summary_wall_s": s["wall_s"],
                                   "phases": _phases(s), "backend": s["backend"], "recorded": "--no-record" not in args.args})
             print(f"{name}: {walls[-1]:.2f} s  ({summaries[-1]['phases']}, residual {summaries[-1]['residual']:.1e})",
                   flush=True)
         rows.append({"scene": name, "walls_s": walls, "median_s": statistics.median(walls), "min_s": min(walls),
                      "max_s": max(walls), "runs": summaries})
-    cpu = _cpu()
+    cpu = cpu_name()
     lines = [f"# Time to solution ({cpu}, {os.cpu_count()} cores)", "",
              f"Written by `python tools/time_to_solution.py {' '.join(argv or sys.argv[1:])}`: `morphsim scene FILE "
              f"{' '.join(args.args)}` in a fresh process, {args.runs} runs; wall of the whole process (interpreter start, "

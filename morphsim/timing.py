@@ -1,0 +1,39 @@
+"""What the benchmark tools (``tools/``) share: the machine's name and a ``morphsim scene`` job timed in a
+fresh process (Taichi's runtime is global to a process, and a user's run starts one).  No physics here."""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from typing import Optional, Sequence
+
+__all__ = ["cpu_name", "scene_job"]
+
+
+def cpu_name() -> str:
+    """The CPU's model name (``/proc/cpuinfo``, else ``platform``)."""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            return next(l.split(":", 1)[1].strip() for l in fh if l.startswith("model name"))
+    except (OSError, StopIteration):
+        return platform.processor() or platform.machine()
+
+
+def scene_job(scene_path: str, out_dir: str, args: Sequence[str] = (), cwd: Optional[str] = None) -> dict:
+    """Run ``morphsim scene SCENE --out OUT --quiet ARGS`` in a fresh process; returns ``wall_s`` (the whole
+    process: interpreter start, imports, meshing, kernel load, solve, outputs), ``rc``, the tail of
+    ``stderr`` and the run's ``summary`` (``{}`` when it wrote none)."""
+    os.makedirs(out_dir, exist_ok=True)
+    cmd = [sys.executable, "-m", "morphsim", "scene", scene_path, "--out", out_dir, "--quiet", *args]
+    t = time.perf_counter()
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    try:
+        with open(os.path.join(out_dir, "summary.json"), encoding="utf-8") as fh:
+            summary = json.load(fh)
+    except (OSError, ValueError):
+        summary = {}
+    return {"wall_s": wall, "rc": p.returncode, "stderr": p.stderr[-2000:], "summary": summary}
