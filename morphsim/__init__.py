@@ -22,6 +22,9 @@ _EXPORTS = {
     # cones (cone.py) and crease curvature (curvature.py)
     "cone": "cones", "flat_spiral_alpha": "cones", "two_cone_isometry": "cones",
     "crease_gc": "curvature", "geodesic_curvature": "curvature",
+    # scenes and runs (scene.py, run.py)
+    "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "SceneError": "scene",
+    "run_scene": "run", "RunResult": "run",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

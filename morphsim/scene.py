@@ -107,12 +107,30 @@ class Scene:
     output: Dict[str, Any]
     description: str = ""
     path: Optional[str] = None
+    raw: Optional[dict] = field(default=None, compare=False, repr=False)   # the mapping it was parsed from
 
-    def with_overrides(self, solver: Optional[dict] = None, output: Optional[dict] = None) -> "Scene":
-        s = dict(self.solver, **(solver or {}))
-        o = dict(self.output, **(output or {}))
-        _check_solver(s, "solver")
-        return replace(self, solver=s, output=o)
+    def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
+                       output: Optional[dict] = None) -> "Scene":
+        """A new scene with keys replaced and validated again, as if the file had said so.  ``changes`` maps
+        dotted key paths of the scene file to values (``{"material.thickness": 0.005, "patterns.A.alpha":
+        1.1, "interfaces.0.family": "plus", "solver.coarse": "off"}``; a list entry by its index);
+        ``solver`` / ``output``: keys of those sections.  Raises :class:`SceneError` naming the key."""
+        if self.raw is None:                          # built in code, not parsed: sections only
+            if changes:
+                raise SceneError(f"{next(iter(changes))}: this scene was not read from a file or mapping; "
+                                 "build it with load_scene or parse_scene to override any key")
+            s = dict(self.solver, **(solver or {}))
+            _check_solver(s, "solver")
+            return replace(self, solver=s, output=dict(self.output, **(output or {})))
+        import copy
+
+        raw = copy.deepcopy(self.raw)
+        items = dict(changes or {})
+        items.update({f"solver.{k}": v for k, v in (solver or {}).items()})
+        items.update({f"output.{k}": v for k, v in (output or {}).items()})
+        for key, value in items.items():
+            _set_path(raw, key, value)
+        return parse_scene(raw, self.path)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -404,15 +422,53 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     desc = raw.get("description", "")
     if not isinstance(desc, str):
         _fail("description", desc, "expected text")
+    import copy
+
     return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
-                 solver=solver, output=output, description=desc, path=path)
+                 solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw))
 
 
-def load_scene(path: str) -> Scene:
-    """Read and validate a YAML scene file."""
+def _set_path(raw: dict, key: str, value) -> None:
+    """Set the dotted ``key`` (``"patterns.A.alpha"``, ``"interfaces.0.family"``) of a scene mapping to
+    ``value``, creating missing sections; the parser then validates the result."""
+    if not isinstance(key, str) or not key or any(not p for p in key.split(".")):
+        raise SceneError(f"override {key!r}: expected a dotted key path such as 'material.thickness'")
+    node, parts = raw, key.split(".")
+    for i, part in enumerate(parts):
+        here = ".".join(parts[:i + 1])
+        last = i == len(parts) - 1
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                entries = f"{len(node)} entr{'y' if len(node) == 1 else 'ies'}"
+                raise SceneError(f"{here}: {'.'.join(parts[:i]) or 'scene'} is a list of {entries}; "
+                                 f"allowed indices 0 to {len(node) - 1}")
+            if last:
+                node[int(part)] = value
+            else:
+                node = node[int(part)]
+        elif isinstance(node, dict):
+            if last:
+                node[part] = value
+            else:
+                if node.get(part) is None:
+                    node[part] = {}
+                node = node[part]
+        else:
+            raise SceneError(f"{here}: {'.'.join(parts[:i])} = {node!r} is a value, not a section")
+
+
+def load_scene(source) -> Scene:
+    """Read and validate a scene: a YAML file's path, or an already parsed mapping (the file's content as
+    a dict)."""
     import yaml
 
+    if isinstance(source, dict):
+        return parse_scene(source)
+    path = source
+    if not isinstance(path, (str, os.PathLike)):
+        raise SceneError(f"scene = {path!r}: expected a scene file's path or a mapping of its content")
+    path = os.fspath(path)
     if not os.path.isfile(path):
         raise SceneError(f"scene file {path!r}: not found")
     with open(path, "r", encoding="utf-8") as fh:

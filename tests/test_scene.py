@@ -105,3 +105,45 @@ def test_cli_validate_is_lean():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "LOADED []" in r.stdout
+
+
+def test_with_overrides_replaces_any_key_and_validates_again():
+    """Every kind of key of a scene file, by its dotted path; the original scene is unchanged."""
+    import morphsim
+
+    s = morphsim.load_scene("scenes/spirals.yaml")
+    t = s.with_overrides({"material.thickness": 0.005, "material.lambda_par": 0.8, "domain.disc.radius": 1.2,
+                          "mesh.edge": 0.05, "patterns.A.alpha": 1.1, "patterns.B.buckle": "down",
+                          "interfaces.0.family": "bisector", "regions.A": [-0.7, 0.1], "model.stretch": "neo_hookean",
+                          "solver.coarse": "off", "output.every": 50}, solver={"max_steps": 1234})
+    assert (t.material.thickness, t.material.lambda_par, t.domain[1]["radius"], t.edge) == (0.005, 0.8, 1.2, 0.05)
+    assert (t.patterns["A"].alpha, t.patterns["B"].buckle, t.interfaces[0].family) == (1.1, "down", "bisector")
+    assert t.regions["A"] == (-0.7, 0.1) and t.model["stretch"] == "neo_hookean"
+    assert (t.solver["coarse"], t.solver["max_steps"], t.output["every"]) == ("off", 1234, 50)
+    assert s.material.thickness == 0.01 and s.patterns["A"].alpha == pytest.approx(1.309)
+
+
+@pytest.mark.parametrize("changes, text", [
+    ({"material.thicknes": 0.01}, "material.thicknes: unknown key; allowed keys: lambda_par, lambda_perp, thickness"),
+    ({"mesh.edge": -1}, "mesh.edge = -1: must be > 0"),
+    ({"interfaces.3.family": "plus"}, "interfaces.3: interfaces is a list of 1 entry; allowed indices 0 to 0"),
+    ({"material.thickness.x": 1}, "material.thickness.x: material.thickness = 0.01 is a value, not a section"),
+    ({"patterns.A.alpha": "steep"}, "patterns.A.alpha = 'steep': expected a number"),
+])
+def test_with_overrides_names_the_key_it_cannot_take(changes, text):
+    import morphsim
+
+    with pytest.raises(morphsim.SceneError) as err:
+        morphsim.load_scene("scenes/spirals.yaml").with_overrides(changes)
+    assert text in str(err.value)
+
+
+def test_load_scene_takes_a_mapping():
+    import yaml
+
+    import morphsim
+
+    raw = yaml.safe_load(open("scenes/cone.yaml"))
+    assert morphsim.load_scene(raw).name == "cone"
+    with pytest.raises(morphsim.SceneError, match="expected a scene file's path or a mapping"):
+        morphsim.load_scene(42)
