@@ -218,19 +218,11 @@ def assemble(scene: Scene) -> Assembly:
             centers.append(c)
 
     t = time.perf_counter()
-    seeds = [scene.regions[n] for n in names]
     # pattern centres are mesh vertices (a tip is a vertex, not inside a triangle); curves into a centre
     # end in a straight chord of one mesh edge
     curves = [straight_into_centres(itf.points, centers, scene.edge) for itf in interfaces]
-    try:
-        mesh = conforming_mesh(domain, scene.edge, curves=curves, seeds=seeds,
-                               min_angle=scene.min_angle, points=centers)
-    except ValueError as exc:
-        raise SceneError(f"mesh: {exc}") from None
-    if np.any(mesh.region < 0):
-        bad = mesh.V[mesh.T[mesh.region < 0]].mean(axis=1)[0]
-        raise SceneError(f"regions: {int(np.sum(mesh.region < 0))} triangles (e.g. near {np.round(bad, 3).tolist()}) "
-                         "are reached by no region seed; add a seed under regions: for the pattern that fills them")
+    warnings: List[str] = []
+    mesh = _mesh_with_region_seeds(scene, domain, curves, centers, names, warnings)
     timings["mesh_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
@@ -241,9 +233,77 @@ def assemble(scene: Scene) -> Assembly:
                         density=scene.material.density, stretch=scene.model["stretch"])
     timings["model_s"] = time.perf_counter() - t
 
-    return Assembly(warnings=assembly_warnings(scene, model), scene=scene, domain=domain, material=material, patterns=patterns, names=names,
+    return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material, patterns=patterns, names=names,
                     interfaces=interfaces, mesh=mesh, programmed=programmed, model=model, centers=centers,
                     timings=timings)
+
+
+#: a default region seed (the pattern's centre) on an interface (within the mesher's snap tolerance, where
+#: meshing would fail) is moved to the first of SEED_DIRECTIONS points at SEED_STEP edges around the centre,
+#: SEED_CLEARANCE edges or more off every curve, that gives a valid partition
+SEED_CLEARANCE = 0.5
+SEED_STEP = 2.0
+SEED_DIRECTIONS = 12
+
+
+def _user_names(message: str, names, n_curves: int) -> str:
+    """The mesher's message in the scene's terms: ``seeds[i]`` -> ``regions.<pattern>``, ``curves[j]`` ->
+    ``interfaces[j]``."""
+    import re
+
+    message = re.sub(r"seeds\[(\d+)\]", lambda m: f"regions.{names[int(m.group(1))]}", message)
+    return re.sub(r"curves\[(\d+)\]", lambda m: f"interfaces[{m.group(1)}]", message)
+
+
+def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnings: List[str]):
+    """The conforming mesh with one region seed per pattern.  A seed the scene does not give (``regions:``)
+    is the pattern's centre; where that lies on an interface (an interface through the centre) it is moved
+    to a point near the centre off the curves, on the side that makes a valid partition (tried in turn),
+    and a warning says where.  Mesher messages name the scene's keys."""
+    from .mesh import SNAP, conforming_mesh
+    from .polyline import closest_on_polyline
+
+    seeds = [np.asarray(scene.regions[n], dtype=float) for n in names]
+    given = set(((scene.raw or {}).get("regions") or {})) if scene.raw is not None else set(names)
+
+    def on_curve(p, tol):
+        return [j for j, c in enumerate(curves) if closest_on_polyline(p[None], c, radius=tol)[0][0] <= tol]
+
+    def build(sd):
+        mesh = conforming_mesh(domain, scene.edge, curves=curves, seeds=sd, min_angle=scene.min_angle, points=centers)
+        if np.any(mesh.region < 0):
+            bad = mesh.V[mesh.T[mesh.region < 0]].mean(axis=1)[0]
+            raise SceneError(f"regions: {int(np.sum(mesh.region < 0))} triangles (e.g. near {np.round(bad, 3).tolist()}) "
+                             "are reached by no region seed; add a seed under regions: for the pattern that fills them")
+        return mesh
+
+    for i, n in enumerate(names):
+        hit = on_curve(seeds[i], SNAP * scene.edge) if n not in given else []
+        if not hit:
+            continue
+        c = seeds[i]
+        ang = 2 * np.pi * (np.arange(SEED_DIRECTIONS) + 0.5) / SEED_DIRECTIONS
+        cands = c + SEED_STEP * scene.edge * np.stack([np.cos(ang), np.sin(ang)], -1)
+        cands = [q for q in cands if domain.contains(q[None])[0] and not on_curve(q, SEED_CLEARANCE * scene.edge)]
+        for q in cands:
+            trial = list(seeds)
+            trial[i] = q
+            try:
+                build(trial)
+            except (ValueError, SceneError):
+                continue
+            seeds[i] = q
+            warnings.append(f"regions.{n}: pattern {n}'s centre {np.round(c, 4).tolist()} lies on interfaces"
+                            f"{hit}; its region seed was moved to {np.round(q, 4).tolist()} (set regions.{n} to choose)")
+            break
+        else:
+            raise SceneError(f"regions.{n}: pattern {n}'s centre {np.round(c, 4).tolist()}, its default region seed, "
+                             f"lies on interfaces{hit} and no point near it separates the regions; give regions: "
+                             f"{{{n}: [x, y]}}, a point inside {n}'s region")
+    try:
+        return build(seeds)
+    except ValueError as exc:
+        raise SceneError(f"mesh: {_user_names(str(exc), names, len(curves))}") from None
 
 
 # Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in

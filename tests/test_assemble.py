@@ -1,5 +1,6 @@
 """Assembly details: curves meet pattern centres along straight chords, centres are mesh vertices,
 set-up warnings, and the step-limit message (stalled vs still falling)."""
+import json
 import math
 import os
 
@@ -97,3 +98,52 @@ def test_auto_ramp_follows_the_slowest_bending_period():
     n = auto_ramp_steps(thin.model, dt)
     assert n == math.ceil(0.1 * bending_period(thin.model) / dt) and n > 2000
     assert auto_ramp_steps(thick.model, 1.0) == 2000             # floor
+
+
+CIRCLE_UNIFORM = {"name": "cu", "material": {"lambda_par": 0.9, "thickness": 0.01}, "domain": {"disc": {"radius": 1.0}},
+                  "mesh": {"edge": 0.05},
+                  "patterns": {"A": {"kind": "circle", "center": [-0.5, 0.0]}, "B": {"kind": "uniform", "angle": 1.5707963}},
+                  "interfaces": [{"between": ["A", "B"], "family": "bisector", "through": [0.0, 0.0]}]}
+
+
+def test_a_default_seed_on_an_interface_steps_off_it_and_says_so():
+    """B's default seed (its centre key, (0, 0)) lies on the interface traced through (0, 0): it is moved next
+    to it, on the side that separates the regions, and the warning names the key to set."""
+    from morphsim.scene import load_scene
+
+    asm = assemble(load_scene(json.loads(json.dumps(CIRCLE_UNIFORM))))
+    assert len(asm.warnings) >= 1 and asm.warnings[0].startswith("regions.B: pattern B's centre [0.0, 0.0] lies on "
+                                                                "interfaces[0]; its region seed was moved to")
+    counts = np.bincount(asm.mesh.region, minlength=2)
+    assert np.all(counts > 0.2 * len(asm.mesh.T)) and np.all(asm.mesh.region >= 0)
+    # A's region holds A's centre, B's region the far side of the interface
+    cents = asm.mesh.V[asm.mesh.T].mean(axis=1)
+    assert asm.mesh.region[np.argmin(np.hypot(*(cents - [-0.5, 0.0]).T))] == 0
+    assert asm.mesh.region[np.argmin(np.hypot(*(cents - [0.8, 0.0]).T))] == 1
+
+
+def test_a_default_seed_that_cannot_step_off_names_the_regions_key():
+    """A log-spiral interface that winds into B's centre and back leaves both sides near the centre in A's
+    region: no nearby seed works, and the message names regions.B (not the mesher's seeds[1])."""
+    from morphsim.scene import SceneError, load_scene
+
+    raw = yaml.safe_load(open("scenes/spiral_circle_bisector.yaml"))
+    raw["patterns"] = {"A": {"kind": "circle", "center": [-0.45, 0.0]},
+                       "B": {"kind": "log_spiral", "alpha": 1.309, "center": [0.45, 0.0]}}
+    raw["interfaces"][0]["through"] = [0.6, 0.0]
+    with pytest.raises(SceneError) as err:
+        assemble(load_scene(raw))
+    msg = str(err.value)
+    assert msg.startswith("regions.B: pattern B's centre [0.45, 0.0], its default region seed, lies on interfaces[0]")
+    assert "give regions: {B: [x, y]}" in msg and "seeds[" not in msg
+
+
+def test_mesher_messages_name_the_scene_keys():
+    from morphsim.scene import SceneError, load_scene
+
+    raw = json.loads(json.dumps(CIRCLE_UNIFORM))
+    raw["regions"] = {"A": [-0.5, 0.3], "B": [-0.6, -0.2]}          # both on A's side
+    with pytest.raises(SceneError) as err:
+        assemble(load_scene(raw))
+    msg = str(err.value)
+    assert "regions.A = (-0.5, 0.3) and regions.B = (-0.6, -0.2) lie in the same region" in msg and "seeds[" not in msg
