@@ -63,9 +63,10 @@ def failed_evaluation(n_triangles: int) -> dict:
             "summary": {"all": dict(stats), "outside": dict(stats, count=0)}}
 
 
-def cell_fields(asm, ev: dict, stretch_energy: np.ndarray, bend_energy: np.ndarray) -> Dict[str, np.ndarray]:
+def cell_fields(asm, ev: dict, stretch_energy: np.ndarray, bend_energy: np.ndarray,
+                s: float = 1.0) -> Dict[str, np.ndarray]:
     """The cell data of ``final.vtu``: ``region`` (pattern index), ``director`` (radians from the x axis),
-    ``metric`` (programmed, a11 a12 a22), ``strain`` (RMS principal strain), ``stretch_energy`` and
+    ``metric`` (programmed at actuation ``s``, a11 a12 a22), ``strain`` (RMS principal strain), ``stretch_energy`` and
     ``bend_energy`` (per triangle, units mu h length^2), ``blunted`` (1 inside the blunted zones)."""
     model = asm.model
     angle = np.full(model.n_triangles, np.nan)
@@ -74,7 +75,7 @@ def cell_fields(asm, ev: dict, stretch_energy: np.ndarray, bend_energy: np.ndarr
         sel = asm.mesh.region == r
         if np.any(sel):
             angle[sel] = asm.region_pattern(r).angle(cents[sel])
-    abar = model.programmed_metric(1.0)
+    abar = model.programmed_metric(s)
     return {"region": asm.mesh.region.astype(np.int32), "director": angle,
             "metric": np.stack([abar[:, 0, 0], abar[:, 0, 1], abar[:, 1, 1]], -1),
             "strain": ev["strain"], "stretch_energy": stretch_energy, "bend_energy": bend_energy,

@@ -43,9 +43,11 @@ class _Watch:
     """Observers and the progress display of one mesh level: the recording's frames on ``asm``'s mesh
     and the strain p95 of each displayed frame (evaluated once when both need it)."""
 
-    def __init__(self, asm: Assembly, recorder, progress: Optional[Callable], energies: Optional[Callable]):
+    def __init__(self, asm: Assembly, recorder, progress: Optional[Callable], energies: Optional[Callable],
+                 step0: int = 0, t0: float = 0.0):
         self.asm, self.recorder, self._progress, self.energies = asm, recorder, progress, energies
         self._last = (None, float("nan"))             # (step, strain p95) of the last evaluated frame
+        self.step0, self.t0 = step0, t0               # frames of a later stage go on from the earlier ones
 
     def _p95(self, fr, ev=None) -> float:
         if self._last[0] != fr.step:
@@ -59,7 +61,7 @@ class _Watch:
         # Newton frames carry their energies (the backend holds another state during the finish)
         se, be = fr.energies if fr.energies is not None else self.energies(fr.s)
         summ = ev["summary"]["outside"]
-        self.recorder.log_frame(fr.step, fr.time, fr.x, ev["strain"],
+        self.recorder.log_frame(self.step0 + fr.step, self.t0 + fr.time, fr.x, ev["strain"],
                                 {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
                                  "bend_energy": be, "strain_rms": summ["rms"], "strain_p95": summ["p95"], "s": fr.s,
                                  "phase": 1.0 if fr.phase == "newton" else 0.0},
@@ -132,6 +134,48 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     return result, backend, setup_s, ""
 
 
+def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_dir: str):
+    """The staged actuation ``scene.actuation = [s_1, s_2, ...]``: ramp from the previous level to the next
+    and relax there (dynamics, then the Newton finish at that level), writing ``final_<s>.vtu`` at each.
+    Stops at the first stage that does not reach an equilibrium.  Returns ``(last result, backend, set-up
+    seconds, per-stage records)``."""
+    from .output import cell_fields, failed_evaluation, write_vtu
+    from .solver import solve
+    from .terms.assembly import per_triangle_energies
+
+    model = asm.model
+    backend, setup_s = make_backend(model, scene.solver)
+    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {setup_s:.2f} s); staged "
+        f"actuation {list(scene.actuation)}")
+    x, s_prev, step0, t0 = x_start, 0.0, 0, 0.0
+    stages, result = [], None
+    for s_k in scene.actuation:
+        watch = _Watch(asm, recorder, progress, backend.energies, step0=step0, t0=t0)
+        result = solve(backend, model, scene.solver, x, every=scene.output["every"], observers=watch.observers,
+                       progress=watch.progress, s_range=(s_prev, s_k))
+        x = result.x
+        try:
+            ev = asm.evaluate(x, s_k)
+        except ValueError:
+            ev = failed_evaluation(model.n_triangles)
+        es, eb = per_triangle_energies(model, x, s_k)
+        if scene.output["vtu"]:
+            write_vtu(os.path.join(out_dir, f"final_{s_k:g}.vtu"), x, model.X, model.T, cell_fields(asm, ev, es, eb, s_k))
+        nw = result.phases.get("newton") or {}
+        stages.append({"s": s_k, "converged": bool(result.converged), "reason": result.reason,
+                       "dynamic_steps": result.steps, "newton_iterations": nw.get("iterations", 0),
+                       "residual": result.residual, "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
+                       "strain": ev["summary"], "vtu": f"final_{s_k:g}.vtu" if scene.output["vtu"] else None})
+        log(f"stage s = {s_k:g}: {'converged' if result.converged else result.reason}, residual {result.residual:.3g}, "
+            f"strain p95 {ev['summary']['outside'].get('p95', float('nan')):.3g}")
+        step0 += result.steps + nw.get("iterations", 0)
+        t0 += result.time
+        s_prev = s_k
+        if not result.converged:
+            break
+    return result, backend, setup_s, stages
+
+
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
@@ -161,10 +205,11 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
 
         recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T)
     x_start = scene_initial_shape(asm) if x0 is None else x0
-    edge_c = coarse_edge(scene, model.n_triangles) if x0 is None else None
+    # a staged actuation ramps on the scene's mesh (the coarse start ends at s = 1)
+    edge_c = coarse_edge(scene, model.n_triangles) if x0 is None and len(scene.actuation) == 1 else None
 
     result = backend = fine_backend = None
-    compile_s, note = 0.0, ""
+    compile_s, note, stages = 0.0, "", None
     try:
         if edge_c is not None:
             result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log)
@@ -172,7 +217,10 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                 log(note)
                 if recorder is not None:
                     recorder.set_mesh(model.T)
-        if result is None:
+        if result is None and len(scene.actuation) > 1:
+            result, backend, compile_s, stages = _staged(scene, asm, x_start, recorder, progress, log, out_dir)
+            fine_backend = backend
+        elif result is None:
             backend, compile_s = make_backend(model, scene.solver)
             fine_backend = backend
             log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
@@ -183,15 +231,18 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                 result.message = f"{note}. {result.message}".strip()
     finally:
         x = result.x if result is not None else fine_backend.get_state()[0] if fine_backend is not None else x_start
+        s_end = scene.actuation[-1]
         try:
-            ev = asm.evaluate(x, 1.0)
+            ev = asm.evaluate(x, s_end)
         except ValueError:          # e.g. a crumpled state: still write what was computed
             ev = failed_evaluation(model.n_triangles)
-        es, eb = per_triangle_energies(model, x, 1.0)
+        es, eb = per_triangle_energies(model, x, s_end)
         if scene.output["vtu"]:
-            write_vtu(os.path.join(out_dir, "final.vtu"), x, model.X, model.T, cell_fields(asm, ev, es, eb))
+            write_vtu(os.path.join(out_dir, "final.vtu"), x, model.X, model.T, cell_fields(asm, ev, es, eb, s_end))
         summary = run_summary(scene, asm, backend, result, ev, np.sum(es), np.sum(eb), time.perf_counter() - t_all,
                               compile_s)
+        if stages is not None:
+            summary["stages"] = stages
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()

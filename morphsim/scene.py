@@ -58,7 +58,7 @@ FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "s
 DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
-             "regions", "solver", "output")
+             "regions", "actuation", "solver", "output")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -108,6 +108,7 @@ class Scene:
     description: str = ""
     path: Optional[str] = None
     raw: Optional[dict] = field(default=None, compare=False, repr=False)   # the mapping it was parsed from
+    actuation: Tuple[float, ...] = (1.0,)   # the levels s at which equilibria are written (staged actuation)
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -384,6 +385,19 @@ def _parse_regions(raw, patterns, dom) -> Dict[str, Tuple[float, float]]:
     return regions
 
 
+def _parse_actuation(v) -> Tuple[float, ...]:
+    """``actuation``: increasing levels s in (0, 1] (s = 1: the programmed metric), an equilibrium at each."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        v = [v]
+    if not isinstance(v, list) or not v:
+        _fail("actuation", v, "expected a list of increasing levels in (0, 1], e.g. [0.25, 0.5, 1.0]")
+    levels = tuple(_number(x, f"actuation[{i}]", lo=0, lo_open=True, hi=1.0) for i, x in enumerate(v))
+    for i in range(1, len(levels)):
+        if levels[i] <= levels[i - 1]:
+            _fail(f"actuation[{i}]", v[i], f"the levels must increase (after {levels[i - 1]:g})")
+    return levels
+
+
 def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     """Validate a parsed YAML mapping and return a :class:`Scene`."""
     _mapping(raw, "scene")
@@ -419,6 +433,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     if output["dir"] is None:
         output["dir"] = os.path.join("out", name)
 
+    actuation = _parse_actuation(raw.get("actuation", [1.0]))
     desc = raw.get("description", "")
     if not isinstance(desc, str):
         _fail("description", desc, "expected text")
@@ -426,7 +441,8 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
 
     return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
-                 solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw))
+                 solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw),
+                 actuation=actuation)
 
 
 def _set_path(raw: dict, key: str, value) -> None:

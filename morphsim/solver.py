@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Sequence
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -188,11 +188,12 @@ def auto_ramp_steps(model: Model, dt: float) -> int:
 
 def stalled(history: Sequence[dict], window: float = 0.25, factor: float = 0.7,
             min_logs: int = 8) -> Optional[tuple]:
-    """``(median before, median in the last window)`` of the residual at full actuation when the median
+    """``(median before, median in the last window)`` of the residual at full actuation (entries with
+    ``held``: after the ramp of a stage) when the median
     over the last ``window`` of the logged s = 1 history is above ``factor`` times the median over the
     window before it (stalled, not slow: FIRE restarts make the residual noisy, hence medians); ``None``
     when it is still falling or there are fewer than ``min_logs`` logged entries at s = 1."""
-    res = np.array([h["residual"] for h in history if h["s"] >= 1.0])
+    res = np.array([h["residual"] for h in history if h.get("held", h["s"] >= 1.0)])
     if len(res) < min_logs:
         return None
     k = max(2, int(round(window * len(res))))
@@ -325,13 +326,18 @@ def _unstable(ke, power, f2, v2, fmax, kinetic, residual) -> bool:
 
 def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 100,
           observers: Sequence[Callable[[Frame], None]] = (), progress: Optional[Callable[[Frame], None]] = None,
-          v0: Optional[np.ndarray] = None) -> SolveResult:
-    """Relax ``x0`` under the ramped actuation.  ``settings``: the scene's ``solver`` mapping."""
+          v0: Optional[np.ndarray] = None, s_range: Tuple[float, float] = (0.0, 1.0)) -> SolveResult:
+    """Relax ``x0`` under the ramped actuation.  ``settings``: the scene's ``solver`` mapping; ``s_range``:
+    the actuation ramps from its first to its second value (a stage of a staged actuation; the automatic
+    ramp's length scales with the span) and the sheet relaxes at the second."""
+    s_from, s_to = float(s_range[0]), float(s_range[1])
     sc = scales(model)
     damp = _Damping(model, settings, max_dt(model, settings))
     finish = settings.get("finish", "dynamic")
     ramp = (auto_ramp_steps(model, damp.dt_max) if settings["ramp_steps"] == "auto"
             else int(settings["ramp_steps"]))
+    if settings["ramp_steps"] == "auto" and (s_from, s_to) != (0.0, 1.0):
+        ramp = max(1, int(math.ceil(ramp * abs(s_to - s_from))))
     max_steps, tol_f, tol_k = int(settings["max_steps"]), settings["tol_force"], settings["tol_kinetic"]
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
@@ -348,7 +354,8 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     step, s = 0, 0.0
     try:
         for step in range(1, max_steps + 1):
-            s = 1.0 if ramp <= 0 else min(1.0, step / ramp)
+            s = s_to if ramp <= 0 else s_from + (s_to - s_from) * min(1.0, step / ramp)
+            held = ramp <= 0 or step >= ramp
             ke, power, f2, v2, fmax = (float(q) for q in backend.step(s, damp.dt, damp.gamma))
             t_sim += damp.dt
             residual, kinetic = fmax / sc["force"], ke / sc["energy"]
@@ -359,10 +366,10 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                            f"{settings['dt_safety']}), lengthen solver.ramp_steps (now {ramp}) or refine mesh.edge")
                 break
             damp.after_step(backend, ke, power, f2, v2)
-            if s >= 1.0 and residual < tol_f and kinetic < tol_k:
+            if held and residual < tol_f and kinetic < tol_k:
                 reason = "converged"
                 break
-            if finish == "newton" and s >= 1.0 and step - max(ramp, 0) >= settle:
+            if finish == "newton" and held and step - max(ramp, 0) >= settle:
                 reason = "handover"
                 break
             if state_checks and step % STATE_CHECK_EVERY == 0:
@@ -373,10 +380,11 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
                 fr = Frame(step=step, time=t_sim, s=s, dt=damp.dt, x=backend.get_state()[0], residual=residual,
                            kinetic=kinetic)
                 good_x = fr.x
-                history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic})
+                history.append({"step": step, "time": t_sim, "s": s, "residual": residual, "kinetic": kinetic,
+                                "held": held})
                 for ob in observers:
                     ob(fr)
-                if s >= 1.0:
+                if held:
                     damp.check_rescue(history, step, residual)
             if progress is not None and time.perf_counter() - last_progress > 0.5:
                 last_progress = time.perf_counter()
@@ -394,7 +402,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         message = max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp)
     elif finish == "newton" and reason in ("converged", "handover"):
         xs, vs, reason, residual, kinetic, message, phases["newton"], energy_history = _finish_newton(
-            backend, model, settings, xs, step, t_sim, damp.dt, observers, progress)
+            backend, model, settings, xs, step, t_sim, damp.dt, observers, progress, s=s_to)
     if damp.rescue is not None:
         message = f"{damp.rescue_note()}; {message}" if message else damp.rescue_note()
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
@@ -409,7 +417,8 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 
 
 def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequence[Callable[[Frame], None]] = (),
-                progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0) -> SolveResult:
+                progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0,
+                s: float = 1.0) -> SolveResult:
     """The Newton finish alone, at full actuation, from ``x0`` (an actuated shape: a coarser mesh's result
     carried over, :mod:`morphsim.coarse`), on the NumPy terms; no kernel backend.  Frames count on from
     ``step0`` at simulated time ``t0``."""
@@ -417,20 +426,20 @@ def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequenc
     from .finish import LAM_DEC_LOCAL
 
     x, v, reason, residual, kinetic, message, info, energies = _finish_newton(
-        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress,
+        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress, s=s,
         lam_dec=LAM_DEC_LOCAL)
     result = SolveResult(x=x, v=v, steps=0, time=t0, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
                          wall_s=time.perf_counter() - t, message=message, phases={"newton": info},
                          energy_history=energies)
-    fr = Frame(step=step0 + info["iterations"], time=t0, s=1.0, dt=0.0, x=x, residual=residual, kinetic=kinetic,
+    fr = Frame(step=step0 + info["iterations"], time=t0, s=s, dt=0.0, x=x, residual=residual, kinetic=kinetic,
                final=True, phase="newton", energies=tuple(info["parts"]))
     for ob in observers:
         ob(fr)
     return result
 
 
-def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, **newton_options):
+def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, s=1.0, **newton_options):
     """The second-order finish (``morphsim.finish.newton``) from ``x``; observers see one frame per accepted
     iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
     energies and forces when float64, and they are left at the finished state), or None (NumPy terms)."""
@@ -443,27 +452,27 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     ev = BackendEnergy(backend) if backend is not None and backend.precision == "f64" else NumpyEnergy(model)
 
     def callback(it, xi, r, E):
-        fr = Frame(step=step + it, time=t_sim, s=1.0, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
-                   energies=tuple(ev.parts(xi, 1.0)) if observers else None)
+        fr = Frame(step=step + it, time=t_sim, s=s, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
+                   energies=tuple(ev.parts(xi, s)) if observers else None)
         for ob in observers:
             ob(fr)
         if progress is not None:
             progress(fr)
 
-    nr = newton(model, x, 1.0, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
+    nr = newton(model, x, s, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
                 energy=ev, **newton_options)
     # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
     backend_residual = None
     if backend is not None:
         backend.set_state(nr.x, np.zeros_like(nr.x))
-        backend_residual = force_residual(backend.forces(1.0), sc["force"])
-    terms_residual = force_residual(assembly.gradient(model, nr.x, 1.0), sc["force"])
+        backend_residual = force_residual(backend.forces(s), sc["force"])
+    terms_residual = force_residual(assembly.gradient(model, nr.x, s), sc["force"])
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,
             "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
             "residual": nr.residual, "backend_residual": backend_residual, "terms_residual": terms_residual,
-            "energy": nr.energy, "parts": list(ev.parts(nr.x, 1.0)),
+            "energy": nr.energy, "parts": list(ev.parts(nr.x, s)),
             "reason": nr.reason}
     energies = [h["energy"] for h in nr.history[-6:]]
     info["energy_decrease_last"] = [float(a - b) for a, b in zip(energies[:-1], energies[1:])]

@@ -147,3 +147,17 @@ def test_load_scene_takes_a_mapping():
     assert morphsim.load_scene(raw).name == "cone"
     with pytest.raises(morphsim.SceneError, match="expected a scene file's path or a mapping"):
         morphsim.load_scene(42)
+
+
+@pytest.mark.parametrize("value, text", [
+    ([0.5, 0.4], "actuation[1] = 0.4: the levels must increase (after 0.5)"),
+    ([0, 1], "actuation[0] = 0: must be > 0 and <= 1.0"),
+    ([1.2], "actuation[0] = 1.2: must be <= 1.0"),
+    ("half", "actuation = 'half': expected a list of increasing levels in (0, 1]"),
+])
+def test_bad_actuation_levels_are_named(value, text):
+    import morphsim
+
+    with pytest.raises(morphsim.SceneError) as err:
+        morphsim.load_scene("scenes/cone.yaml").with_overrides({"actuation": value})
+    assert text in str(err.value)

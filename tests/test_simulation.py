@@ -175,3 +175,25 @@ def test_cli_run_is_lean_and_exit_status(tmp_path):
     assert r.returncode == 1
     assert "NOT converged (max_steps)" in r.stdout
     assert (tmp_path / "o" / "summary.json").exists()
+
+
+def test_staged_actuation_writes_an_equilibrium_per_level(tmp_path):
+    """``actuation: [0.5, 1.0]``: an equilibrium at s = 0.5 (written as final_0.5.vtu, its strain measured
+    against the programmed metric at s = 0.5), then at s = 1; the last equals the single-stage run's state
+    (one minimum: measured relative energy difference 4e-11 at edge 0.05)."""
+    import meshio
+
+    base = coarse_cone(0.1)
+    staged = run_scene(base.with_overrides({"actuation": [0.5, 1.0]}), out_dir=str(tmp_path / "staged"), record=False)
+    single = run_scene(base, out_dir=str(tmp_path / "single"), record=False)
+    st = staged.summary["stages"]
+    assert [s["s"] for s in st] == [0.5, 1.0] and all(s["converged"] for s in st)
+    assert st[0]["strain"]["outside"]["p95"] < 3e-3 and st[1]["strain"]["outside"]["p95"] < 3e-3
+    for name in ("final_0.5.vtu", "final_1.vtu", "final.vtu"):
+        assert (tmp_path / "staged" / name).exists()
+    half = meshio.read(str(tmp_path / "staged" / "final_0.5.vtu"))
+    assert not np.allclose(half.points, staged.x)                # another shape: half the actuation
+    e = lambda r: r.summary["stretch_energy"] + r.summary["bend_energy"]      # noqa: E731
+    assert st[0]["stretch_energy"] + st[0]["bend_energy"] < e(staged)
+    assert e(staged) == pytest.approx(e(single), rel=1e-8)
+    assert shape_rms(staged.x, single.x, np.ones(len(staged.x), bool)) < 1e-6
