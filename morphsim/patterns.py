@@ -259,6 +259,41 @@ class Radial(LogSpiral):
 
 
 @dataclass(frozen=True)
+class Field(Pattern):
+    """A director field given by its absolute angle ``angle_of_xy(x, y)`` (radians from the x axis, a
+    vectorised function of the reference coordinates), with an optional ``center`` (a point the scene
+    makes a mesh vertex and lifts first; ``None``: no singular point).  The angle gradient, and so bend and
+    splay, are central finite differences (step ``1e-6`` of the coordinates' scale, at least 1e-6)."""
+
+    angle_of_xy: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    center: Optional[Sequence[float]] = None
+
+    def __post_init__(self):
+        if not callable(self.angle_of_xy):
+            raise ValueError(f"angle_of_xy = {self.angle_of_xy!r}: expected a function of x and y")
+        if self.center is not None:
+            object.__setattr__(self, "center", tuple(_center(self.center)))
+
+    def angle(self, points) -> np.ndarray:
+        p = as_points(points)
+        return np.broadcast_to(np.asarray(self.angle_of_xy(p[:, 0], p[:, 1]), dtype=np.float64), len(p)).copy()
+
+    def angle_gradient(self, points) -> np.ndarray:
+        p = as_points(points)
+        h = 1e-6 * np.maximum(np.abs(p), 1.0)
+        g = np.empty_like(p)
+        for k in range(2):
+            e = np.zeros_like(p)
+            e[:, k] = h[:, k]
+            g[:, k] = (self.angle(p + e) - self.angle(p - e)) / (2.0 * h[:, k])
+        return g
+
+    @property
+    def centers(self) -> list:
+        return [] if self.center is None else [np.asarray(self.center)]
+
+
+@dataclass(frozen=True)
 class Passive(Pattern):
     """A region of passive material (``U = I`` whatever the sheet's active material).  No director."""
 

@@ -53,7 +53,7 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "output": {"dir": None, "every": 100, "record": True, "vtu": True},
 }
 
-PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "passive")
+PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "field", "passive")
 FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
 DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
 
@@ -81,6 +81,8 @@ class PatternSpec:
     alpha: Optional[float] = None           # log_spiral
     alpha_of_r: Optional[str] = None        # axisymmetric: an expression in r
     angle: Optional[float] = None           # uniform: absolute director angle
+    angle_of_xy: Optional[str] = None       # field: the absolute director angle, an expression in x, y
+    has_center: bool = True                 # field: whether the scene gave a centre (a singular point)
     buckle: str = "up"                      # up | down: sign of the initial bump at the centre
 
 
@@ -191,9 +193,9 @@ def _bool(v, path):
     return v
 
 
-_EXPR_NAMES = {k: getattr(np, k) for k in ("sin", "cos", "tan", "exp", "log", "sqrt", "arctan", "tanh",
-                                           "cosh", "sinh", "abs", "minimum", "maximum")}
-_EXPR_NAMES.update(pi=math.pi, e=math.e)
+_EXPR_NAMES = {k: getattr(np, k) for k in ("sin", "cos", "tan", "exp", "log", "sqrt", "arctan", "arctan2", "tanh",
+                                           "cosh", "sinh", "abs", "minimum", "maximum", "hypot")}
+_EXPR_NAMES.update(pi=math.pi, e=math.e, atan2=np.arctan2, atan=np.arctan)
 
 
 def alpha_function(expr: str, path: str = "alpha_of_r"):
@@ -217,6 +219,36 @@ def alpha_function(expr: str, path: str = "alpha_of_r"):
     test = f(np.linspace(0.0, 10.0, 101))
     if not np.all(np.isfinite(test)):
         _fail(path, expr, "must give a finite angle for every radius r >= 0")
+    return f
+
+
+def xy_function(expr: str, path: str):
+    """Compile an expression in ``x`` and ``y`` (the names of :func:`alpha_function`, with ``atan2`` /
+    ``arctan2`` and ``hypot``) into a vectorised function of the reference coordinates.  Raises SceneError
+    when it uses other names or does not evaluate to finite values on the unit square."""
+    if not isinstance(expr, str) or not expr.strip():
+        _fail(path, expr, "expected an expression in x and y, e.g. 'atan2(y, x) + 1.2'")
+    try:
+        code = compile(expr, path, "eval")
+    except SyntaxError as exc:
+        _fail(path, expr, f"not a valid expression ({exc.msg})")
+    for name in code.co_names:
+        if name not in ("x", "y") and name not in _EXPR_NAMES:
+            _fail(path, expr, f"unknown name {name!r}; allowed: x, y, {', '.join(sorted(_EXPR_NAMES))}")
+
+    def f(x, y, _code=code):
+        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+        with np.errstate(all="ignore"):
+            return np.broadcast_to(eval(_code, {"__builtins__": {}}, dict(_EXPR_NAMES, x=x, y=y)), x.shape) * 1.0
+
+    g = np.linspace(-1.0, 1.0, 21) + 0.013           # off the axes and the origin, where atan2 is undefined
+    X, Y = np.meshgrid(g, g)
+    try:
+        ok = np.all(np.isfinite(f(X.ravel(), Y.ravel())))
+    except Exception as exc:                          # a wrong call such as atan2(x)
+        _fail(path, expr, f"does not evaluate ({type(exc).__name__}: {exc})")
+    if not ok:
+        _fail(path, expr, "must give a finite angle at every point of the domain")
     return f
 
 
@@ -323,7 +355,7 @@ def _parse_patterns(raw) -> Dict[str, PatternSpec]:
         _mapping(p, pp)
         _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle"), required=("kind",))
         k = _choice(p["kind"], f"{pp}.kind", PATTERN_KINDS)
-        need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle"}.get(k)
+        need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle"}.get(k)
         for extra in ("alpha", "alpha_of_r", "angle"):
             if extra in p and extra != need:
                 raise SceneError(f"{pp}.{extra}: not used by kind {k!r}" +
@@ -335,9 +367,12 @@ def _parse_patterns(raw) -> Dict[str, PatternSpec]:
             alpha=_number(p["alpha"], f"{pp}.alpha") if k == "log_spiral" else None,
             alpha_of_r=p.get("alpha_of_r") if k == "axisymmetric" else None,
             angle=_number(p["angle"], f"{pp}.angle") if k == "uniform" else None,
+            angle_of_xy=p["angle"] if k == "field" else None, has_center=k != "field" or "center" in p,
             buckle=_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")))
         if k == "axisymmetric":
             alpha_function(spec.alpha_of_r, f"{pp}.alpha_of_r")
+        if k == "field":
+            xy_function(spec.angle_of_xy, f"{pp}.angle")
         patterns[str(pname)] = spec
 
     return patterns
@@ -531,4 +566,6 @@ def make_pattern(spec: PatternSpec):
         return pt.Axisymmetric(alpha_function(spec.alpha_of_r, f"patterns.{spec.name}.alpha_of_r"), c)
     if spec.kind == "uniform":
         return pt.Uniform(spec.angle)
+    if spec.kind == "field":
+        return pt.Field(xy_function(spec.angle_of_xy, f"patterns.{spec.name}.angle"), c if spec.has_center else None)
     return pt.Passive()

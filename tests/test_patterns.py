@@ -167,3 +167,53 @@ def test_bad_metric_rejected():
         ms.compatible_directions(np.eye(3), np.eye(2))
     with pytest.raises(ValueError, match="positive definite"):
         ms.compatible_directions(-np.eye(2), np.eye(2))
+
+
+def test_field_pattern_equal_to_a_log_spiral():
+    """``kind: field`` with the log spiral's absolute angle atan2(y - cy, x - cx) + alpha: the same director,
+    and bend and splay (finite differences of the angle, step 1e-6: measured error 4e-10) within 1e-8 of
+    the closed forms."""
+    import morphsim as ms
+
+    L = ms.LogSpiral(1.309, (-0.4, 0.0))
+    F = ms.Field(lambda x, y: np.arctan2(y, x + 0.4) + 1.309, center=(-0.4, 0.0))
+    pts = np.random.default_rng(0).uniform(-1, 1, (400, 2))
+    pts = pts[np.hypot(pts[:, 0] + 0.4, pts[:, 1]) > 0.05]
+    d = np.angle(np.exp(1j * (F.angle(pts) - L.angle(pts))))
+    assert np.max(np.abs(d)) < 1e-12
+    assert np.max(np.abs(F.bend(pts) - L.bend(pts))) < 1e-8
+    assert np.max(np.abs(F.splay(pts) - L.splay(pts))) < 1e-8
+    assert [tuple(c) for c in F.centers] == [(-0.4, 0.0)] and ms.Field(lambda x, y: 0 * x).centers == []
+
+
+def test_field_scene_gives_the_log_spiral_shape(tmp_path):
+    """spirals.yaml with pattern A written as a field: the same traced interface and, after the best rigid
+    alignment (the two meshes differ by a few vertices), the same shape within 1e-3 of the domain size
+    (measured 4.8e-4 at edge 0.08)."""
+    import morphsim as ms
+    from morphsim.coarse import carry_shape
+    from morphsim.validation import shape_rms
+
+    sp = ms.load_scene("scenes/spirals.yaml").with_overrides({"mesh.edge": 0.08, "output.record": False,
+                                                             "output.vtu": False})
+    fd = sp.with_overrides({"patterns.A": {"kind": "field", "angle": "atan2(y, x + 0.4) + 1.309",
+                                           "center": [-0.4, 0.0], "buckle": "up"}})
+    a = ms.run_scene(sp, out_dir=str(tmp_path / "a"))
+    b = ms.run_scene(fd, out_dir=str(tmp_path / "b"))
+    assert a.summary["converged"] and b.summary["converged"]
+    xb, _ = carry_shape(b.assembly.model, b.x, a.assembly.model)
+    assert shape_rms(a.x, xb, np.ones(len(a.x), bool)) < 1e-3 * 2.0        # domain size: the disc's diameter
+
+
+@pytest.mark.parametrize("expr, text", [
+    ("atan2(y, z)", "patterns.A.angle = 'atan2(y, z)': unknown name 'z'; allowed: x, y,"),
+    ("atan2(y, x", "patterns.A.angle = 'atan2(y, x': not a valid expression"),
+    ("log(x - 5)", "patterns.A.angle = 'log(x - 5)': must give a finite angle at every point of the domain"),
+    (1.2, "patterns.A.angle = 1.2: expected an expression in x and y"),
+])
+def test_bad_field_expressions_are_named(expr, text):
+    import morphsim as ms
+
+    with pytest.raises(ms.SceneError) as err:
+        ms.load_scene("scenes/spirals.yaml").with_overrides({"patterns.A": {"kind": "field", "angle": expr}})
+    assert text in str(err.value)
