@@ -198,26 +198,36 @@ _EXPR_NAMES = {k: getattr(np, k) for k in ("sin", "cos", "tan", "exp", "log", "s
 _EXPR_NAMES.update(pi=math.pi, e=math.e, atan2=np.arctan2, atan=np.arctan)
 
 
-def alpha_function(expr: str, path: str = "alpha_of_r"):
-    """Compile an expression in ``r`` (numpy functions sin, cos, exp, sqrt, log, ... and pi) into a
-    vectorised function of the radius.  Raises SceneError when it does not evaluate to finite angles."""
+def _compile_expression(expr, path: str, variables: Tuple[str, ...], example: str):
+    """The code of ``expr``, an expression in ``variables`` and the names of ``_EXPR_NAMES`` (evaluated with
+    no builtins); SceneError for anything else."""
     if not isinstance(expr, str) or not expr.strip():
-        _fail(path, expr, "expected an expression in r, e.g. 'r**1.5' or '-r**2'")
+        _fail(path, expr, f"expected an expression in {' and '.join(variables)}, e.g. {example!r}")
     try:
         code = compile(expr, path, "eval")
     except SyntaxError as exc:
         _fail(path, expr, f"not a valid expression ({exc.msg})")
     for name in code.co_names:
-        if name != "r" and name not in _EXPR_NAMES:
-            _fail(path, expr, f"unknown name {name!r}; allowed: r, {', '.join(sorted(_EXPR_NAMES))}")
+        if name not in variables and name not in _EXPR_NAMES:
+            _fail(path, expr, f"unknown name {name!r}; allowed: {', '.join(variables)}, {', '.join(sorted(_EXPR_NAMES))}")
+    return code
+
+
+def _evaluate(code, shape, **values):
+    with np.errstate(all="ignore"):
+        return np.broadcast_to(eval(code, {"__builtins__": {}}, dict(_EXPR_NAMES, **values)), shape) * 1.0
+
+
+def alpha_function(expr: str, path: str = "alpha_of_r"):
+    """Compile an expression in ``r`` (numpy functions sin, cos, exp, sqrt, log, ... and pi) into a
+    vectorised function of the radius.  Raises SceneError when it does not evaluate to finite angles."""
+    code = _compile_expression(expr, path, ("r",), "r**1.5")
 
     def f(r, _code=code):
         r = np.asarray(r, dtype=np.float64)
-        with np.errstate(all="ignore"):
-            return np.broadcast_to(eval(_code, {"__builtins__": {}}, dict(_EXPR_NAMES, r=r)), r.shape) * 1.0
+        return _evaluate(_code, r.shape, r=r)
 
-    test = f(np.linspace(0.0, 10.0, 101))
-    if not np.all(np.isfinite(test)):
+    if not np.all(np.isfinite(f(np.linspace(0.0, 10.0, 101)))):
         _fail(path, expr, "must give a finite angle for every radius r >= 0")
     return f
 
@@ -226,20 +236,11 @@ def xy_function(expr: str, path: str):
     """Compile an expression in ``x`` and ``y`` (the names of :func:`alpha_function`, with ``atan2`` /
     ``arctan2`` and ``hypot``) into a vectorised function of the reference coordinates.  Raises SceneError
     when it uses other names or does not evaluate to finite values on the unit square."""
-    if not isinstance(expr, str) or not expr.strip():
-        _fail(path, expr, "expected an expression in x and y, e.g. 'atan2(y, x) + 1.2'")
-    try:
-        code = compile(expr, path, "eval")
-    except SyntaxError as exc:
-        _fail(path, expr, f"not a valid expression ({exc.msg})")
-    for name in code.co_names:
-        if name not in ("x", "y") and name not in _EXPR_NAMES:
-            _fail(path, expr, f"unknown name {name!r}; allowed: x, y, {', '.join(sorted(_EXPR_NAMES))}")
+    code = _compile_expression(expr, path, ("x", "y"), "atan2(y, x) + 1.2")
 
     def f(x, y, _code=code):
         x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-        with np.errstate(all="ignore"):
-            return np.broadcast_to(eval(_code, {"__builtins__": {}}, dict(_EXPR_NAMES, x=x, y=y)), x.shape) * 1.0
+        return _evaluate(_code, x.shape, x=x, y=y)
 
     g = np.linspace(-1.0, 1.0, 21) + 0.013           # off the axes and the origin, where atan2 is undefined
     X, Y = np.meshgrid(g, g)
