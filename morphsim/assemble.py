@@ -246,7 +246,7 @@ SEED_STEP = 2.0
 SEED_DIRECTIONS = 12
 
 
-def _user_names(message: str, names, n_curves: int) -> str:
+def _user_names(message: str, names) -> str:
     """The mesher's message in the scene's terms: ``seeds[i]`` -> ``regions.<pattern>``, ``curves[j]`` ->
     ``interfaces[j]``."""
     import re
@@ -264,7 +264,7 @@ def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnin
     from .polyline import closest_on_polyline
 
     seeds = [np.asarray(scene.regions[n], dtype=float) for n in names]
-    given = set(((scene.raw or {}).get("regions") or {})) if scene.raw is not None else set(names)
+    given = set(scene.raw.get("regions") or {}) if scene.raw is not None else set(names)
 
     def on_curve(p, tol):
         return [j for j, c in enumerate(curves) if closest_on_polyline(p[None], c, radius=tol)[0][0] <= tol]
@@ -303,7 +303,7 @@ def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnin
     try:
         return build(seeds)
     except ValueError as exc:
-        raise SceneError(f"mesh: {_user_names(str(exc), names, len(curves))}") from None
+        raise SceneError(f"mesh: {_user_names(str(exc), names)}") from None
 
 
 # Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in

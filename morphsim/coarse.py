@@ -28,7 +28,7 @@ from typing import Optional
 
 import numpy as np
 
-__all__ = ["coarse_edge", "auto_factor", "coarse_scene", "coarse_ramp_steps", "carry_shape", "COARSE_FACTOR",
+__all__ = ["coarse_edge", "auto_factor", "coarse_scene", "ramp_fits", "carry_shape", "COARSE_FACTOR",
            "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "COARSE_MAX_EDGE_H", "CARRIED_MAX_ITER"]
 
 COARSE_FACTOR = 3.0            # at most this many times the scene's edge
@@ -70,10 +70,10 @@ def coarse_scene(scene, edge: float):
     return replace(scene, edge=float(edge))
 
 
-def coarse_ramp_steps(settings: dict, model, model_coarse):
-    """The coarse level's ``ramp_steps``: the scene's setting (``auto``: the coarse mesh's own automatic
-    ramp, at least 2000 steps), or None when the scene's own automatic ramp would exceed ``max_steps`` (the
-    single-level path then stops at once and says why: slivers).
+def ramp_fits(settings: dict, model) -> bool:
+    """Whether the scene's own ramp fits in ``max_steps``; where its automatic ramp does not (slivers), there
+    is no coarse level and the single-level path stops at once and says why.  The coarse level ramps with
+    the scene's ``ramp_steps`` (``auto``: the coarse mesh's own automatic ramp, at least 2000 steps).
 
     Measured (Intel Xeon, 2 cores, Warp): a coarse ramp as long in simulated time as the scene mesh's ramp
     (cone 929 steps, spirals 900, against 2000) saved 0.3-0.5 s of dynamics and cost as much in Newton
@@ -81,9 +81,7 @@ def coarse_ramp_steps(settings: dict, model, model_coarse):
     so the coarse mesh keeps its own, longer ramp."""
     from .solver import auto_ramp_steps, max_dt
 
-    if settings["ramp_steps"] == "auto" and auto_ramp_steps(model, max_dt(model, settings)) > settings["max_steps"]:
-        return None
-    return settings["ramp_steps"]
+    return settings["ramp_steps"] != "auto" or auto_ramp_steps(model, max_dt(model, settings)) <= settings["max_steps"]
 
 
 def carry_shape(model_from, x_from: np.ndarray, model_to) -> tuple:

@@ -29,14 +29,35 @@ class RunResult:
     out_dir: str
 
 
-def make_backend(model, solver: dict):
-    """``(backend, set-up seconds)``: the kernels of ``solver.backend`` for ``model``."""
+def make_backend(model, solver: dict, log: Optional[Callable[[str], None]] = None, note: str = ""):
+    """``(backend, set-up seconds)``: the kernels of ``solver.backend`` for ``model``; ``log`` gets a line
+    saying which (with ``note`` appended)."""
     from kernels import load_backend
 
     cls = load_backend(solver["backend"])
     t = time.perf_counter()
     be = cls(model, device=solver["device"], precision=solver["precision"], threads=solver["threads"])
-    return be, time.perf_counter() - t
+    setup_s = time.perf_counter() - t
+    if log is not None:
+        log(f"backend: {be.name} on {be.device}, {be.precision} (set-up {setup_s:.2f} s){note}")
+    return be, setup_s
+
+
+def _write_state(asm: Assembly, x: np.ndarray, s: float, path: Optional[str]):
+    """``(evaluation, stretch energies, bend energies)`` of the state ``x`` at actuation ``s`` (NaN strains
+    for a state that cannot be evaluated, e.g. crumpled), written to the VTU ``path`` unless None."""
+    from .output import cell_fields, failed_evaluation, write_vtu
+    from .terms.assembly import per_triangle_energies
+
+    model = asm.model
+    try:
+        ev = asm.evaluate(x, s)
+    except ValueError:
+        ev = failed_evaluation(model.n_triangles)
+    es, eb = per_triangle_energies(model, x, s)
+    if path is not None:
+        write_vtu(path, x, model.X, model.T, cell_fields(asm, ev, es, eb, s))
+    return ev, es, eb
 
 
 class _Watch:
@@ -84,24 +105,19 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
     level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
     then runs the single-level path)."""
-    from .coarse import CARRIED_MAX_ITER, carry_shape, coarse_ramp_steps, coarse_scene
+    from .coarse import CARRIED_MAX_ITER, carry_shape, coarse_scene
     from .solver import SolveResult, finish_only, solve
 
     t = time.perf_counter()
     asm_c = assemble(coarse_scene(scene, edge_c))
     mc = asm_c.model
-    ramp = coarse_ramp_steps(scene.solver, asm.model, mc)
-    if ramp is None:
-        return None, None, 0.0, ""
-    settings = dict(scene.solver, ramp_steps=ramp)
-    backend, setup_s = make_backend(mc, scene.solver)
     log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
         f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
-    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {setup_s:.2f} s)")
+    backend, setup_s = make_backend(mc, scene.solver, log)
     if recorder is not None:
         recorder.set_mesh(mc.T)
     watch = _Watch(asm_c, recorder, progress, backend.energies)
-    rc = solve(backend, mc, settings, scene_initial_shape(asm_c), every=scene.output["every"],
+    rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"],
                observers=watch.observers, progress=watch.progress)
     if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
         rc.x = carry_shape(mc, rc.x, asm.model)[0]
@@ -139,14 +155,10 @@ def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_d
     and relax there (dynamics, then the Newton finish at that level), writing ``final_<s>.vtu`` at each.
     Stops at the first stage that does not reach an equilibrium.  Returns ``(last result, backend, set-up
     seconds, per-stage records)``."""
-    from .output import cell_fields, failed_evaluation, write_vtu
     from .solver import solve
-    from .terms.assembly import per_triangle_energies
 
     model = asm.model
-    backend, setup_s = make_backend(model, scene.solver)
-    log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {setup_s:.2f} s); staged "
-        f"actuation {list(scene.actuation)}")
+    backend, setup_s = make_backend(model, scene.solver, log, f"; staged actuation {list(scene.actuation)}")
     x, s_prev, step0, t0 = x_start, 0.0, 0, 0.0
     stages, result = [], None
     for s_k in scene.actuation:
@@ -154,13 +166,8 @@ def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_d
         result = solve(backend, model, scene.solver, x, every=scene.output["every"], observers=watch.observers,
                        progress=watch.progress, s_range=(s_prev, s_k))
         x = result.x
-        try:
-            ev = asm.evaluate(x, s_k)
-        except ValueError:
-            ev = failed_evaluation(model.n_triangles)
-        es, eb = per_triangle_energies(model, x, s_k)
-        if scene.output["vtu"]:
-            write_vtu(os.path.join(out_dir, f"final_{s_k:g}.vtu"), x, model.X, model.T, cell_fields(asm, ev, es, eb, s_k))
+        ev, es, eb = _write_state(asm, x, s_k, os.path.join(out_dir, f"final_{s_k:g}.vtu") if scene.output["vtu"]
+                                  else None)
         nw = result.phases.get("newton") or {}
         stages.append({"s": s_k, "converged": bool(result.converged), "reason": result.reason,
                        "dynamic_steps": result.steps, "newton_iterations": nw.get("iterations", 0),
@@ -181,9 +188,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
     """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``;
     ``x0`` starts from an actuated shape on ``asm``'s mesh (no coarse ramp)."""
-    from .coarse import coarse_edge
-    from .output import cell_fields, failed_evaluation, run_summary, write_summary, write_vtu
-    from .terms.assembly import per_triangle_energies
+    from .coarse import coarse_edge, ramp_fits
+    from .output import run_summary, write_summary
     from .solver import solve
 
     out_dir = out_dir or scene.output["dir"]
@@ -207,6 +213,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     x_start = scene_initial_shape(asm) if x0 is None else x0
     # a staged actuation ramps on the scene's mesh (the coarse start ends at s = 1)
     edge_c = coarse_edge(scene, model.n_triangles) if x0 is None and len(scene.actuation) == 1 else None
+    if edge_c is not None and not ramp_fits(scene.solver, model):
+        edge_c = None
 
     result = backend = fine_backend = None
     compile_s, note, stages = 0.0, "", None
@@ -221,9 +229,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             result, backend, compile_s, stages = _staged(scene, asm, x_start, recorder, progress, log, out_dir)
             fine_backend = backend
         elif result is None:
-            backend, compile_s = make_backend(model, scene.solver)
+            backend, compile_s = make_backend(model, scene.solver, log)
             fine_backend = backend
-            log(f"backend: {backend.name} on {backend.device}, {backend.precision} (set-up {compile_s:.2f} s)")
             watch = _Watch(asm, recorder, progress, backend.energies)
             result = solve(backend, model, scene.solver, x_start, every=scene.output["every"],
                            observers=watch.observers, progress=watch.progress)
@@ -231,14 +238,9 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                 result.message = f"{note}. {result.message}".strip()
     finally:
         x = result.x if result is not None else fine_backend.get_state()[0] if fine_backend is not None else x_start
-        s_end = scene.actuation[-1]
-        try:
-            ev = asm.evaluate(x, s_end)
-        except ValueError:          # e.g. a crumpled state: still write what was computed
-            ev = failed_evaluation(model.n_triangles)
-        es, eb = per_triangle_energies(model, x, s_end)
-        if scene.output["vtu"]:
-            write_vtu(os.path.join(out_dir, "final.vtu"), x, model.X, model.T, cell_fields(asm, ev, es, eb, s_end))
+        # written even when the run stopped early (a crumpled state gets NaN strains)
+        ev, es, eb = _write_state(asm, x, scene.actuation[-1],
+                                  os.path.join(out_dir, "final.vtu") if scene.output["vtu"] else None)
         summary = run_summary(scene, asm, backend, result, ev, np.sum(es), np.sum(eb), time.perf_counter() - t_all,
                               compile_s)
         if stages is not None:

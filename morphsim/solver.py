@@ -168,10 +168,10 @@ def viscous_gamma(model: Model, settings: dict) -> float:
     return settings["viscous"] if settings["viscous"] is not None else 2.0 * _bending_omega(model)
 
 
-def max_dt(model: Model, settings: dict) -> float:
-    """The largest time step of a run: ``dt_safety`` times :func:`stable_dt` (and at most the stable step
-    over sqrt(2) under kinetic damping)."""
-    dt_stable = stable_dt(model)
+def max_dt(model: Model, settings: dict, dt_stable: Optional[float] = None) -> float:
+    """The largest time step of a run: ``dt_safety`` times :func:`stable_dt` (``dt_stable`` when given; and
+    at most the stable step over sqrt(2) under kinetic damping)."""
+    dt_stable = stable_dt(model) if dt_stable is None else dt_stable
     dt_max = settings["dt_safety"] * dt_stable
     if settings["damping"] == "kinetic":
         # after each velocity reset the next step is gradient descent, stable only below sqrt(2)/omega_max
@@ -301,7 +301,7 @@ class _Damping:
                 f"{r['kinetic']:.3g}); switched to viscous damping (gamma {self.gamma:.3g})")
 
 
-def _ramp_too_long(backend, model, settings, x, ramp, dt_max) -> Optional[SolveResult]:
+def _ramp_too_long(backend, model, settings, x, ramp, dt_max, dt_stable) -> Optional[SolveResult]:
     """The result of a run whose automatic ramp exceeds ``max_steps`` because the programmed metric makes
     slivers of the triangles (stopped at once, with the reason), else None."""
     max_steps = int(settings["max_steps"])
@@ -314,7 +314,7 @@ def _ramp_too_long(backend, model, settings, x, ramp, dt_max) -> Optional[SolveR
     # for a 20.9M-step ramp and spent its 60000 steps at s = 0.003, then said "still falling; raise max_steps"
     backend.set_state(x, np.zeros_like(x))
     return SolveResult(x=x, v=np.zeros_like(x), steps=0, time=0.0, converged=False, reason="ramp_too_long",
-                       residual=math.inf, kinetic=0.0, dt_stable=stable_dt(model), wall_s=0.0, ramp_steps=ramp,
+                       residual=math.inf, kinetic=0.0, dt_stable=dt_stable, wall_s=0.0, ramp_steps=ramp,
                        message=ramp_too_long_message(model, ramp, dt_max, max_steps, aspects),
                        phases={"dynamic": {"steps": 0, "wall_s": 0.0}})
 
@@ -332,7 +332,8 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     ramp's length scales with the span) and the sheet relaxes at the second."""
     s_from, s_to = float(s_range[0]), float(s_range[1])
     sc = scales(model)
-    damp = _Damping(model, settings, max_dt(model, settings))
+    dt_stable = stable_dt(model)
+    damp = _Damping(model, settings, max_dt(model, settings, dt_stable))
     finish = settings.get("finish", "dynamic")
     ramp = (auto_ramp_steps(model, damp.dt_max) if settings["ramp_steps"] == "auto"
             else int(settings["ramp_steps"]))
@@ -342,7 +343,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
     state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
     x = np.asarray(x0, dtype=np.float64)
-    early = _ramp_too_long(backend, model, settings, x, ramp, damp.dt_max)
+    early = _ramp_too_long(backend, model, settings, x, ramp, damp.dt_max, dt_stable)
     if early is not None:
         return early
     backend.set_state(x, np.zeros_like(x) if v0 is None else v0)
@@ -406,7 +407,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
     if damp.rescue is not None:
         message = f"{damp.rescue_note()}; {message}" if message else damp.rescue_note()
     result = SolveResult(x=xs, v=vs, steps=step, time=t_sim, converged=reason == "converged", reason=reason,
-                         residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
+                         residual=residual, kinetic=kinetic, dt_stable=dt_stable,
                          wall_s=time.perf_counter() - t0, message=message, history=history, ramp_steps=ramp,
                          rescue=damp.rescue, phases=phases, energy_history=energy_history)
     fr = Frame(step=step + phases.get("newton", {}).get("iterations", 0), time=t_sim, s=s, dt=damp.dt, x=xs,
@@ -419,7 +420,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequence[Callable[[Frame], None]] = (),
                 progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0,
                 s: float = 1.0) -> SolveResult:
-    """The Newton finish alone, at full actuation, from ``x0`` (an actuated shape: a coarser mesh's result
+    """The Newton finish alone, at actuation ``s``, from ``x0`` (an actuated shape: a coarser mesh's result
     carried over, :mod:`morphsim.coarse`), on the NumPy terms; no kernel backend.  Frames count on from
     ``step0`` at simulated time ``t0``."""
     t = time.perf_counter()
@@ -466,7 +467,9 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     if backend is not None:
         backend.set_state(nr.x, np.zeros_like(nr.x))
         backend_residual = force_residual(backend.forces(s), sc["force"])
-    terms_residual = force_residual(assembly.gradient(model, nr.x, s), sc["force"])
+    # the terms' residual is the finish's own when it ran on the terms
+    terms_residual = (nr.residual if isinstance(ev, NumpyEnergy)
+                      else force_residual(assembly.gradient(model, nr.x, s), sc["force"]))
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "linear_solver": nr.solver,
