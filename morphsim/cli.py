@@ -37,6 +37,10 @@ def _parser():
 
     add_arguments(sub.add_parser("check-scenes", help="run scenes and compare them with the exact references and "
                                  "crease_gc (the validation table)"))
+    from .sweep import add_arguments as sweep_arguments
+
+    sweep_arguments(sub.add_parser("sweep", help="run a family of scenes (a sweep file) locally or on a Dask "
+                                   "cluster; 'sweep report DIR' draws its figures"))
     return p
 
 
@@ -55,6 +59,10 @@ def main(argv=None) -> int:
         from .check_scenes import run
 
         return run(args)
+    if args.command == "sweep":
+        from .sweep import main as sweep_main
+
+        return sweep_main(args)
     from .scene import SceneError, load_scene
 
     try:
