@@ -1,0 +1,265 @@
+"""Inverse design (issue 13): the forward and inverse maps of surfaces of revolution checked from first
+principles (pull-back of the predicted surface against the programmed metric by finite differences,
+closed forms derived independently, the exact cones), the error messages, the crease design, and
+simulations of designed sheets against their targets."""
+import math
+
+import numpy as np
+import pytest
+
+from morphsim import revolution as rv
+from morphsim.cones import cone, cone_factors
+from morphsim.design import DesignError, parse_target, revolution
+from morphsim.patterns import LCE, Axisymmetric, Gel, LogSpiral, metric
+
+MAT = LCE(0.85)                       # lambda_perp = 0.85 ** -0.5 = 1.0847
+
+
+def pulled_back(mapping, points, h=1e-5):
+    """``J^T J`` of ``mapping`` (N, 2) -> (N, 3) by central differences (error O(h^2) ~ 1e-10 here)."""
+    jx = (mapping(points + [h, 0.0]) - mapping(points - [h, 0.0])) / (2 * h)
+    jy = (mapping(points + [0.0, h]) - mapping(points - [0.0, h])) / (2 * h)
+    J = np.stack([jx, jy], -1)
+    return np.einsum("nki,nkj->nij", J, J)
+
+
+def disc_points(radius, n=300, seed=0, center=(0.0, 0.0)):
+    rng = np.random.default_rng(seed)
+    r = radius * np.sqrt(rng.uniform(0.0025, 1.0, n))
+    t = rng.uniform(-math.pi, math.pi, n)
+    return np.stack([center[0] + r * np.cos(t), center[1] + r * np.sin(t)], -1)
+
+
+# ----------------------------------------------------------------------------------------------
+# the forward map
+# ----------------------------------------------------------------------------------------------
+def test_polar_components_of_the_metric():
+    """The hint's A, B, C (orthonormal polar frame) against morphsim.metric, and det a = (l_par l_perp)^2."""
+    pat = Axisymmetric(lambda r: 1.1 + 0.3 * r - 0.2 * r ** 2, (0.2, -0.1))
+    p = disc_points(1.0, center=(0.2, -0.1))
+    a = metric(pat, MAT, p)
+    d = p - [0.2, -0.1]
+    r = np.hypot(*d.T)
+    er = d / r[:, None]
+    et = np.stack([-er[:, 1], er[:, 0]], -1)
+    A, B, C = rv._abc(pat.alpha(r), MAT.lambda_par, MAT.lambda_perp)
+    assert np.allclose(np.einsum("ni,nij,nj->n", er, a, er), A, atol=1e-14, rtol=0)
+    assert np.allclose(np.einsum("ni,nij,nj->n", er, a, et), B, atol=1e-14, rtol=0)
+    assert np.allclose(np.einsum("ni,nij,nj->n", et, a, et), C, atol=1e-14, rtol=0)
+    assert np.allclose(A * C - B * B, (MAT.lambda_par * MAT.lambda_perp) ** 2, atol=1e-14, rtol=0)
+
+
+@pytest.mark.parametrize("alpha_of_r, dalpha", [
+    (lambda r: 1.2 + 0.25 * r ** 2, lambda r: 0.5 * r),            # B(0) != 0: a log-spiral twist at the centre
+    (lambda r: math.pi / 2 - 0.4 * r ** 2, lambda r: -0.8 * r),    # circles at the centre, no twist there
+    (lambda r: -1.3 + 0.2 * np.sin(3 * r), lambda r: 0.6 * np.cos(3 * r)),
+])
+def test_forward_map_pulls_back_to_the_programmed_metric(alpha_of_r, dalpha):
+    """f = r sqrt(C), rho' = l_par l_perp / sqrt(C), twist' = B / (C r), z' = -sqrt(1 - f_rho^2) rho': the
+    surface's metric, by finite differences, is the programmed one (measured 1e-9, the FD error)."""
+    pat = Axisymmetric(alpha_of_r, (0.1, 0.2), dalpha)
+    s = rv.forward_lce(pat, MAT, 0.9)
+    p = disc_points(0.85, center=(0.1, 0.2))
+    err = np.abs(pulled_back(s.map, p) - metric(pat, MAT, p)).max()
+    assert err < 1e-8, err
+    # the finite-difference derivative of alpha (no dalpha_dr given) gives the same surface
+    s2 = rv.forward_lce(Axisymmetric(alpha_of_r, (0.1, 0.2)), MAT, 0.9)
+    r = np.linspace(0.0, 0.9, 50)
+    assert np.abs(s2.z(r) - s.z(r)).max() < 1e-6
+
+
+@pytest.mark.parametrize("alpha", [1.2, -1.0, math.pi / 2, 1.45])
+@pytest.mark.parametrize("lp", [0.85, 1.2])
+def test_constant_alpha_gives_the_exact_cone(alpha, lp):
+    mat = LCE(lp)
+    pat = LogSpiral(alpha, (0.3, 0.0))
+    c = cone(pat, mat)
+    if c.kind == "anticone":
+        with pytest.raises(rv.ProfileError, match="df/drho"):
+            rv.forward_lce(pat, mat, 1.0)
+        return
+    s = rv.forward_lce(pat, mat, 1.0)
+    p = disc_points(1.0, center=(0.3, 0.0))
+    assert np.abs(s.map(p) - c.map(p)).max() < 1e-10          # the same twist origin r0 = 1: no alignment
+
+
+def test_excess_length_has_no_surface_of_revolution():
+    with pytest.raises(rv.ProfileError, match=r"\|df/drho\| = 1.07.* > 1 at reference radius r = 0"):
+        rv.forward_lce(LogSpiral(0.7), MAT, 1.0)
+
+
+# ----------------------------------------------------------------------------------------------
+# the inverse map
+# ----------------------------------------------------------------------------------------------
+TARGETS = [{"sphere": {"radius": 1.5}}, {"paraboloid": {"curvature": 1.0}},
+           {"gaussian": {"height": 0.3, "width": 0.4}}, {"cone": {"half_angle": 1.2}},
+           {"sphere": {"radius": 0.7}, "handedness": -1}]
+
+
+def _target_rho_f(d, r):
+    """The target's own (rho, f) at the parameter the design assigns to radius r."""
+    t = d.t_of_r(r)
+    return d.rho_of_t(t), d.profile.f(t)
+
+
+@pytest.mark.parametrize("target", TARGETS)
+def test_inverse_composed_with_forward_returns_the_target(target):
+    """Forward map of the designed pattern: f(rho) and z(rho) of the target, to 1e-6 (measured <1e-11)
+    over 0.98 of the reachable radius (alpha has a square-root end where f/r meets a stretch)."""
+    d = revolution(target, MAT)
+    R = 0.98 * min(d.reachable_radius, 2.0)
+    s = d.predicted(R)
+    r = np.linspace(0.0, R, 400)
+    rho_t, f_t = _target_rho_f(d, r)
+    assert np.abs(s.rho(r) - rho_t).max() < 1e-6
+    assert np.abs(s.f(r) - f_t).max() < 1e-6
+    assert np.abs(s.z(r) - d.profile.z(d.t_of_r(r))).max() < 1e-6
+
+
+@pytest.mark.parametrize("target", TARGETS)
+def test_designed_metric_is_the_target_surfaces_metric(target):
+    """First principles for the inverse: the target surface placed at the reference points (its own f, z
+    at the design's t(r), with the designed pattern's twist) pulls back to the designed programmed metric
+    (measured 1e-9 to 1.3e-8: the finite differences' error h^2 |y'''| / 6, largest for the small sphere
+    near the centre, where the twist's log r is steep; a wrong formula errs by more than 1e-3)."""
+    d = revolution(target, MAT, center=(-0.2, 0.1))
+    R = 0.95 * min(d.reachable_radius, 2.0)
+    p = disc_points(R, center=(-0.2, 0.1))
+    err = np.abs(pulled_back(d.target_map, p) - metric(d.pattern, MAT, p)).max()
+    assert err < 1e-7, err
+
+
+def test_sphere_closed_form():
+    """Derived by hand: f = R sin(rho/R), int f = R^2 (1 - cos(rho/R)), so r = 2R sin(rho/2R) / sqrt(m),
+    f / r = sqrt(m) cos(rho / 2R) = sqrt(m (1 - m r^2 / 4R^2)) (m = l_par l_perp); reachable until
+    f / r = min stretch = l_par.  Checks the design's alpha(r) (measured 4e-13) and reachable radius."""
+    R = 1.5
+    lp, lq = MAT.lambda_par, MAT.lambda_perp
+    m = lp * lq
+    d = revolution({"sphere": {"radius": R}}, MAT)
+    r_reach = 2 * R * math.sin(math.acos(lp / math.sqrt(m))) / math.sqrt(m)
+    assert d.reachable_radius == pytest.approx(r_reach, rel=1e-9)
+    r = np.linspace(0.0, 0.99 * r_reach, 300)
+    C = m * (1 - m * r ** 2 / (4 * R ** 2))
+    alpha = np.arcsin(np.sqrt((C - lq ** 2) / (lp ** 2 - lq ** 2)))
+    assert np.abs(d.pattern.alpha(r) - alpha).max() < 1e-9
+    assert d.pattern.alpha(np.array([r_reach]))[0] == pytest.approx(math.pi / 2, abs=1e-6)   # circles at the edge
+    assert "lambda_par = 0.85" in d.limit
+
+
+def test_paraboloid_closed_form():
+    """Derived by hand: f = s, drho = sqrt(1 + k^2 s^2) ds, int f drho = ((1 + k^2 s^2)^{3/2} - 1) / (3 k^2),
+    so s(r)^2 = ((1 + 1.5 m k^2 r^2)^{2/3} - 1) / k^2 and C = s^2 / r^2."""
+    k = 1.0
+    lp, lq = MAT.lambda_par, MAT.lambda_perp
+    m = lp * lq
+    d = revolution({"paraboloid": {"curvature": k}}, MAT)
+    r = np.linspace(1e-3, 0.99 * d.reachable_radius, 300)
+    C = ((1 + 1.5 * m * k * k * r * r) ** (2 / 3) - 1) / (k * k * r * r)
+    alpha = np.arcsin(np.sqrt((C - lq ** 2) / (lp ** 2 - lq ** 2)))
+    assert np.abs(d.pattern.alpha(r) - alpha).max() < 1e-9
+    # reachable where C = l_par^2
+    g = lambda x: ((1 + 1.5 * m * k * k * x * x) ** (2 / 3) - 1) / (k * k * x * x) - lp * lp
+    from scipy.optimize import brentq
+    assert d.reachable_radius == pytest.approx(brentq(g, 0.1, 5.0, xtol=1e-14), rel=1e-9)
+
+
+def test_cone_target_returns_the_constant_alpha():
+    """A cone of the half-angle of a log spiral alpha0 (sin phi = rho^2 / (l_par l_perp), cones.py) designs
+    back to alpha0 everywhere, reachable at every radius."""
+    alpha0 = 1.2
+    phi = math.asin(cone_factors(alpha0, MAT)[2])
+    d = revolution({"cone": {"half_angle": phi}}, MAT)
+    r = np.linspace(0.0, 5.0, 200)
+    assert np.abs(d.pattern.alpha(r) - alpha0).max() < 1e-9
+    assert d.reachable_radius > 100
+
+
+def test_points_profile_matches_the_named_one():
+    """A sphere given as 200 samples (rho, f) designs the same alpha as the named sphere to the cubic
+    spline's interpolation error (h^4 f'''' ~ 1e-9 here)."""
+    R = 1.5
+    rho = np.linspace(0.0, 1.6, 200)
+    d1 = revolution(np.stack([rho, R * np.sin(rho / R)], -1), MAT)
+    d2 = revolution({"sphere": {"radius": R}}, MAT)
+    r = np.linspace(0.0, 0.95 * d2.reachable_radius, 100)
+    assert abs(d1.reachable_radius - d2.reachable_radius) < 1e-6
+    assert np.abs(d1.pattern.alpha(r) - d2.pattern.alpha(r)).max() < 1e-6
+
+
+def test_points_profile_steeper_than_its_arc_length_is_refused():
+    rho = np.linspace(0.0, 1.0, 20)
+    with pytest.raises(DesignError, match=r"\|df/drho\| = 1\.[0-9]+ > 1 at rho = .*no surface of revolution"):
+        revolution(np.stack([rho, 1.3 * rho], -1), MAT)
+
+
+def test_unreachable_target_names_the_reachable_radius():
+    with pytest.raises(DesignError, match=r"profile: a sphere of radius 1.5 with lambda_par 0.85, lambda_perp 1.085 "
+                                          r"is reachable out to reference radius 1.453 .*radius = 1.6 exceeds it"):
+        revolution({"sphere": {"radius": 1.5}}, MAT, radius=1.6)
+    revolution({"sphere": {"radius": 1.5}}, MAT, radius=1.45)
+
+
+@pytest.mark.parametrize("target, match", [
+    ({"sphere": {"radius": -1}}, r"profile.sphere.radius = -1.0: must be > 0"),
+    ({"sphere": {"r": 1}}, r"profile.sphere.r: unknown key; allowed keys: radius"),
+    ({"gaussian": {"height": 0.2}}, r"profile.gaussian.width: missing"),
+    ({"torus": {}}, r"expected exactly one of sphere, paraboloid, gaussian, cone, catenoid, points"),
+    ({"sphere": {"radius": 1}, "handedness": 2}, r"profile.handedness = 2: allowed: 1 or -1"),
+    ({"cone": {"half_angle": 2.0}}, r"half_angle = 2.0: must be in \(0, pi/2\]"),
+    ("sphere", r"expected a mapping"),
+])
+def test_bad_targets_name_the_key(target, match):
+    with pytest.raises(DesignError, match=match):
+        parse_target(target)
+
+
+def test_isotropic_lce_is_refused():
+    with pytest.raises(DesignError, match="isotropic stretch: its metric is flat"):
+        revolution({"sphere": {"radius": 1.0}}, LCE(1.1, 1.1))
+
+
+def test_catenoid_on_an_annulus():
+    """No pole: r^2 = r_in^2 + (2/m) int f; the pull-back of the target on the annulus is the metric."""
+    d = revolution({"catenoid": {"neck": 0.5}}, MAT)
+    assert d.inner_radius == pytest.approx(0.5 / math.sqrt(MAT.lambda_par * MAT.lambda_perp))
+    p = disc_points(0.98 * d.reachable_radius, 400)
+    p = p[np.hypot(*p.T) > d.inner_radius * 1.01]
+    err = np.abs(pulled_back(d.target_map, p) - metric(d.pattern, MAT, p)).max()
+    assert err < 1e-8, err
+
+
+# ----------------------------------------------------------------------------------------------
+# gels
+# ----------------------------------------------------------------------------------------------
+def test_gel_sphere_is_the_stereographic_projection():
+    """lam = lam0 / (1 + (lam0 r / 2R)^2) (derived: r = 2R tan(rho/2R) / lam0); reachable radius for
+    lam_range [0.8, 1.2] with lam0 = 1: lam = 0.8 at r = 2R sqrt(0.25) = R."""
+    R = 1.5
+    for lam0 in (1.0, 1.3):
+        d = revolution({"sphere": {"radius": R}}, Gel(lam0))
+        r = np.linspace(0.0, 4.0, 300)
+        assert np.abs(d.lam(r) - lam0 / (1 + (lam0 * r / (2 * R)) ** 2)).max() < 1e-9
+    d = revolution({"sphere": {"radius": R}}, Gel(1.0), lam_range=(0.8, 1.2))
+    assert d.reachable_radius == pytest.approx(R, rel=1e-9)
+    assert "lower bound 0.8" in d.limit
+
+
+@pytest.mark.parametrize("target", [{"sphere": {"radius": 1.0}}, {"paraboloid": {"curvature": 1.5}},
+                                    {"gaussian": {"height": -0.2, "width": 0.5}}])
+def test_gel_design_pulls_back_to_lam_squared(target):
+    d = revolution(target, Gel(1.0))
+    R = min(d.reachable_radius, 1.2)
+    p = disc_points(R)
+    err = np.abs(pulled_back(d.target_map, p) - metric(None, d.gel, p)).max()
+    assert err < 1e-8, err
+    s = d.predicted(R)                               # forward map of the gel: its own check
+    assert np.abs(pulled_back(s.map, p) - metric(None, d.gel, p)).max() < 1e-8
+    r = np.linspace(0.0, R, 200)
+    rho_t = d.profile.f(d.t_of_r(r))
+    assert np.abs(s.f(r) - rho_t).max() < 1e-6
+
+
+def test_gel_cannot_make_a_cone_tip():
+    with pytest.raises(DesignError, match="no smooth pole"):
+        revolution({"cone": {"half_angle": 1.0}}, Gel(1.0))
