@@ -11,7 +11,7 @@ _EXPORTS = {
     # patterns and materials (patterns.py)
     "LCE": "patterns", "Gel": "patterns", "PassiveMaterial": "patterns", "Uniform": "patterns",
     "Circle": "patterns", "Radial": "patterns", "LogSpiral": "patterns", "Axisymmetric": "patterns",
-    "Passive": "patterns", "Field": "patterns", "metric": "patterns", "spontaneous_deformation": "patterns",
+    "Passive": "patterns", "Field": "patterns", "Isotropic": "patterns", "metric": "patterns", "spontaneous_deformation": "patterns",
     # compatibility at a point (compat.py)
     "compatible_directions": "compat", "compatibility": "compat", "twinning_quadratic": "compat",
     "critical_twinning_angle": "compat", "active_passive_angle": "compat",

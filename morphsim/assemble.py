@@ -20,7 +20,7 @@ __all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_cent
 class Assembly:
     scene: Scene
     domain: object
-    material: object
+    material: object                      # the sheet's material (the top-level ``material``)
     patterns: Dict[str, object]
     names: List[str]                      # region index -> pattern name
     interfaces: List[object]              # traced Interface objects (reference plane)
@@ -30,6 +30,11 @@ class Assembly:
     centers: List[np.ndarray]             # pattern centres inside the domain (mesh vertices)
     timings: Dict[str, float] = field(default_factory=dict)
     warnings: List[str] = field(default_factory=list)   # set-up advice (logged and in summary.json)
+    materials: Dict[str, object] = field(default_factory=dict)   # pattern name -> its region's material
+
+    def material_of(self, name: str):
+        """The material of pattern ``name``'s region (its own, or the sheet's)."""
+        return self.materials.get(name, self.material)
 
     def region_pattern(self, region: int):
         return self.patterns[self.names[region]]
@@ -145,7 +150,8 @@ def straight_into_centres(points: np.ndarray, centres, radius: float, tol: Optio
 
 def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
     """Trace every interface of the scene through its ``through`` point, both ways to its ends (or, with
-    ``towards``, only on the side heading towards that point), continuing through pattern centres."""
+    ``towards``, only on the side heading towards that point), continuing through pattern centres.
+    ``material``: one material for every pattern, or ``{pattern name: material}``."""
     if not scene.interfaces:
         return []
     from .interface import trace_interface
@@ -156,8 +162,10 @@ def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
     for i, spec in enumerate(scene.interfaces):
         a, b = spec.between
 
+        pair = (material[a], material[b]) if isinstance(material, dict) else material
+
         def trace(start, direction="both", heading=None):
-            return trace_interface(patterns[a], patterns[b], material, start, spec.family, domain=domain,
+            return trace_interface(patterns[a], patterns[b], pair, start, spec.family, domain=domain,
                                    direction=direction, heading=heading)
         try:
             if spec.towards is not None:
@@ -207,9 +215,11 @@ def assemble(scene: Scene) -> Assembly:
     t = time.perf_counter()
     domain = make_domain(scene.domain)
     material = make_material(scene.material)
-    patterns = {name: make_pattern(spec) for name, spec in scene.patterns.items()}
+    materials = {name: make_material(spec.material or scene.material, spec.center)
+                 for name, spec in scene.patterns.items()}
+    patterns = {name: make_pattern(spec, materials[name]) for name, spec in scene.patterns.items()}
     names = list(patterns)
-    interfaces = trace_scene_interfaces(scene, domain, material, patterns)
+    interfaces = trace_scene_interfaces(scene, domain, materials, patterns)
     timings["trace_s"] = time.perf_counter() - t
 
     centers = []
@@ -222,20 +232,56 @@ def assemble(scene: Scene) -> Assembly:
     # end in a straight chord of one mesh edge
     curves = [straight_into_centres(itf.points, centers, scene.edge) for itf in interfaces]
     warnings: List[str] = []
-    mesh = _mesh_with_region_seeds(scene, domain, curves, centers, names, warnings)
+    if scene.mesh_file is not None:            # the file's triangles, each with its own cell's data
+        from .data import read_cell_data
+        from .mesh import mesh_from_triangles
+
+        data = read_cell_data(scene.mesh_file, "mesh.file")
+        mesh = mesh_from_triangles(data.V, data.T)
+    else:
+        mesh = _mesh_with_region_seeds(scene, domain, curves, centers, names, warnings)
     timings["mesh_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    region_metric = [(lambda p, pat=patterns[n]: metric(pat, material, p)) for n in names]
-    programmed = programmed_lengths(mesh, region_metric, mode=scene.model["metric"],
+    region_metric = [(lambda p, pat=patterns[n], mat=materials[n]: metric(pat, mat, p)) for n in names]
+    programmed = programmed_lengths(mesh, region_metric,
+                                    mode=_metric_mode(scene),
                                     n_gauss=scene.model["gauss_points"])
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
-                        density=scene.material.density, stretch=scene.model["stretch"])
+                        density=scene.material.density, stretch=scene.model["stretch"],
+                        thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
     timings["model_s"] = time.perf_counter() - t
 
-    return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material, patterns=patterns, names=names,
-                    interfaces=interfaces, mesh=mesh, programmed=programmed, model=model, centers=centers,
-                    timings=timings)
+    return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
+                    patterns=patterns, names=names, interfaces=interfaces, mesh=mesh, programmed=programmed,
+                    model=model, centers=centers, timings=timings, materials=materials)
+
+
+def _metric_mode(scene: Scene) -> str:
+    """``model.metric``; on a sheet read from ``mesh.file`` (piecewise-constant cell data) ``edge`` becomes
+    ``cells`` (each shared edge the mean of its two cells' lengths) and ``centroid`` keeps each cell's own
+    metric (:mod:`morphsim.programmed`)."""
+    mode = scene.model["metric"]
+    return "cells" if scene.mesh_file is not None and mode == "edge" else mode
+
+
+def gel_thickness_ratio(mesh, region_materials) -> Optional[np.ndarray]:
+    """Actuated over reference thickness per triangle, ``(m,)``, or None where no region is a gel.  A gel
+    swells isotropically in 3D, so its thickness grows with the in-plane stretch ``lambda`` (taken at the
+    centroid); elsewhere NaN: volume is conserved (LCE, passive), as :func:`morphsim.model.build_model`
+    assumes by default."""
+    from .patterns import Gel
+
+    gels = [r for r, m in enumerate(region_materials) if isinstance(m, Gel)]
+    if not gels:
+        return None
+    ratio = np.full(len(mesh.T), np.nan)
+    cents = mesh.V[mesh.T].mean(axis=1)
+    for r in gels:
+        sel = np.asarray(mesh.region) == r
+        if np.any(sel):
+            ratio[sel] = region_materials[r].stretch(cents[sel])
+    return ratio
 
 
 #: a default region seed (the pattern's centre) on an interface (within the mesher's snap tolerance, where

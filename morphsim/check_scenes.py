@@ -62,14 +62,14 @@ def scene_paths(names=None, scenes_dir: Optional[str] = None) -> List[str]:
 def load(path: str, edge: Optional[float] = None, backend: Optional[str] = None, solver: Optional[dict] = None,
          out_dir: Optional[str] = None):
     """Load a scene file, optionally with another ``mesh.edge``, backend, solver settings and output folder
-    (the thickness and everything else unchanged)."""
+    (the thickness and everything else unchanged; a sheet from ``mesh.file`` keeps the file's mesh)."""
     import yaml
 
     from .scene import parse_scene
 
     with open(path, "r", encoding="utf-8") as fh:
         raw = yaml.safe_load(fh)
-    if edge is not None:
+    if edge is not None and "file" not in raw["mesh"]:
         raw["mesh"]["edge"] = float(edge)
     sv = dict(raw.get("solver") or {})
     if backend is not None:

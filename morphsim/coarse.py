@@ -66,8 +66,9 @@ def auto_factor(n_triangles: int, edge: float, thickness: float) -> Optional[flo
 
 
 def coarse_scene(scene, edge: float):
-    """The same scene on a mesh of edge length ``edge``."""
-    return replace(scene, edge=float(edge))
+    """The same scene on a mesh of edge length ``edge`` (for a sheet from ``mesh.file``: a mesh of the
+    file's boundary polygon, its programmed data read from the file's cells)."""
+    return replace(scene, edge=float(edge), mesh_file=None)
 
 
 def ramp_fits(settings: dict, model) -> bool:

@@ -35,7 +35,7 @@ import numpy as np
 from .polyline import closest_on_polyline
 from .domain import inside_polygon
 
-__all__ = ["Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
+__all__ = ["mesh_from_triangles", "boundary_loop", "Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
            "BOUNDARY_MARKER"]
 
 BOUNDARY_MARKER = 1          # Triangle segment marker of the boundary; curve c gets marker c + 2
@@ -841,6 +841,59 @@ def _regions(out, V, T, comp, seed_arr, edge: float) -> np.ndarray:
             raise RuntimeError("mesh: Triangle's regional attributes disagree with the constrained components")
 
     return region
+
+
+def mesh_from_triangles(V: np.ndarray, T: np.ndarray) -> Mesh:
+    """A :class:`Mesh` of given triangles (e.g. read from a file): one region, no interfaces.  Triangles
+    are made anticlockwise (their order is kept, so per-cell data stays aligned); ``edge`` is the median
+    edge length.  Raises ValueError for degenerate triangles or a vertex that no triangle uses."""
+    V = np.ascontiguousarray(V, dtype=np.float64)[:, :2]
+    T = np.array(T, dtype=np.int64)
+    a, b, c = V[T[:, 0]], V[T[:, 1]], V[T[:, 2]]
+    area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    scale = float(np.max(np.ptp(V, axis=0))) if len(V) else 1.0
+    if np.any(np.abs(area) <= 1e-14 * scale * scale):
+        raise ValueError(f"{int(np.sum(np.abs(area) <= 1e-14 * scale * scale))} triangles have zero area "
+                         f"(e.g. cell {int(np.argmax(np.abs(area) <= 1e-14 * scale * scale))})")
+    flip = area < 0
+    T[flip] = T[flip][:, [0, 2, 1]]
+    unused = np.setdiff1d(np.arange(len(V)), T.reshape(-1))
+    if len(unused):
+        raise ValueError(f"{len(unused)} points belong to no triangle (e.g. point {int(unused[0])})")
+    n, m = len(V), len(T)
+    ea = T.reshape(-1)
+    eb = np.roll(T, -1, axis=1).reshape(-1)
+    key = np.unique(np.minimum(ea, eb) * n + np.maximum(ea, eb), return_counts=True)
+    if np.any(key[1] > 2):
+        raise ValueError("an edge is shared by more than two triangles (not a surface)")
+    edges = np.stack([key[0] // n, key[0] % n], axis=1).astype(np.int32)
+    directed = ea * n + eb
+    bnd = ~np.isin(eb * n + ea, directed)
+    lengths = np.linalg.norm(V[edges[:, 1]] - V[edges[:, 0]], axis=1)
+    z2 = np.zeros((0, 2), np.int32)
+    return Mesh(V=V, T=T.astype(np.int32), region=np.zeros(m, np.int32), edges=edges, interface_edges=z2,
+                curve_id=np.zeros(0, np.int32), boundary_edges=np.stack([ea[bnd], eb[bnd]], 1).astype(np.int32),
+                interface_tris=z2, component=np.zeros(m, np.int32), edge=float(np.median(lengths)))
+
+
+def boundary_loop(mesh: Mesh) -> np.ndarray:
+    """The boundary of a mesh with one boundary curve, as the (B, 2) polygon of its vertices in order
+    (anticlockwise).  Raises ValueError for a mesh with holes, several pieces or a pinched boundary."""
+    be = np.asarray(mesh.boundary_edges)
+    nxt = {}
+    for u, v in be:
+        if int(u) in nxt:
+            raise ValueError("the boundary touches itself at a point (a pinched boundary)")
+        nxt[int(u)] = int(v)
+    start = int(be[0, 0])
+    loop, u = [start], nxt[start]
+    while u != start and len(loop) <= len(be):
+        loop.append(u)
+        u = nxt[u]
+    if len(loop) != len(be):
+        raise ValueError(f"the boundary is {1 + (len(be) > len(loop))}+ closed curves ({len(loop)} of {len(be)} "
+                         "boundary edges in the first): a sheet with holes or of several pieces")
+    return mesh.V[np.asarray(loop)]
 
 
 def check_regions(mesh) -> None:

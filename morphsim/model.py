@@ -17,7 +17,8 @@ Energy (the one definition every backend and ``kernels/reference.py`` implement)
   ``E_b = sum_e w_e(s) * theta_e^2`` with ``w_e(s) = (1 - s) hinge_w0 + s hinge_w1`` and ``theta_e`` the
   signed dihedral angle (see ``hinge_angle`` in ``kernels/reference.py``).  ``hinge_w = HINGE_C * mu *
   h_A^3 * |e|^2 / (A_1 + A_2)`` with rest (actuated) edge length ``|e|``, rest areas ``A_i`` and the
-  actuated thickness ``h_A = h * area_ref / area_rest`` (volume conserved), so that a cylinder of
+  actuated thickness ``h_A = h * area_ref / area_rest`` (volume conserved; a gel's ``h_A = lambda h``,
+  ``build_model(thickness_ratio=...)``), so that a cylinder of
   curvature kappa has the plate energy ``mu h^3 kappa^2 / 6`` per unit area (D = mu h^3 / 3 for an
   incompressible sheet) -- calibrated in ``tests/test_model.py``.
 
@@ -132,8 +133,11 @@ def _hinges(T: np.ndarray):
 
 
 def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: float, mu: float = 1.0,
-                density: float = 1.0, stretch: str = "springs") -> Model:
-    """Assemble the model from a reference mesh and programmed edge lengths ``rest1`` (m, 3)."""
+                density: float = 1.0, stretch: str = "springs", thickness_ratio: Optional[np.ndarray] = None) -> Model:
+    """Assemble the model from a reference mesh and programmed edge lengths ``rest1`` (m, 3).
+
+    ``thickness_ratio`` (m,): the actuated over the reference thickness of each triangle (a gel's
+    ``lambda``); NaN entries, or None, conserve volume (``h_A = h * area_ref / area_rest``)."""
     X = np.ascontiguousarray(X, dtype=np.float64)
     T = np.ascontiguousarray(T, dtype=np.int32)
     rest1 = np.ascontiguousarray(rest1, dtype=np.float64)
@@ -154,9 +158,11 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
     # the hinge edge is local edge k0 of its first triangle
     k0 = np.argmax((T[t0] == hinges[:, 0:1]) & (np.roll(T[t0], -1, axis=1) == hinges[:, 1:2]), axis=1)
 
-    def weights(L):
+    def weights(L, ratio=None):
         A = triangle_areas_from_lengths(L)
         hA = h * area_ref / np.maximum(A, 1e-300)
+        if ratio is not None:
+            hA = np.where(np.isnan(ratio), hA, h * ratio)
         elen = L[t0, k0]
         hAe = 0.5 * (hA[htris[:, 0]] + hA[htris[:, 1]])
         return HINGE_C * mu * hAe ** 3 * elen ** 2 / (A[htris[:, 0]] + A[htris[:, 1]])
@@ -166,7 +172,8 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
     hinge_ptr, hinge_idx = _csr(hinges.reshape(-1), n)
     return Model(X=X, T=T, rest0=rest0, rest1=rest1, area_ref=area_ref, Dinv=Dinv,
                  len2metric=metric_from_lengths_map(X, T), hinges=hinges,
-                 hinge_w0=weights(rest0), hinge_w1=weights(rest1),
+                 hinge_w0=weights(rest0), hinge_w1=weights(rest1, None if thickness_ratio is None else
+                                                           np.asarray(thickness_ratio, dtype=np.float64)),
                  spring_c=SPRING_C * mu * h * area_ref, hinge_tris=htris.astype(np.int32),
                  hinge_k0=k0.astype(np.int32), mass=mass,
                  tri_ptr=tri_ptr, tri_idx=tri_idx, hinge_ptr=hinge_ptr, hinge_idx=hinge_idx,

@@ -22,7 +22,7 @@ import numpy as np
 
 __all__ = [
     "LCE", "Gel", "PassiveMaterial", "Uniform", "Circle", "Radial", "LogSpiral", "Axisymmetric",
-    "Passive", "metric", "spontaneous_deformation", "as_points", "check_positive",
+    "Passive", "Isotropic", "Field", "metric", "spontaneous_deformation", "as_points", "check_positive",
 ]
 
 
@@ -304,6 +304,24 @@ class Passive(Pattern):
         return np.full((len(as_points(points)), 2), np.nan)
 
 
+@dataclass(frozen=True)
+class Isotropic(Pattern):
+    """A region without a director: its material (a :class:`Gel`, or passive) sets ``U``.  ``center`` is
+    the origin of the radius ``r`` in a scene's swelling expression; it is no singular point (no mesh
+    vertex, no blunted zone, no bump of its own)."""
+
+    center: Sequence[float] = (0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "center", tuple(_center(self.center)))
+
+    def angle(self, points) -> np.ndarray:
+        return np.full(len(as_points(points)), np.nan)
+
+    def angle_gradient(self, points) -> np.ndarray:
+        return np.full((len(as_points(points)), 2), np.nan)
+
+
 # ----------------------------------------------------------------------------------------------
 # spontaneous deformation and metric
 # ----------------------------------------------------------------------------------------------
@@ -324,6 +342,8 @@ def spontaneous_deformation(pattern, material, points) -> np.ndarray:
         return material.stretch(p)[:, None, None] * eye
     if not isinstance(pattern, Pattern):
         raise ValueError(f"pattern = {pattern!r}: expected a morphsim pattern (Circle, Radial, LogSpiral, ...)")
+    if isinstance(pattern, Isotropic):
+        raise ValueError(f"pattern = {pattern!r} has no director: its material must be a Gel or passive, not {material!r}")
     n = pattern.director(p)
     m = pattern.director_perp(p)
     return (material.lambda_par * n[:, :, None] * n[:, None, :]
@@ -331,6 +351,11 @@ def spontaneous_deformation(pattern, material, points) -> np.ndarray:
 
 
 def metric(pattern, material, points) -> np.ndarray:
-    """Programmed (actuated) metric ``a(x) = U^T U`` (eq. 2.2), ``(N, 2, 2)``, in reference coordinates."""
+    """Programmed (actuated) metric ``a(x) = U^T U`` (eq. 2.2), ``(N, 2, 2)``, in reference coordinates.  A
+    pattern that carries its own metric (``programmed_metric(material, points)``, e.g. a data file's cells,
+    :class:`morphsim.data.CellPattern`) gives it."""
+    own = getattr(pattern, "programmed_metric", None)
+    if own is not None:
+        return np.asarray(own(material, as_points(points)), dtype=np.float64)
     U = spontaneous_deformation(pattern, material, points)
     return np.einsum("nki,nkj->nij", U, U)

@@ -10,6 +10,10 @@ Each region of a :class:`morphsim.mesh.Mesh` carries its own programmed metric `
   equal lengths; an interface edge gets one length per side.
 * ``mode="centroid"``: the metric of the triangle's region sampled at its centroid,
   ``L_k = sqrt(e_k . a e_k)`` (first order in the mesh size; shared edges generally disagree).
+* ``mode="cells"``: the centroid lengths, each edge shared by two triangles of one region given the mean of
+  their two lengths (a midpoint estimate, second order like ``edge``; the mode of a sheet read from a mesh
+  file with piecewise-constant cell data, where ``edge``'s quadrature points on a shared edge would take
+  either cell's data).
 
 ``abar`` is the constant metric of each triangle that its three lengths define
 (:func:`morphsim.model.metric_from_lengths_map`).  Across an interface edge the two sides' lengths
@@ -26,7 +30,7 @@ from .model import metric_from_lengths_map
 
 __all__ = ["ProgrammedMetric", "InterfaceMismatch", "programmed_lengths", "pattern_metrics", "MODES"]
 
-MODES = ("edge", "centroid")
+MODES = ("edge", "centroid", "cells")
 MAX_GAUSS = 20
 
 
@@ -166,6 +170,16 @@ def programmed_lengths(mesh, region_metric, mode: str = "edge", n_gauss: int = 3
     else:
         rest1 = _centroid_lengths(V, T, region, fns, np.arange(m))
         fallback = np.zeros(0, np.int64)
+        if mode == "cells":
+            own = rest1.copy()
+            a = T.reshape(-1)
+            b = np.roll(T, -1, axis=1).reshape(-1)
+            key = (np.repeat(region, 3) * n + np.minimum(a, b)) * n + np.maximum(a, b)
+            _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+            rest1 = (np.bincount(inv, weights=own.reshape(-1)) / cnt)[inv].reshape(m, 3)
+            fallback = _violating(rest1)
+            if len(fallback):
+                rest1[fallback] = own[fallback]
 
     coef = np.einsum("mij,mj->mi", metric_from_lengths_map(V, T), rest1 ** 2)
     abar = np.stack([np.stack([coef[:, 0], coef[:, 1]], -1), np.stack([coef[:, 1], coef[:, 2]], -1)], -1)

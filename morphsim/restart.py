@@ -71,26 +71,11 @@ def interpolate_shape(start: Start, X_new: np.ndarray, size: float) -> tuple:
 
 def _linear_on_triangles(start: Start, P: np.ndarray, k: int = 8) -> np.ndarray:
     """The start's shape at the points ``P`` (k, 2), linear on the old triangle that contains each point
-    (searched among the ``k`` triangles with the nearest centroids); NaN rows where none contains it."""
-    from scipy.spatial import cKDTree
+    (:func:`morphsim.locate.locate_triangles`); NaN rows where none contains it."""
+    from .locate import locate_triangles
 
-    T = start.T
-    k = min(k, len(T))
-    _, cand = cKDTree(start.X[T].mean(axis=1)).query(P, k=k)
-    cand = np.asarray(cand).reshape(len(P), k)
-    a, b, c = (start.X[T[cand, j]] for j in range(3))                  # (n, k, 2) corners
-    u, v, w = b - a, c - a, P[:, None, :] - a
-    det = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        l1 = (w[..., 0] * v[..., 1] - w[..., 1] * v[..., 0]) / det
-        l2 = (u[..., 0] * w[..., 1] - u[..., 1] * w[..., 0]) / det
-    bc = np.stack([1.0 - l1 - l2, l1, l2], axis=-1)                    # (n, k, 3)
-    inside = np.all(bc >= -1e-12, axis=-1) & (np.abs(det) > 0)
-    first = np.argmax(inside, axis=1)
-    found = inside[np.arange(len(P)), first]
-    rows = np.arange(len(P))
-    t = cand[rows, first]
-    x = np.einsum("nj,njd->nd", bc[rows, first], start.x[T[t]])
+    t, bc, found = locate_triangles(start.X, start.T, P, k=k)
+    x = np.einsum("nj,njd->nd", bc, start.x[start.T[t]])
     x[~found] = np.nan
     return x
 

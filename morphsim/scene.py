@@ -17,7 +17,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["SceneError", "Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "FAMILIES"]
+__all__ = ["SceneError", "Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS",
+           "FAMILIES"]
 
 
 class SceneError(ValueError):
@@ -53,7 +54,11 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "output": {"dir": None, "every": 100, "record": True, "vtu": True},
 }
 
-PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "field", "passive")
+PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "field", "data", "isotropic", "passive")
+GRID_EXTENSIONS = (".npy", ".csv")
+MATERIAL_KINDS = ("lce", "gel", "passive")
+_SHEET_KEYS = ("thickness", "mu", "density")
+_MATERIAL_KEYS = {"lce": ("lambda_par", "lambda_perp"), "gel": ("swelling",), "passive": ()}
 FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
 DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
 
@@ -66,11 +71,21 @@ _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patt
 # ----------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class MaterialSpec:
-    lambda_par: float
+    """A material as the scene gives it.  ``kind``: ``lce`` (stretches ``lambda_par`` along the director,
+    ``lambda_perp`` across it; default ``lambda_par ** -0.5``), ``gel`` (isotropic in-plane linear stretch
+    ``swelling``: a number, or an expression in ``x``, ``y`` and ``r``, the distance from the pattern's
+    centre; programmed metric ``swelling^2 I``, actuated thickness ``swelling * thickness``) or ``passive``
+    (no shape change).  ``thickness`` (scene length), ``mu`` and ``density`` belong to the whole sheet
+    (the top-level ``material``); a pattern's own material inherits them.  ``path``: where it was given."""
+
+    lambda_par: Optional[float]
     thickness: float
     lambda_perp: Optional[float] = None
     mu: float = 1.0
     density: float = 1.0
+    kind: str = "lce"
+    swelling: Any = None
+    path: str = field(default="material", compare=False)
 
 
 @dataclass(frozen=True)
@@ -82,8 +97,11 @@ class PatternSpec:
     alpha_of_r: Optional[str] = None        # axisymmetric: an expression in r
     angle: Optional[float] = None           # uniform: absolute director angle
     angle_of_xy: Optional[str] = None       # field: the absolute director angle, an expression in x, y
-    has_center: bool = True                 # field: whether the scene gave a centre (a singular point)
+    has_center: bool = True                 # field, data: whether the scene gave a centre (a singular point)
+    file: Optional[str] = None              # data: the file (absolute path): a mesh with cell data, or a grid
+    grid: Optional[Tuple[Tuple[float, float], Tuple[float, float]]] = None   # data: a grid's x and y ranges
     buckle: str = "up"                      # up | down: sign of the initial bump at the centre
+    material: Optional[MaterialSpec] = None  # the region's material (its own, or the sheet's)
 
 
 @dataclass(frozen=True)
@@ -111,6 +129,7 @@ class Scene:
     path: Optional[str] = None
     raw: Optional[dict] = field(default=None, compare=False, repr=False)   # the mapping it was parsed from
     actuation: Tuple[float, ...] = (1.0,)   # the levels s at which equilibria are written (staged actuation)
+    mesh_file: Optional[str] = None         # mesh.file (absolute path): the sheet's mesh is this file's triangles
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -253,6 +272,42 @@ def xy_function(expr: str, path: str):
     return f
 
 
+def _xyr_code(expr, path):
+    """Compile a swelling expression in ``x``, ``y`` and ``r``; SceneError when it uses other names or does
+    not evaluate to finite values on [-1, 1]^2."""
+    code = _compile_expression(expr, path, ("x", "y", "r"), "1 + 0.3 * r**2")
+    g = np.linspace(-1.0, 1.0, 21) + 0.013
+    X, Y = np.meshgrid(g, g)
+    try:
+        v = _evaluate(code, X.shape, x=X, y=Y, r=np.hypot(X, Y))
+    except Exception as exc:
+        _fail(path, expr, f"does not evaluate ({type(exc).__name__}: {exc})")
+    if not np.all(np.isfinite(v)):
+        _fail(path, expr, "must give a finite stretch at every point of the domain")
+    return code
+
+
+def swelling_function(expr: str, path: str, center=(0.0, 0.0)):
+    """A gel's swelling expression as a function of reference points ``(N, 2) -> (N,)`` (the in-plane
+    linear stretch; ``r`` is the distance from ``center``).  It raises SceneError naming ``path`` where a
+    value is not finite and positive (called on the sheet's points when the metric is built)."""
+    code = _xyr_code(expr, path)
+    cx, cy = (float(v) for v in center)
+
+    def lam(points, _code=code):
+        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        x, y = p[:, 0], p[:, 1]
+        v = _evaluate(_code, x.shape, x=x, y=y, r=np.hypot(x - cx, y - cy))
+        bad = ~(np.isfinite(v) & (v > 0))
+        if np.any(bad):
+            q = p[np.argmax(bad)]
+            _fail(path, expr, f"the swelling must be finite and > 0 on the sheet; it is {v[np.argmax(bad)]:.4g} at "
+                  f"(x, y) = ({q[0]:.4g}, {q[1]:.4g})")
+        return v
+
+    return lam
+
+
 def _auto_or_count(v, path):
     """``auto`` or an integer >= 0 (a step count)."""
     if v != "auto":
@@ -303,16 +358,39 @@ def _section(raw, key, path=None):
 # ----------------------------------------------------------------------------------------------
 # the parser
 # ----------------------------------------------------------------------------------------------
-def _parse_material(raw) -> MaterialSpec:
-    m = _mapping(raw["material"], "material")
-    _keys(m, "material", ("lambda_par", "lambda_perp", "thickness", "mu", "density"),
-          required=("lambda_par", "thickness"))
-    return MaterialSpec(
-        lambda_par=_number(m["lambda_par"], "material.lambda_par", lo=0, lo_open=True),
-        lambda_perp=_number(m.get("lambda_perp"), "material.lambda_perp", lo=0, lo_open=True, allow_none=True),
-        thickness=_number(m["thickness"], "material.thickness", lo=0, lo_open=True),
-        mu=_number(m.get("mu", 1.0), "material.mu", lo=0, lo_open=True),
-        density=_number(m.get("density", 1.0), "material.density", lo=0, lo_open=True))
+def _parse_material(raw, path: str = "material", sheet: Optional[MaterialSpec] = None) -> MaterialSpec:
+    """The top-level ``material`` (``sheet`` None: it carries the sheet's thickness, mu and density) or a
+    pattern's own ``material`` (inheriting those from ``sheet``)."""
+    m = _mapping(raw, path)
+    if sheet is not None:
+        for k in m:
+            if k in _SHEET_KEYS:
+                raise SceneError(f"{path}.{k}: a property of the whole sheet; set it under material.{k}")
+    allowed = ("lambda_par", "lambda_perp") + (_SHEET_KEYS if sheet is None else ()) + ("kind", "swelling")
+    _keys(m, path, allowed, required=("thickness",) if sheet is None else ())
+    kind = _choice(m.get("kind", "lce"), f"{path}.kind", MATERIAL_KINDS)
+    own = _MATERIAL_KEYS[kind]
+    for k in m:
+        if k not in own and k not in _SHEET_KEYS + ("kind",):
+            raise SceneError(f"{path}.{k}: not used by material kind {kind!r}" +
+                             (f" (it takes {', '.join(own)})" if own else " (a passive material takes no parameters)"))
+    for k in own[:1]:
+        if k not in m:
+            raise SceneError(f"{path}.{k}: missing (required for material kind {kind!r})")
+    swelling = None
+    if kind == "gel":
+        swelling = m["swelling"]
+        if isinstance(swelling, str):
+            _xyr_code(swelling, f"{path}.swelling")
+        else:
+            swelling = _number(swelling, f"{path}.swelling", lo=0, lo_open=True)
+    base = sheet if sheet is not None else MaterialSpec(
+        lambda_par=None, thickness=_number(m["thickness"], f"{path}.thickness", lo=0, lo_open=True),
+        mu=_number(m.get("mu", 1.0), f"{path}.mu", lo=0, lo_open=True),
+        density=_number(m.get("density", 1.0), f"{path}.density", lo=0, lo_open=True))
+    return replace(base, kind=kind, path=path, swelling=swelling,
+                   lambda_par=_number(m["lambda_par"], f"{path}.lambda_par", lo=0, lo_open=True) if kind == "lce" else None,
+                   lambda_perp=_number(m.get("lambda_perp"), f"{path}.lambda_perp", lo=0, lo_open=True, allow_none=True))
 
 
 
@@ -346,7 +424,29 @@ def _parse_mesh(raw, size: float) -> tuple:
     return edge, min_angle
 
 
-def _parse_patterns(raw) -> Dict[str, PatternSpec]:
+def _pattern_kind(p, pp, mat: MaterialSpec) -> str:
+    """The pattern's kind, checked against its material: a director kind needs an LCE, ``isotropic`` (the
+    default where ``kind`` is left out) a gel or passive material, ``passive`` no material of its own."""
+    if "kind" not in p:
+        if mat.kind == "lce":
+            raise SceneError(f"{pp}.kind: missing (required for an LCE region; allowed: {', '.join(PATTERN_KINDS)}); "
+                             "only a gel or passive region may leave it out")
+        return "isotropic"
+    k = _choice(p["kind"], f"{pp}.kind", PATTERN_KINDS)
+    if k == "passive" and "material" in p:
+        raise SceneError(f"{pp}.material: not used by kind 'passive' (already a region of passive material); "
+                         "leave it out")
+    if k == "isotropic" and mat.kind == "lce":
+        _fail(f"{pp}.kind", k, f"a region without a director needs a gel or passive material ({mat.path}.kind is "
+              f"lce); give {pp}.material: {{kind: gel, swelling: ...}}")
+    if k not in ("isotropic", "passive", "data") and mat.kind != "lce":
+        _fail(f"{pp}.kind", k, f"a {mat.kind} region has no director ({mat.path}.kind is {mat.kind}); leave kind out "
+              "(or write kind: isotropic)")
+    return k
+
+
+def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
+                    base_dir: str = ".") -> Dict[str, PatternSpec]:
     pats = _mapping(raw["patterns"], "patterns")
     if not pats:
         _fail("patterns", pats, "expected at least one pattern")
@@ -354,9 +454,13 @@ def _parse_patterns(raw) -> Dict[str, PatternSpec]:
     for pname, p in pats.items():
         pp = f"patterns.{pname}"
         _mapping(p, pp)
-        _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle"), required=("kind",))
-        k = _choice(p["kind"], f"{pp}.kind", PATTERN_KINDS)
+        _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid"))
+        mat = _parse_material(p["material"], f"{pp}.material", sheet) if "material" in p else sheet
+        k = _pattern_kind(p, pp, mat)
         need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle"}.get(k)
+        for extra in ("file", "grid") if k != "data" else ():
+            if extra in p:
+                raise SceneError(f"{pp}.{extra}: not used by kind {k!r} (only kind data reads a file)")
         for extra in ("alpha", "alpha_of_r", "angle"):
             if extra in p and extra != need:
                 raise SceneError(f"{pp}.{extra}: not used by kind {k!r}" +
@@ -368,8 +472,10 @@ def _parse_patterns(raw) -> Dict[str, PatternSpec]:
             alpha=_number(p["alpha"], f"{pp}.alpha") if k == "log_spiral" else None,
             alpha_of_r=p.get("alpha_of_r") if k == "axisymmetric" else None,
             angle=_number(p["angle"], f"{pp}.angle") if k == "uniform" else None,
-            angle_of_xy=p["angle"] if k == "field" else None, has_center=k != "field" or "center" in p,
-            buckle=_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")))
+            angle_of_xy=p["angle"] if k == "field" else None,
+            has_center=k not in ("field", "data") or "center" in p,
+            buckle=_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")), material=mat,
+            **(_parse_data_pattern(p, pp, mat, mesh_file, base_dir) if k == "data" else {}))
         if k == "axisymmetric":
             alpha_function(spec.alpha_of_r, f"{pp}.alpha_of_r")
         if k == "field":
@@ -377,6 +483,69 @@ def _parse_patterns(raw) -> Dict[str, PatternSpec]:
         patterns[str(pname)] = spec
 
     return patterns
+
+
+def _resolve(value, path: str, base_dir: str) -> str:
+    """A file named in the scene, relative to the scene file's folder (or the working folder)."""
+    if not isinstance(value, str) or not value.strip():
+        _fail(path, value, "expected a file path (relative to the scene file's folder)")
+    return os.path.normpath(os.path.join(base_dir, os.path.expanduser(value)))
+
+
+def _parse_data_pattern(p, pp, mat: MaterialSpec, mesh_file: Optional[str], base_dir: str) -> dict:
+    """``file`` and ``grid`` of a ``kind: data`` pattern, the file read once here so that a missing file or
+    cell-data name fails before anything runs (:mod:`morphsim.data`)."""
+    from .data import read_cell_data
+
+    if "file" not in p and mesh_file is None:
+        raise SceneError(f"{pp}.file: missing (required for kind 'data' unless mesh.file gives the data)")
+    path = _resolve(p["file"], f"{pp}.file", base_dir) if "file" in p else mesh_file
+    key = f"{pp}.file" if "file" in p else "mesh.file"
+    grid = None
+    if os.path.splitext(path)[1].lower() in GRID_EXTENSIONS:
+        from .data import grid_angle
+
+        if "grid" not in p:
+            raise SceneError(f"{pp}.grid: missing (required for a sampled grid: grid: {{x: [x0, x1], y: [y0, y1]}})")
+        g = _mapping(p["grid"], f"{pp}.grid")
+        _keys(g, f"{pp}.grid", ("x", "y"), required=("x", "y"))
+        grid = tuple(_point(g[a], f"{pp}.grid.{a}") for a in ("x", "y"))
+        for a, (lo, hi) in zip("xy", grid):
+            if not hi > lo:
+                _fail(f"{pp}.grid.{a}", list((lo, hi)), "expected an increasing range [low, high]")
+        grid_angle(path, grid[0], grid[1], key)
+        has_stretch = False
+    else:
+        if "grid" in p:
+            raise SceneError(f"{pp}.grid: not used with a mesh file (only with {', '.join(GRID_EXTENSIONS)} grids)")
+        data = read_cell_data(path, key)
+        has_stretch = data.has_metric() or "lambda_par" in data.cells
+    if not has_stretch and mat.kind != "lce":
+        raise SceneError(f"{key} = {path!r}: gives director angles only, so the region's material must be an LCE "
+                         f"({mat.path}.kind is {mat.kind}); give lambda_par cell data or an LCE material")
+    return {"file": path, "grid": grid}
+
+
+def _parse_mesh_file(raw, base_dir: str) -> tuple:
+    """``(file, domain, edge, min_angle)`` of ``mesh: {file: ...}``: the sheet is the file's triangles, its
+    domain the polygon of their boundary, its edge their median edge length."""
+    from .data import read_cell_data
+    from .mesh import boundary_loop, mesh_from_triangles
+
+    m = raw["mesh"]
+    for k in m:
+        if k != "file":
+            raise SceneError(f"mesh.{k}: not used with mesh.file (the file's triangles are the sheet's mesh)")
+    if "domain" in raw:
+        raise SceneError("domain: not used with mesh.file (the sheet is the file's mesh); leave it out")
+    path = _resolve(m["file"], "mesh.file", base_dir)
+    data = read_cell_data(path, "mesh.file")
+    try:
+        mesh = mesh_from_triangles(data.V, data.T)
+        loop = boundary_loop(mesh)
+    except ValueError as exc:
+        _fail("mesh.file", path, f"{exc}; allowed: one connected sheet of triangles with one boundary curve")
+    return path, ("polygon", {"vertices": tuple(map(tuple, loop))}), mesh.edge, DEFAULTS["mesh"]["min_angle"]
 
 
 def _parse_interfaces(raw, patterns, dom) -> List[InterfaceSpec]:
@@ -437,17 +606,30 @@ def _parse_actuation(v) -> Tuple[float, ...]:
 def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     """Validate a parsed YAML mapping and return a :class:`Scene`."""
     _mapping(raw, "scene")
-    _keys(raw, "scene", _TOP_KEYS, required=("name", "material", "domain", "mesh", "patterns"))
+    _keys(raw, "scene", _TOP_KEYS, required=("name", "material", "mesh", "patterns"))
     name = raw["name"]
     if not isinstance(name, str) or not name or any(c in name for c in "/\\ \t"):
         _fail("name", name, "expected a non-empty name without spaces or slashes")
-    material = _parse_material(raw)
-    domain = _parse_domain(raw)
-    dom = make_domain(domain)
-    edge, min_angle = _parse_mesh(raw, dom.bbox_diag())
-    patterns = _parse_patterns(raw)
+    base_dir = os.path.dirname(os.path.abspath(path)) if path else os.getcwd()
+    material = _parse_material(raw["material"])
+    mesh_file = None
+    if isinstance(raw["mesh"], dict) and "file" in raw["mesh"]:
+        mesh_file, domain, edge, min_angle = _parse_mesh_file(raw, base_dir)
+        dom = make_domain(domain)
+    else:
+        if "domain" not in raw:
+            raise SceneError(f"domain: missing (required unless mesh.file gives the sheet); allowed: {', '.join(DOMAINS)}")
+        domain = _parse_domain(raw)
+        dom = make_domain(domain)
+        edge, min_angle = _parse_mesh(raw, dom.bbox_diag())
+    patterns = _parse_patterns(raw, material, mesh_file, base_dir)
+    if mesh_file is not None and len(patterns) > 1:
+        _fail("patterns", list(patterns), "a sheet from mesh.file holds one pattern (its cells carry the data); "
+              "allowed: one pattern")
+    if mesh_file is not None and raw.get("interfaces"):
+        raise SceneError("interfaces: not used with mesh.file (the file's mesh has one region)")
     interfaces = _parse_interfaces(raw, patterns, dom)
-    regions = _parse_regions(raw, patterns, dom)
+    regions = _parse_regions(raw, patterns, dom) if mesh_file is None else {n: p.center for n, p in patterns.items()}
 
     model = _section(raw, "model")
     _choice(model["metric"], "model.metric", ("edge", "centroid"))
@@ -478,7 +660,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
                  solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw),
-                 actuation=actuation)
+                 actuation=actuation, mesh_file=mesh_file)
 
 
 def _set_path(raw: dict, key: str, value) -> None:
@@ -547,16 +729,28 @@ def make_domain(domain):
     return dm.Polygon(v["vertices"])
 
 
-def make_material(spec: MaterialSpec):
-    from .patterns import LCE
+def make_material(spec: MaterialSpec, center=(0.0, 0.0)):
+    """The material object of ``spec``: :class:`~morphsim.patterns.LCE`, :class:`~morphsim.patterns.Gel`
+    (an expression's ``r`` measured from ``center``) or :class:`~morphsim.patterns.PassiveMaterial`."""
+    from .patterns import LCE, Gel, PassiveMaterial
 
+    if spec.kind == "passive":
+        return PassiveMaterial()
+    if spec.kind == "gel":
+        if not isinstance(spec.swelling, str):
+            return Gel(spec.swelling)
+        return Gel(swelling_function(spec.swelling, f"{spec.path}.swelling", center))
     return LCE(spec.lambda_par, spec.lambda_perp)
 
 
-def make_pattern(spec: PatternSpec):
+def make_pattern(spec: PatternSpec, material=None):
+    """The pattern object of ``spec``; ``material`` (its region's material object) decides what an
+    ``isotropic`` region is: passive (:class:`~morphsim.patterns.Passive`) or a gel's region."""
     from . import patterns as pt
 
     c = tuple(spec.center)
+    if spec.kind == "isotropic":
+        return pt.Passive() if isinstance(material, pt.PassiveMaterial) else pt.Isotropic(c)
     if spec.kind == "circle":
         return pt.Circle(c)
     if spec.kind == "radial":
@@ -569,4 +763,13 @@ def make_pattern(spec: PatternSpec):
         return pt.Uniform(spec.angle)
     if spec.kind == "field":
         return pt.Field(xy_function(spec.angle_of_xy, f"patterns.{spec.name}.angle"), c if spec.has_center else None)
+    if spec.kind == "data":
+        if spec.grid is not None:
+            from .data import grid_angle
+
+            fn = grid_angle(spec.file, spec.grid[0], spec.grid[1], f"patterns.{spec.name}.file")
+            return pt.Field(fn, c if spec.has_center else None)
+        from .data import CellPattern, read_cell_data
+
+        return CellPattern(read_cell_data(spec.file, f"patterns.{spec.name}.file"), c if spec.has_center else None)
     return pt.Passive()

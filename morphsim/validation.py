@@ -227,12 +227,14 @@ def cone_check(asm, x, vmask=None) -> Optional[ConeCheck]:
     """One log-spiral pattern (circle, radial, spiral), no interfaces, actuating to a cone: the fit
     (:func:`fit_cone_half_angle` from :func:`cone_r_min`) and the distance to the exact cone; else None."""
     from .cones import cone
-    from .patterns import LogSpiral
+    from .patterns import LCE, LogSpiral
 
     if len(asm.names) != 1 or asm.interfaces or not isinstance(asm.patterns[asm.names[0]], LogSpiral):
         return None
     pat = asm.patterns[asm.names[0]]
-    exact = cone(pat, asm.material)
+    if not isinstance(asm.material_of(asm.names[0]), LCE):
+        return None
+    exact = cone(pat, asm.material_of(asm.names[0]))
     if exact.kind != "cone":
         return None
     X = asm.model.X
@@ -275,6 +277,8 @@ def twisted_cone_check(asm, x, vmask=None) -> Optional[TwistedConeCheck]:
         return None
     if not math.isclose(pa.alpha_const, -pb.alpha_const) or abs(math.sin(2 * pa.alpha_const)) < 1e-9:
         return None
+    if not _one_lce(asm):
+        return None
     r0 = float(np.hypot(*(np.asarray(sc.interfaces[0].through) - np.asarray(pa.center))))
     ca, cb = cone(pa, asm.material, r0=r0), cone(pb, asm.material, r0=r0)
     if ca.kind != "cone":
@@ -314,7 +318,14 @@ def _two_circle_interface(asm):
     spec = sc.interfaces[0]
     if spec.family not in ("orthogonal", "bisector") or not all(isinstance(asm.patterns[n], Circle) for n in asm.names):
         return None
-    return spec
+    return spec if _one_lce(asm) else None
+
+
+def _one_lce(asm) -> bool:
+    """Every region is of the sheet's LCE (the exact references assume one material)."""
+    from .patterns import LCE
+
+    return isinstance(asm.material, LCE) and all(asm.material_of(n) == asm.material for n in asm.names)
 
 
 def two_cone_candidates(asm) -> Dict[str, object]:
@@ -451,11 +462,16 @@ def interface_sides(asm, i: int):
     return left, right, float(np.mean((lr == left) & (rr == right)))
 
 
-def _crease_kind(pl, pr, family):
-    from .patterns import Passive
+def _crease_kind(pl, pr, family, ml=None, mr=None):
+    """The ``crease_gc`` kind of an interface between patterns ``pl``, ``pr`` of materials ``ml``, ``mr``, or
+    None where it has no prediction: both sides passive, a gel side, or two LCEs of different stretches."""
+    from .patterns import LCE, Passive
 
     passive = [isinstance(p, Passive) for p in (pl, pr)]
     if all(passive):
+        return None
+    active = [m for p, m in ((pl, ml), (pr, mr)) if not isinstance(p, Passive)]
+    if any(m is not None and not isinstance(m, LCE) for m in active) or (len(active) == 2 and ml != mr):
         return None
     if any(passive):
         return "active_passive"
@@ -483,7 +499,7 @@ def _split_at_centres(points, centres, radius):
     return pieces
 
 
-def _closed_form(asm, spec, pl, P):
+def _closed_form(asm, spec, pl, P, material):
     """Eq. 4.9 / 4.10 at the curve points when the scene is the paper's standard configuration (two
     log-spirals at (-c, 0) and (c, 0), the interface x = 0 or y = 0), else None."""
     from .curvature import spiral_continuous_gc_example, spiral_twinning_gc_example
@@ -502,15 +518,15 @@ def _closed_form(asm, spec, pl, P):
     if spec.family == "continuous" and pa.alpha_const == pb.alpha_const and np.allclose(P[:, 1], 0, atol=1e-9):
         # eq. 4.10's sign: the spiral at (-c, 0) above the axis, traversal towards +x
         return sign * np.sign(np.median(np.diff(P[:, 0]))) * spiral_continuous_gc_example(P[:, 0], pa.alpha_const, c,
-                                                                                         asm.material)
+                                                                                         material)
     if spec.family != "continuous" and pa.alpha_const == -pb.alpha_const and np.allclose(P[:, 0], 0, atol=1e-9):
         # eq. 4.9: the spiral at (-c, 0) with +alpha fills x < 0, on the left of the upward traversal
         return sign * np.sign(np.median(np.diff(P[:, 1]))) * spiral_twinning_gc_example(P[:, 1], pa.alpha_const, c,
-                                                                                       asm.material)
+                                                                                       material)
     return None
 
 
-def _predict_dense(asm, spec, pl, pr, kind, P, radius):
+def _predict_dense(asm, spec, pl, pr, kind, P, radius, material):
     """The prediction on the pieces of the curve ``P`` farther than ``radius`` from every centre (it
     diverges at the centres): ``(L, F, F_paper, closed_form_max_rel)`` -- arc lengths and ``crease_gc``,
     NaN between pieces; ``F_paper`` eq. 4.5 with the paper's printed sign of the ``xi'`` term (twinning
@@ -521,14 +537,14 @@ def _predict_dense(asm, spec, pl, pr, kind, P, radius):
     Ls, Fs, Fp, cf_err = [], [], [], []
     for piece, a0 in _split_at_centres(P, [np.asarray(c) for c in asm.centers], radius):
         try:
-            l, f = crease_gc(pl, pr, asm.material, piece, kind=kind)
+            l, f = crease_gc(pl, pr, material, piece, kind=kind)
         except ValueError:
             continue
         Ls += [a0 + l, [np.nan]]
         Fs += [f, [np.nan]]
         if kind == "twinning":
-            Fp += [2 * crease_gc(pl, pr, asm.material, piece, kind="continuous")[1] - f, [np.nan]]
-        cf = _closed_form(asm, spec, pl, piece)
+            Fp += [2 * crease_gc(pl, pr, material, piece, kind="continuous")[1] - f, [np.nan]]
+        cf = _closed_form(asm, spec, pl, piece, material)
         if cf is not None:
             fin = np.isfinite(cf) & np.isfinite(f)
             cf_err.append(float(np.max(np.abs(cf[fin] - f[fin])) / max(np.max(np.abs(cf[fin])), ZERO_GC)))
@@ -669,14 +685,18 @@ def crease_profile(asm, x, i: int, strip: Optional[float] = None, bin_len: Optio
     if sides is None:
         return None
     left, right, agree = sides
+    from .patterns import Passive
+
     pl, pr = asm.region_pattern(left), asm.region_pattern(right)
-    kind = _crease_kind(pl, pr, spec.family)
+    ml, mr = asm.material_of(asm.names[left]), asm.material_of(asm.names[right])
+    kind = _crease_kind(pl, pr, spec.family, ml, mr)
     if kind is None:
         return None
     P, Pc, closed, arc, edges = _interface_bins(itf, bin_len)
     widths = np.diff(edges)
     lc, meas, bulk, prog = _measure(asm, x, i, Pc, closed, strip, edges)
-    L, F, Fp, cf_err = _predict_dense(asm, spec, pl, pr, kind, P, BLUNT_FACTOR * h)
+    L, F, Fp, cf_err = _predict_dense(asm, spec, pl, pr, kind, P, BLUNT_FACTOR * h,
+                                      mr if isinstance(pl, Passive) else ml)
     crease_bin = _bin_means(L, F, edges)
     pred = crease_bin + bulk
     use = np.isfinite(pred) & np.isfinite(meas) & _used_bins(asm, P, arc, lc, strip, float(widths[0]))

@@ -47,7 +47,8 @@ COARSE_EDGE = {"twisting_cone": 0.04}           # see the module docstring
 SHIPPED_EDGE = {"spiral_circle_bisector": 0.04}
 #: scenes shipped thinner than h = 0.01 (curved programmed metrics: the strain outside the blunted zones
 #: grows with the thickness, measured in their headers)
-SHIPPED_THICKNESS = {"axisym_twinning": 0.005, "axisym_continuous": 0.005, "spirals_pm125_twinning": 0.005}
+SHIPPED_THICKNESS = {"axisym_twinning": 0.005, "axisym_continuous": 0.005, "spirals_pm125_twinning": 0.005,
+                     "gel_cap": 0.005, "lce_two_stretches": 0.005}
 
 
 def test_the_scene_set_is_complete():
@@ -69,7 +70,8 @@ def test_scene_parses_and_assembles(path):
     assert len(head) >= 3, "each scene starts with a header comment (figure, expected surface, branch)"
     scene = load(path)                                   # shipped resolution parses
     assert scene.name == os.path.splitext(os.path.basename(path))[0]
-    assert scene.edge == SHIPPED_EDGE.get(scene.name, 0.02)
+    if scene.mesh_file is None:                          # a sheet from mesh.file has the file's mesh
+        assert scene.edge == SHIPPED_EDGE.get(scene.name, 0.02)
     assert scene.material.thickness == SHIPPED_THICKNESS.get(scene.name, 0.01)
     asm = assemble(load(path, edge=COARSE))
     mesh = asm.mesh
@@ -82,8 +84,12 @@ def test_scene_parses_and_assembles(path):
     for itf in asm.interfaces:
         assert len(itf.points) >= 10 and itf.length > 0.5
     # every pattern centre inside the domain is a mesh vertex (a tip is a vertex, not inside a triangle)
-    assert len(mesh.point_vertex) == len(asm.centers) and np.all(mesh.point_vertex >= 0)
-    assert np.allclose(mesh.V[mesh.point_vertex], np.asarray(asm.centers).reshape(-1, 2))
+    if scene.mesh_file is None:
+        assert len(mesh.point_vertex) == len(asm.centers) and np.all(mesh.point_vertex >= 0)
+        assert np.allclose(mesh.V[mesh.point_vertex], np.asarray(asm.centers).reshape(-1, 2))
+    else:                                                # the file's mesh holds its centre as a vertex
+        for c in asm.centers:
+            assert np.min(np.hypot(*(mesh.V - c).T)) < 1e-12
     if asm.interfaces:
         # compatible interfaces: the programmed lengths of the two sides of every interface edge agree,
         # away from the centres (there the chords of a coarse mesh see the singular director); measured
