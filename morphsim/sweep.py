@@ -558,6 +558,12 @@ def run_sweep(spec, out: str, workers: Optional[int] = None, scheduler: Optional
             interrupted = True
             _stop(pool, stop_file, log)
         finally:
+            # rows a run wrote that did not reach this process yet (Ctrl-C, a cluster going away)
+            for t in tasks:
+                old = None if t["index"] in rows else is_complete(t["run_dir"], spec.collect)
+                if old is not None and old.get("token") == token:
+                    rows[t["index"]] = flat_row(old, spec.keys, spec.collect)
+                    computed += 1
             write_table(list(rows.values()), columns, out)
             prog.close()
             if own:

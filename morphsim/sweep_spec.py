@@ -136,8 +136,11 @@ def _values(v, path: str) -> list:
         if n == 1:
             return [a]
         if kind == "linspace":
-            return [a + (b - a) * i / (n - 1) for i in range(n)]
-        return [math.exp(math.log(a) + (math.log(b) - math.log(a)) * i / (n - 1)) for i in range(n)]
+            vals = [a + (b - a) * i / (n - 1) for i in range(n)]
+        else:
+            vals = [math.exp(math.log(a) + (math.log(b) - math.log(a)) * i / (n - 1)) for i in range(n)]
+        # 12 significant digits: 0.015, not 0.015000000000000001 (the run folders are named by the values)
+        return [a] + [float(f"{v:.12g}") for v in vals[1:-1]] + [b]
     _fail(path, v, allowed)
 
 
