@@ -38,7 +38,7 @@ import numpy as np
 from .patterns import LCE, Pattern, as_points
 from .scene import SceneError
 
-__all__ = ["DataError", "CellData", "CellPattern", "read_cell_data", "grid_angle", "CELL_NAMES"]
+__all__ = ["DataError", "CellData", "CellPattern", "read_cell_data", "read_mesh", "grid_angle", "CELL_NAMES"]
 
 CELL_NAMES = ("director_angle", "lambda_par", "lambda_perp", "a11", "a12", "a22", "metric")
 PLANAR_TOL = 1e-9          # |z| / size below which a point lies in the reference plane
@@ -146,6 +146,23 @@ class CellPattern(Pattern):
 _CACHE: Dict[tuple, CellData] = {}
 
 
+def read_mesh(path: str):
+    """``meshio.read(path)``, quietly; ValueError with meshio's reason where it cannot read the file (meshio
+    prints and calls ``sys.exit`` for some unreadable files)."""
+    import contextlib
+    import io
+
+    import meshio
+
+    out = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+            return meshio.read(path)
+    except (Exception, SystemExit) as exc:   # meshio raises several types, or exits
+        said = " ".join(out.getvalue().split())
+        raise ValueError(said or f"{type(exc).__name__}: {exc}") from None
+
+
 def read_cell_data(path: str, key: str) -> CellData:
     """Read a mesh file's triangles and cell data (module docstring); ``key`` is the scene key naming the
     file (for messages).  Cached by path and modification time."""
@@ -157,9 +174,9 @@ def read_cell_data(path: str, key: str) -> CellData:
     if stamp in _CACHE:
         return _CACHE[stamp]
     try:
-        m = meshio.read(path)
-    except Exception as exc:                  # meshio raises several types for unreadable files
-        raise DataError(f"{key} = {path!r}: not a mesh file meshio can read ({type(exc).__name__}: {exc}); "
+        m = read_mesh(path)
+    except ValueError as exc:
+        raise DataError(f"{key} = {path!r}: not a mesh file meshio can read ({exc}); "
                         "allowed: VTU, VTK and the other formats meshio reads") from None
     pts = np.asarray(m.points, dtype=np.float64)
     if pts.ndim != 2 or pts.shape[1] not in (2, 3) or not np.all(np.isfinite(pts)):

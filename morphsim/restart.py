@@ -32,13 +32,13 @@ class Start:
 
 def read_start(path: str) -> Start:
     """Read a ``final.vtu`` written by morphsim (points: deformed; point data ``reference``: (X, Y, 0))."""
-    import meshio
+    from .data import read_mesh
 
     if not os.path.isfile(path):
         raise StartError(f"--start = {path!r}: no such file (give the final.vtu of an earlier run)")
     try:
-        m = meshio.read(path)
-    except Exception as exc:                  # meshio raises several types for unreadable files
+        m = read_mesh(path)
+    except ValueError as exc:
         raise StartError(f"--start = {path!r}: not a readable VTU file ({exc})") from None
     if "reference" not in m.point_data or "triangle" not in m.cells_dict:
         raise StartError(f"--start = {path!r}: not a morphsim result (expected triangles and the point data "
