@@ -506,7 +506,7 @@ def _meta(spec, out: str) -> dict:
 
     base = spec.base if isinstance(spec.base, str) else "<inline>"
     return {"name": spec.name, "description": spec.description, "file": spec.path, "base": base,
-            "keys": spec.keys, "collect": spec.collect, "fixed": spec.fixed, "runs": spec.n_runs,
+            "keys": spec.keys, "axes": [list(ax[0]) for ax in spec.axes], "collect": spec.collect, "fixed": spec.fixed, "runs": spec.n_runs,
             "figures": {k: FIGURES.get(k, "summary.json: " + k) for k in spec.collect}}
 
 

@@ -38,11 +38,6 @@ def _xaxis(values: list):
     return [float(cats.index(str(v))) for v in values], cats, False
 
 
-def _label(key: str, meta: dict) -> str:
-    desc = meta.get("figures", {}).get(key)
-    return f"{key}" if not desc else f"{key}\n({desc[:60] + '...' if len(desc) > 60 else desc})"
-
-
 def plot_figure(rows: List[dict], fig_key: str, param: str, others: List[str], path: str, meta: dict,
                 reference: Optional[str] = None):
     """One panel: ``fig_key`` against ``param``, a line per combination of ``others``; None when no run
@@ -68,7 +63,7 @@ def plot_figure(rows: List[dict], fig_key: str, param: str, others: List[str], p
     for g, (key, idx) in enumerate(groups.items()):
         c = colours[g % len(colours)]
         idx = sorted(idx, key=lambda i: xs[i])
-        lab = ", ".join(f"{o}={v}" for o, v in zip(others, key)) or None
+        lab = ", ".join(f"{o}={v}" for o, v in zip(others, key)) or (fig_key if reference else None)
         ok = [i for i in idx if rows[i]["status"] == "ok" and _num(rows[i].get(fig_key))]
         nc = [i for i in idx if rows[i]["status"] == "not_converged" and _num(rows[i].get(fig_key))]
         fl = [i for i in idx if rows[i]["status"] == "failed"]
@@ -86,7 +81,7 @@ def plot_figure(rows: List[dict], fig_key: str, param: str, others: List[str], p
         if reference:
             ref = [i for i in idx if _num(rows[i].get(reference))]
             ax.plot([xs[i] for i in ref], [rows[i][reference] for i in ref], "--", color=c, lw=1.0,
-                    label=f"{reference}" + (f" ({lab})" if lab else ""))
+                    label=f"{reference}" + (f" ({lab})" if lab and lab != fig_key else ""))
     if fig_key in BARRED:
         ax.axhline(STRAIN_BAR, color="0.3", ls=":", lw=1.2, label=f"strain bar {STRAIN_BAR:g}")
     vals = [r[fig_key] for r in rows if _num(r.get(fig_key))]
@@ -98,7 +93,7 @@ def plot_figure(rows: List[dict], fig_key: str, param: str, others: List[str], p
         ax.set_xticks(range(len(cats)))
         ax.set_xticklabels(cats, rotation=20, fontsize=7)
     ax.set_xlabel(param, fontsize=9)
-    ax.set_ylabel(_label(fig_key, meta), fontsize=8)
+    ax.set_ylabel(fig_key, fontsize=9)
     ax.tick_params(labelsize=8)
     ax.grid(alpha=0.3)
     handles, labels = ax.get_legend_handles_labels()
@@ -132,13 +127,15 @@ def report(out: str, log=lambda m: None) -> str:
         meta = json.load(fh)
     rows = read_table(out)
     keys, collect = meta["keys"], meta["collect"]
+    # one picture per axis: a zip group's keys vary together, so against its first key only
+    axes = [ax[0] for ax in meta.get("axes") or [[k] for k in keys]]
     refs = {REFERENCES[k] for k in collect if k in REFERENCES and REFERENCES[k] in collect}
     pics = []
     for fk in collect:
         if fk in refs or not any(_num(r.get(fk)) for r in rows):
             continue
-        for p in keys:
-            others = [k for k in keys if k != p]
+        for p in axes:
+            others = [k for k in axes if k != p]
             name = f"{fk}__vs__{p}".replace("/", "_")
             got = plot_figure(rows, fk, p, others, os.path.join(out, "report", name + ".png"), meta,
                               REFERENCES.get(fk) if REFERENCES.get(fk) in collect else None)
