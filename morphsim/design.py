@@ -153,8 +153,8 @@ def revolution(profile, material, radius: Optional[float] = None, center=(0.0, 0
     if radius is not None:
         R = check_positive("radius", radius)
         if R > d.reachable_radius * (1 + 1e-9):
-            raise DesignError(f"{path}: {what} is reachable out to reference radius {d.reachable_radius:.4g} "
-                              f"({d.limit}); radius = {R:g} exceeds it: design a smaller disc, or a target with "
+            raise DesignError(f"{path}: {what} is reachable out to reference radius {d.reachable_radius:.4g}, "
+                              f"{d.limit}; radius = {R:g} exceeds it: design a smaller disc, or a target with "
                               "less curvature" + (", or a material with more contrast (lambda_par further from 1)"
                                                   if isinstance(material, LCE) else ", or widen lam_range"))
     d.text = what
@@ -175,7 +175,7 @@ def domain_extent(domain_spec, dom, center) -> float:
         cx, cy = v["center"]
         corners = np.array([[cx + sx * v["width"] / 2, cy + sy * v["height"] / 2] for sx in (-1, 1) for sy in (-1, 1)])
         return float(np.max(np.hypot(*(corners - c).T)))
-    if kind == "polygon":
+    if kind == "polygon" and "vertices" in v:
         return float(np.max(np.hypot(*(np.asarray(v["vertices"], float) - c).T)))
     b = dom.boundary(1e-3 * dom.bbox_diag())
     return float(np.max(np.hypot(*(b - c).T)) + 1e-3 * dom.bbox_diag())
@@ -184,45 +184,78 @@ def domain_extent(domain_spec, dom, center) -> float:
 def _domain_key(domain_spec) -> str:
     kind, v = domain_spec
     return {"disc": f"domain.disc.radius = {v.get('radius')!r}", "rectangle": "domain.rectangle",
-            "ellipse": "domain.ellipse", "polygon": "domain.polygon"}[kind]
+            "ellipse": "domain.ellipse", "polygon": "domain.polygon"}.get(kind, "the sheet")
+
+
+def _scene_error(exc):
+    from .scene import SceneError
+
+    return SceneError(str(exc))
 
 
 def scene_target(target, path: str) -> dict:
     """Validate a scene's ``patterns.<P>.target`` (the :func:`parse_target` forms as YAML); returns it as a
-    plain mapping.  Raises :class:`DesignError` naming ``path``."""
+    plain mapping.  Raises :class:`~morphsim.SceneError` naming ``path``."""
     if not isinstance(target, dict):
-        raise DesignError(f"{path} = {target!r}: expected a mapping with one of {', '.join(TARGET_KINDS)}, e.g. "
-                          "{sphere: {radius: 1.5}}")
-    parse_target(target, path)
+        raise _scene_error(f"{path} = {target!r}: expected a mapping with one of {', '.join(TARGET_KINDS)}, e.g. "
+                           "{sphere: {radius: 1.5}}")
+    try:
+        parse_target(target, path)
+    except DesignError as exc:
+        raise _scene_error(exc) from None
     return dict(target)
 
 
 _CACHE: dict = {}
 
 
-def scene_design(target: dict, material, center, path: str):
-    """The design of a scene's designed pattern (cached on the target, the stretches and the centre)."""
+def _lce_of(spec, material=None):
+    """The LCE of a designed pattern: ``material`` (the region's material object) or its spec's."""
+    if isinstance(material, LCE):
+        return material
+    m = spec.material
+    if m is None or getattr(m, "kind", "lce") != "lce":
+        kind = getattr(m, "kind", None)
+        raise _scene_error(f"patterns.{spec.name}.kind = 'designed': designs an LCE director; the region's material is "
+                           f"{kind!r} (a designed gel swelling is available from morphsim.design.revolution with a Gel)")
+    return LCE(m.lambda_par, m.lambda_perp)
+
+
+def scene_design(spec, material=None):
+    """The design of a scene's designed pattern ``spec`` (a PatternSpec; cached on the target, the stretches
+    and the centre).  Raises :class:`~morphsim.SceneError` naming ``patterns.<P>.target``."""
     import json
 
-    key = (json.dumps(target, sort_keys=True, default=str), material.lambda_par, material.lambda_perp,
-           tuple(float(c) for c in center))
+    mat = _lce_of(spec, material)
+    key = (json.dumps(spec.target, sort_keys=True, default=str), mat.lambda_par, mat.lambda_perp,
+           tuple(float(c) for c in spec.center))
     if key not in _CACHE:
-        _CACHE[key] = revolution(target, material, center=center, path=path)
+        try:
+            _CACHE[key] = revolution(spec.target, mat, center=tuple(spec.center), path=f"patterns.{spec.name}.target")
+        except DesignError as exc:
+            raise _scene_error(exc) from None
     return _CACHE[key]
 
 
-def check_scene_design(target: dict, material, center, domain_spec, dom, path: str):
-    """The design, or :class:`DesignError` when the domain reaches farther from the centre than the target is
-    reachable (naming ``path``, the domain key, the reachable radius and what to change)."""
-    d = scene_design(target, material, center, path)
-    ext = domain_extent(domain_spec, dom, center)
-    if ext > d.reachable_radius * (1 + 1e-9):
-        raise DesignError(
-            f"{path}: {d.text} is reachable out to reference radius {d.reachable_radius:.4g} ({d.limit}); "
-            f"{_domain_key(domain_spec)} reaches {ext:.4g} from the pattern centre {list(center)}: shrink the "
-            f"domain to within {d.reachable_radius:.4g} of the centre, or choose a target with less curvature or a "
-            "material with more contrast (lambda_par further from 1)")
-    return d
+def scene_pattern(spec, material=None):
+    """The :class:`~morphsim.Axisymmetric` pattern of a designed scene pattern (``make_pattern``'s branch)."""
+    return scene_design(spec, material).pattern
+
+
+def check_scene_designs(patterns, domain_spec, dom):
+    """Every designed pattern of a scene must reach the whole domain: else :class:`~morphsim.SceneError`
+    naming ``patterns.<P>.target``, the domain key, the reachable radius and what to change."""
+    for spec in patterns.values():
+        if spec.kind != "designed":
+            continue
+        d = scene_design(spec)
+        ext = domain_extent(domain_spec, dom, spec.center)
+        if ext > d.reachable_radius * (1 + 1e-9):
+            raise _scene_error(
+                f"patterns.{spec.name}.target: {d.text} is reachable out to reference radius {d.reachable_radius:.4g}, "
+                f"{d.limit}; {_domain_key(domain_spec)} reaches {ext:.4g} from the pattern centre "
+                f"{list(spec.center)}: shrink the domain to within {d.reachable_radius:.4g} of the centre, or choose "
+                "a target with less curvature or a material with more contrast (lambda_par further from 1)")
 
 
 # ----------------------------------------------------------------------------------------------

@@ -326,7 +326,7 @@ class LCEDesign:
 
     ``pattern``: the :class:`~morphsim.Axisymmetric` (``alpha(r)`` a quintic spline, ``alpha`` constant past
     the reachable radius); ``reachable_radius``: the largest reference radius (scene length unit) the target
-    is realised out to; ``limit``: why it ends there (text); ``r_of_t`` / ``t_of_r``: reference radius
+    is realised out to; ``limit``: why it ends there (text, e.g. ``where the parallel stretch ...``); ``r_of_t`` / ``t_of_r``: reference radius
     against the profile parameter; ``stretch_range``: ``(min, max)`` of ``f/r`` the material allows."""
 
     profile: Profile
@@ -346,7 +346,7 @@ class LCEDesign:
         """The forward map of the designed pattern (:func:`forward_lce`) out to ``radius`` (default: the
         reachable radius)."""
         R = self.reachable_radius if radius is None else radius
-        if self._surface is None or self._surface.radius != R:
+        if self._surface is None or self._surface.radius < R or (radius is None and self._surface.radius != R):
             self._surface = forward_lce(self.pattern, self.material, R)
         return self._surface
 
@@ -356,7 +356,7 @@ class LCEDesign:
         p = as_points(points) - np.asarray(self.pattern.center)
         r = np.hypot(p[:, 0], p[:, 1])
         t = self.t_of_r(r)
-        s = self.predicted(max(float(r.max()), 1e-9) if r.max() > self.reachable_radius else None)
+        s = self.predicted(max(float(r.max()), 1e-9))       # the twist, from the forward map out to r
         ph = np.arctan2(p[:, 1], p[:, 0]) + np.where(r > 0, s.twist(np.where(r > 0, r, 1.0)), 0.0)
         f = self.profile.f(t)
         return np.stack([f * np.cos(ph), f * np.sin(ph), self.profile.z(t)], axis=-1)
@@ -427,12 +427,12 @@ def design_lce(profile: Profile, material: LCE, center=(0.0, 0.0), inner_radius:
     t_end, bound = _first_exit(q, lo - 1e-12, hi + 1e-12, profile.t_max)
     R_reach = float(r_of_t(np.array([t_end]))[0])
     if bound is None:
-        limit = f"the end of {profile.text} (the whole target is reachable)"
+        limit = f"the end of {profile.text}: the whole target is reachable"
     else:
         which = "lambda_par" if abs(bound - lp) < abs(bound - lq) else "lambda_perp"
-        limit = (f"there the parallel stretch f/r reaches {which} = {bound:.4g} "
-                 f"(the director is {'circumferential' if which == 'lambda_par' else 'radial'}); beyond it f/r "
-                 f"would have to leave [{lo:.4g}, {hi:.4g}]")
+        limit = (f"where the parallel stretch f/r reaches {which} = {bound:.4g} (a "
+                 f"{'circumferential' if which == 'lambda_par' else 'radial'} director); farther out f/r would have "
+                 f"to leave [{lo:.4g}, {hi:.4g}]")
     # tabulate alpha against r, nodes clustered towards the centre and the edge
     u = 0.5 * (1 - np.cos(np.linspace(0.0, math.pi, _NODES)))
     ts = u * t_end
@@ -540,7 +540,7 @@ def design_gel(profile: Profile, lam_center: float = 1.0, lam_range: Optional[Tu
     R_reach = float(r_of_t(np.array([t_end]))[0])
     limit = (f"the end of {profile.text}" + (" (its far pole is the image of r = infinity)" if t_stop < profile.t_max
                                             else "") if bound is None else
-             f"there the stretch lam reaches {'the lower' if bound == lo else 'the upper'} bound {bound:g} of lam_range")
+             f"where the stretch lam reaches {'the lower' if bound == lo else 'the upper'} bound {bound:g} of lam_range")
     u = 0.5 * (1 - np.cos(np.linspace(0.0, math.pi, _NODES)))
     ts = u * t_end
     rs = r_of_t(ts)

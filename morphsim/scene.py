@@ -54,7 +54,8 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "output": {"dir": None, "every": 100, "record": True, "vtu": True},
 }
 
-PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "uniform", "field", "data", "isotropic", "passive")
+PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "designed", "uniform", "field", "data", "isotropic",
+                 "passive")
 GRID_EXTENSIONS = (".npy", ".csv")
 MATERIAL_KINDS = ("lce", "gel", "passive")
 _SHEET_KEYS = ("thickness", "mu", "density")
@@ -102,6 +103,7 @@ class PatternSpec:
     grid: Optional[Tuple[Tuple[float, float], Tuple[float, float]]] = None   # data: a grid's x and y ranges
     buckle: str = "up"                      # up | down: sign of the initial bump at the centre
     material: Optional[MaterialSpec] = None  # the region's material (its own, or the sheet's)
+    target: Optional[dict] = None           # designed: the target surface (morphsim.design.parse_target)
 
 
 @dataclass(frozen=True)
@@ -454,14 +456,15 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
     for pname, p in pats.items():
         pp = f"patterns.{pname}"
         _mapping(p, pp)
-        _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid"))
+        _keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid", "target"))
         mat = _parse_material(p["material"], f"{pp}.material", sheet) if "material" in p else sheet
         k = _pattern_kind(p, pp, mat)
-        need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle"}.get(k)
+        need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle",
+                "designed": "target"}.get(k)
         for extra in ("file", "grid") if k != "data" else ():
             if extra in p:
                 raise SceneError(f"{pp}.{extra}: not used by kind {k!r} (only kind data reads a file)")
-        for extra in ("alpha", "alpha_of_r", "angle"):
+        for extra in ("alpha", "alpha_of_r", "angle", "target"):
             if extra in p and extra != need:
                 raise SceneError(f"{pp}.{extra}: not used by kind {k!r}" +
                                  (f" (it takes {need})" if need else ""))
@@ -475,6 +478,7 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
             angle_of_xy=p["angle"] if k == "field" else None,
             has_center=k not in ("field", "data") or "center" in p,
             buckle=_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")), material=mat,
+            target=_designed_target(p["target"], f"{pp}.target") if k == "designed" else None,
             **(_parse_data_pattern(p, pp, mat, mesh_file, base_dir) if k == "data" else {}))
         if k == "axisymmetric":
             alpha_function(spec.alpha_of_r, f"{pp}.alpha_of_r")
@@ -483,6 +487,13 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
         patterns[str(pname)] = spec
 
     return patterns
+
+
+def _designed_target(target, path: str) -> dict:
+    """A designed pattern's target, validated by :func:`morphsim.design.scene_target` (imported only here)."""
+    from .design import scene_target
+
+    return scene_target(target, path)
 
 
 def _resolve(value, path: str, base_dir: str) -> str:
@@ -630,6 +641,10 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         raise SceneError("interfaces: not used with mesh.file (the file's mesh has one region)")
     interfaces = _parse_interfaces(raw, patterns, dom)
     regions = _parse_regions(raw, patterns, dom) if mesh_file is None else {n: p.center for n, p in patterns.items()}
+    if any(p.kind == "designed" for p in patterns.values()):
+        from .design import check_scene_designs
+
+        check_scene_designs(patterns, domain, dom)
 
     model = _section(raw, "model")
     _choice(model["metric"], "model.metric", ("edge", "centroid"))
@@ -749,6 +764,10 @@ def make_pattern(spec: PatternSpec, material=None):
     from . import patterns as pt
 
     c = tuple(spec.center)
+    if spec.kind == "designed":
+        from .design import scene_pattern
+
+        return scene_pattern(spec, material)
     if spec.kind == "isotropic":
         return pt.Passive() if isinstance(material, pt.PassiveMaterial) else pt.Isotropic(c)
     if spec.kind == "circle":

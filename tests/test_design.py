@@ -3,6 +3,7 @@ principles (pull-back of the predicted surface against the programmed metric by 
 closed forms derived independently, the exact cones), the error messages, the crease design, and
 simulations of designed sheets against their targets."""
 import math
+import tempfile
 
 import numpy as np
 import pytest
@@ -195,7 +196,7 @@ def test_points_profile_steeper_than_its_arc_length_is_refused():
 
 def test_unreachable_target_names_the_reachable_radius():
     with pytest.raises(DesignError, match=r"profile: a sphere of radius 1.5 with lambda_par 0.85, lambda_perp 1.085 "
-                                          r"is reachable out to reference radius 1.453 .*radius = 1.6 exceeds it"):
+                                          r"is reachable out to reference radius 1.453, where .*; radius = 1.6 exceeds it"):
         revolution({"sphere": {"radius": 1.5}}, MAT, radius=1.6)
     revolution({"sphere": {"radius": 1.5}}, MAT, radius=1.45)
 
@@ -263,3 +264,66 @@ def test_gel_design_pulls_back_to_lam_squared(target):
 def test_gel_cannot_make_a_cone_tip():
     with pytest.raises(DesignError, match="no smooth pole"):
         revolution({"cone": {"half_angle": 1.0}}, Gel(1.0))
+
+
+# ----------------------------------------------------------------------------------------------
+# kind: designed in a scene, and simulations against the target
+# ----------------------------------------------------------------------------------------------
+def _designed_scene(target, disc=0.8, lambda_par=0.85, edge=0.02):
+    return {"name": "designed_test", "material": {"lambda_par": lambda_par, "thickness": 0.005},
+            "domain": {"disc": {"radius": disc}}, "mesh": {"edge": edge},
+            "patterns": {"A": {"kind": "designed", "target": target}}, "output": {"record": False, "vtu": False}}
+
+
+def test_designed_scene_errors_name_the_key():
+    from morphsim import SceneError, load_scene
+
+    sc = load_scene(_designed_scene({"sphere": {"radius": 1.5}}))
+    assert sc.patterns["A"].target == {"sphere": {"radius": 1.5}}
+    with pytest.raises(SceneError, match=r"patterns.A.target.sphere.radius = -1.0: must be > 0"):
+        sc.with_overrides({"patterns.A.target.sphere.radius": -1})
+    with pytest.raises(SceneError, match=r"patterns.A.target: a sphere of radius 1.5 with lambda_par 0.85, lambda_perp "
+                                         r"1.085 is reachable out to reference radius 1.453, where the parallel stretch "
+                                         r"f/r reaches lambda_par = 0.85.*domain.disc.radius = 1.6 reaches 1.6 from the "
+                                         r"pattern centre.*shrink the domain to within 1.453"):
+        sc.with_overrides({"domain.disc.radius": 1.6})
+    with pytest.raises(SceneError, match=r"patterns.A.target: missing \(required for kind 'designed'\)"):
+        load_scene(dict(_designed_scene(None), patterns={"A": {"kind": "designed"}}))
+    with pytest.raises(SceneError, match=r"patterns.A.alpha: not used by kind 'designed' \(it takes target\)"):
+        sc.with_overrides({"patterns.A.alpha": 1.0})
+    # an off-centre pattern: the farthest point of the disc counts
+    with pytest.raises(SceneError, match=r"reaches 1.5 from the pattern centre \[0.7, 0.0\]"):
+        sc.with_overrides({"patterns.A.center": [0.7, 0.0]})
+
+
+def _simulated(target, sphere_radius=None):
+    from morphsim import load_scene, run_scene
+    from morphsim.design import scene_design, surface_distance
+
+    sc = load_scene(_designed_scene(target))
+    with tempfile.TemporaryDirectory() as tmp:
+        res = run_scene(sc, out_dir=tmp, record=False)
+    assert res.summary["converged"]
+    d = scene_design(sc.patterns["A"])
+    return d, surface_distance(d, res.assembly.model.X, res.x, sphere_radius=sphere_radius)
+
+
+@pytest.mark.slow
+def test_designed_sphere_cap_simulated_lies_on_the_sphere():
+    """R = 1.5, lambda_par 0.85, disc 0.8 (reachable 1.453), edge 0.02, h 0.005: every vertex (the tip
+    included) within 0.005 R of the sphere after rigid alignment (measured 3.6e-3 = 0.0024 R; 1.7e-3
+    outside the tip's blunted zone), point-to-point rms 3.4e-4 (0.0002 R)."""
+    R = 1.5
+    d, sd = _simulated({"sphere": {"radius": R}}, sphere_radius=R)
+    assert d.reachable_radius > 0.8
+    assert sd.normal_max < 0.005 * R, sd
+    assert sd.rms < 1e-3 * R, sd
+
+
+@pytest.mark.slow
+def test_designed_paraboloid_simulated_lies_on_the_paraboloid():
+    """Apex curvature 1 (radius of curvature 1), disc 0.8 (reachable 1.342): distance to the paraboloid
+    (tangent plane of the nearest of 864k target points) within 0.005 (measured 3.4e-3 max, rms 2.6e-4)."""
+    d, sd = _simulated({"paraboloid": {"curvature": 1.0}})
+    assert sd.normal_max < 0.005, sd
+    assert sd.rms < 1e-3, sd
