@@ -107,6 +107,9 @@ def draw_reference(ax, patterns: Dict[str, object], domain, interfaces: Iterable
         if isinstance(pat, Passive):
             ax.plot(p[:, 0], p[:, 1], ".", color="0.6", ms=2)
             continue
+        if not np.all(np.isfinite(pat.angle(p))):       # no director (a gel, or metric data): dots
+            ax.plot(p[:, 0], p[:, 1], ".", color=col, ms=2, label=str(name))
+            continue
         ax.add_collection(LineCollection(director_segments(pat, p, 0.75 * h), colors=col, linewidths=1.0,
                                          alpha=0.9 if owner is not None else 0.6, label=str(name)))
         for c in getattr(pat, "centers", []):

@@ -1,8 +1,8 @@
 # The sheet and its programmed director from a data file (mesh.file, kind: data): scenes/data/circle_disc.vtu
 # holds a unit disc of 8,700 triangles with the cell data director_angle = atan2(y, x) + pi/2 at each
 # centroid (the concentric-circle pattern, written by tools/make_data_examples.py), as MorphoShell takes
-# its per-element director from its input mesh.  Each triangle takes its own cell's metric; lambda_par
-# comes from the material.  Expect the cone of scenes/cone.yaml: half-angle arcsin(lambda_par /
+# its per-element director from its input mesh.  lambda_par comes from the material; each shared edge
+# takes the mean of its two cells' lengths (model.metric: centroid keeps each cell's own metric).  Expect the cone of scenes/cone.yaml: half-angle arcsin(lambda_par /
 # lambda_perp) = 58.6 degrees, tip up at the given centre.  tests/test_data.py checks the cone angle at
 # edge 0.02 within 0.05 degrees.
 name: data_circle
