@@ -32,7 +32,7 @@ from .patterns import LCE, LogSpiral, check_positive
 __all__ = ["CreaseDesign", "crease", "crease_profile_of", "crease_total", "measured_total", "MeasuredTotal"]
 
 _SAMPLES = 401
-_GRID = 361
+_GRID = 91
 
 
 class CreaseDesignError(ValueError):
@@ -120,7 +120,7 @@ def crease(material: LCE, total: Optional[float] = None, profile=None, half_leng
     half_length``, or a target ``profile``: ``(N, 2)`` samples ``(y, dOmega/dl)`` (rad / length), fitted by
     least squares over ``alpha`` (and the spacing when ``spacing`` is None, within ``spacing_range``).
 
-    A total: roots of ``total(alpha) - target`` by brentq on the sign changes of a 361-point scan of the
+    A total: roots of ``total(alpha) - target`` by brentq on the sign changes of a 91-point scan of the
     allowed angles; with ``spacing`` None the spacing is scanned too (the reachable one nearest 0.4 is kept).
     Raises :class:`CreaseDesignError` with the reachable range when no allowed pair reaches the target.
     """

@@ -327,3 +327,85 @@ def test_designed_paraboloid_simulated_lies_on_the_paraboloid():
     d, sd = _simulated({"paraboloid": {"curvature": 1.0}})
     assert sd.normal_max < 0.005, sd
     assert sd.rms < 1e-3, sd
+
+
+# ----------------------------------------------------------------------------------------------
+# crease design
+# ----------------------------------------------------------------------------------------------
+CREASE_MAT = LCE(0.9)
+
+
+def test_crease_total_is_the_integral_of_eq_4_9():
+    """crease_gc on x = 0 (A: alpha at (-c, 0) on the left of the upward traversal) is eq. 4.9 as derived in
+    morphsim.curvature; its total by scipy quad of the closed form (independent integration) agrees."""
+    from scipy.integrate import quad
+
+    from morphsim.crease_design import crease_profile_of, crease_total
+    from morphsim.curvature import spiral_twinning_gc_example
+
+    for alpha, c in ((1.25, 0.4), (math.pi / 2, 0.3), (-1.0, 0.5)):
+        y = np.linspace(-0.6, 0.6, 101)
+        assert np.abs(crease_profile_of(alpha, c, CREASE_MAT, y)
+                      - spiral_twinning_gc_example(y, alpha, c, CREASE_MAT)).max() < 1e-9
+        ref = quad(lambda t: float(spiral_twinning_gc_example(np.array([t]), alpha, c, CREASE_MAT)[0]), -0.6, 0.6,
+                   epsabs=1e-12)[0]
+        assert crease_total(alpha, c, CREASE_MAT, -0.6, 0.6) == pytest.approx(ref, abs=1e-5)   # trapezoid, 401 points
+        assert crease_total(-alpha, c, CREASE_MAT, -0.6, 0.6) == pytest.approx(crease_total(alpha, c, CREASE_MAT, -0.6, 0.6),
+                                                                         abs=1e-12)
+
+
+def test_crease_design_reaches_its_total():
+    from morphsim.crease_design import crease, crease_total
+
+    d = crease(CREASE_MAT, total=-0.6)
+    assert d.total == pytest.approx(-0.6, abs=1e-9)
+    assert crease_total(d.alpha, d.spacing, CREASE_MAT, -0.6, 0.6) == pytest.approx(-0.6, abs=1e-9)
+    assert d.alpha_range[0] <= d.alpha <= math.pi / 2          # both centres make cones
+    assert d.reachable[0] <= -0.6 <= d.reachable[1]
+    # a free spacing reaches a total the default spacing cannot (circles give the extreme at each spacing)
+    far = d.reachable[0] - 0.05
+    d2 = crease(CREASE_MAT, total=far, spacing=None)
+    assert d2.total == pytest.approx(far, abs=1e-9) and d2.spacing != pytest.approx(0.4)
+
+
+def test_unreachable_crease_total_says_why():
+    from morphsim.crease_design import CreaseDesignError, crease
+
+    with pytest.raises(CreaseDesignError, match=r"crease.total = 0.5: not reachable by twinned log-spiral pairs .*"
+                                                r"cone-making angles \(\|alpha\| in \[0.8249, 1.571\]\), spacing 0.4.*"
+                                                r"between -0.8568 and -0.03178 rad on \|y\| <= 0.6; free the spacing"):
+        crease(CREASE_MAT, total=0.5)
+    # anticone centres reach positive totals
+    assert crease(CREASE_MAT, total=0.5, cones_only=False).alpha < 0.8249
+
+
+def test_crease_profile_target_recovers_the_pair():
+    """A profile made by (alpha 1.3, c 0.35) is fitted back (spacing free) to 1e-6; a constant profile is
+    not in the family, and the design says so."""
+    from morphsim.crease_design import crease, crease_profile_of
+
+    y = np.linspace(-0.6, 0.6, 41)
+    d = crease(CREASE_MAT, profile=np.stack([y, crease_profile_of(1.3, 0.35, CREASE_MAT, y)], -1), spacing=None)
+    assert d.alpha == pytest.approx(1.3, abs=1e-6) and d.spacing == pytest.approx(0.35, abs=1e-6)
+    assert d.residual < 1e-8
+    bad = crease(CREASE_MAT, profile=np.stack([y, np.full_like(y, -0.5)], -1), spacing=None)
+    assert bad.residual > 0.05 and "not reachable exactly" in bad.why
+
+
+@pytest.mark.slow
+def test_designed_crease_pair_reaches_its_target_in_simulation():
+    """Target -0.6 rad on |y| <= 0.6 (lambda_par 0.9, spacing 0.4 -> alpha 1.1797); disc 1, edge 0.03,
+    h 0.005: the angle deficits in the crease strip (validation.crease_profile) over the 12 bins tiling
+    |y| <= 0.6 sum to within 10 % of the target (measured -0.624, 4.0 %; 3.3 % at edge 0.02)."""
+    from morphsim import load_scene, run_scene
+    from morphsim.crease_design import crease, measured_total
+
+    d = crease(CREASE_MAT, total=-0.6)
+    sc = load_scene(d.scene("designed_crease_test", edge=0.03))
+    with tempfile.TemporaryDirectory() as tmp:
+        res = run_scene(sc, out_dir=tmp, record=False)
+    assert res.summary["converged"]
+    m = measured_total(res.assembly, res.x, d)
+    assert m.y0 == pytest.approx(-0.6, abs=1e-3) and m.y1 == pytest.approx(0.6, abs=1e-3)
+    assert m.target == pytest.approx(-0.6, abs=1e-3)
+    assert m.relative_error < 0.10, m
