@@ -171,6 +171,9 @@ def run_one(path: str, edge=None, backend=None, record=False, reuse=False, log=p
     res = analyse(asm, x, summary)
     res["file"] = os.path.relpath(path, base)
     res["header"] = scene_header(path)
+    res["out_dir"] = out_dir
+    res["stages"] = [{"s": st["s"], "vtu": st.get("vtu"), "converged": st.get("converged")}
+                     for st in summary.get("stages") or []]
     return res, asm, x
 
 

@@ -12,7 +12,8 @@ Per scene, into ``docs/gallery/<name>/``:
   measure (log scale) and lightly shaded by their orientation, equal aspect;
 * ``crease.png`` (scenes with interfaces between director patterns) — measured vs predicted
   dOmega/dl along each interface (``morphsim.validation.crease_profiles``, drawn by
-  ``morphsim.check_scenes.crease_plot``).
+  ``morphsim.check_scenes.crease_plot``);
+* ``stages.png`` (staged actuation) — the equilibrium at each level from the side, in one box.
 
 and ``docs/gallery/index.md`` with every picture and each scene's summary numbers.  PNGs at dpi 100,
 about 100 KB each.
@@ -106,12 +107,67 @@ def smoothed_strain(T, strain, n):
     return v[T].mean(axis=1)
 
 
+def _draw_3d(fig, rect, xc, T, col, lo, hi, elev, azim, zoom, title):
+    """One 3D view of the faces ``xc[T]`` coloured ``col`` in the box ``lo .. hi`` (equal aspect, no axes)."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    ax = fig.add_axes(rect, projection="3d")
+    ax.add_collection3d(Poly3DCollection(xc[T], facecolors=col, edgecolors=col, linewidths=0.3))
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(np.maximum(hi - lo, 1e-3), zoom=zoom)
+    ax.view_init(elev=elev, azim=azim)
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=8, y=0.95)
+    return ax
+
+
+def _strain_bar(fig, rect):
+    import matplotlib
+
+    cax = fig.add_axes(rect)
+    sm = matplotlib.cm.ScalarMappable(norm=matplotlib.colors.LogNorm(1e-4, 1e-2), cmap="viridis")
+    cb = fig.colorbar(sm, cax=cax)
+    cb.set_label("strain", fontsize=7)
+    cb.ax.tick_params(labelsize=6)
+
+
+def draw_stages_png(asm, stages, out_dir, path, title=""):
+    """Staged actuation: the equilibrium at each level (``final_<s>.vtu``) from the side (along +y), in one
+    box so that the heights compare, faces coloured by the strain against that level's programmed metric."""
+    from morphsim.data import read_mesh
+
+    from morphsim.analysis import strain, triangle_metric
+
+    plt = _mpl()
+    T = asm.model.T
+    shapes = []
+    for st in stages:
+        f = os.path.join(out_dir, st["vtu"] or "")
+        if st["vtu"] and os.path.isfile(f):
+            x = np.asarray(read_mesh(f).points, dtype=np.float64)
+            eps = strain(triangle_metric(x, T, asm.model.Dinv), asm.model.programmed_metric(st["s"]))
+            shapes.append((st["s"], x - 0.5 * (x.min(axis=0) + x.max(axis=0)), eps))
+    if not shapes:
+        return False
+    lo = np.min([x.min(axis=0) for _, x, _ in shapes], axis=0)
+    hi = np.max([x.max(axis=0) for _, x, _ in shapes], axis=0)
+    fig = plt.figure(figsize=(2.3 * len(shapes) + 0.6, 2.6))
+    w = 0.92 / len(shapes)
+    for k, (s, x, eps) in enumerate(shapes):
+        col = _face_colours(x, T, smoothed_strain(T, eps, len(x)))
+        _draw_3d(fig, [0.01 + w * k, 0.0, w, 0.88], x, T, col, lo, hi, 12, -90, 1.3, f"s = {s:g}")
+    _strain_bar(fig, [0.94, 0.2, 0.012, 0.6])
+    fig.suptitle(title, fontsize=9, y=0.99)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return True
+
+
 def draw_surface_png(asm, x, strain, path, title=""):
     """Two views of the actuated surface (equal aspect, axes hidden; the scale bar is the disc radius),
     faces coloured by the strain measure (log scale 1e-4 .. 1e-2, smoothed over neighbours) and shaded."""
-    import matplotlib
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
     plt = _mpl()
     T = asm.model.T
     xc = x - 0.5 * (x.min(axis=0) + x.max(axis=0))
@@ -120,20 +176,8 @@ def draw_surface_png(asm, x, strain, path, title=""):
     fig = plt.figure(figsize=(8.0, 3.4))
     views = ((30, -60, "oblique view"), (3, -90, "side view (along +y)"))
     for k, (elev, azim, lab) in enumerate(views):
-        ax = fig.add_axes([0.0 + 0.44 * k, 0.0, 0.46, 0.9], projection="3d")
-        ax.add_collection3d(Poly3DCollection(xc[T], facecolors=col, edgecolors=col, linewidths=0.3))
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect(np.maximum(hi - lo, 1e-3), zoom=1.15 if k == 0 else 1.35)
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_axis_off()
-        ax.set_title(lab, fontsize=8, y=0.95)
-    cax = fig.add_axes([0.91, 0.2, 0.015, 0.6])
-    sm = matplotlib.cm.ScalarMappable(norm=matplotlib.colors.LogNorm(1e-4, 1e-2), cmap="viridis")
-    cb = fig.colorbar(sm, cax=cax)
-    cb.set_label("strain", fontsize=7)
-    cb.ax.tick_params(labelsize=6)
+        _draw_3d(fig, [0.0 + 0.44 * k, 0.0, 0.46, 0.9], xc, T, col, lo, hi, elev, azim, 1.15 if k == 0 else 1.35, lab)
+    _strain_bar(fig, [0.91, 0.2, 0.015, 0.6])
     h = float(hi[2] - lo[2])
     fig.text(0.01, 0.02, f"height range {h:.2f}, footprint {hi[0] - lo[0]:.2f} x {hi[1] - lo[1]:.2f} "
              "(reference disc radius 1)", fontsize=7)
@@ -172,6 +216,8 @@ def write_index(entries, path, note=""):
                   f"![reference]({name}/reference.png) ![surface]({name}/surface.png)", ""]
         if res.get("crease"):
             lines += [f"![crease]({name}/crease.png)", ""]
+        if len(res.get("stages") or []) > 1:
+            lines += [f"![stages]({name}/stages.png)", ""]
     with open(path, "w") as fh:
         fh.write("\n".join(lines))
 
@@ -202,6 +248,9 @@ def main(argv=None) -> int:
         if res.get("crease"):
             n = len(res["crease"])
             vs.crease_plot(res, os.path.join(d, "crease.png"), name, figsize=(4.6 * n if n > 1 else 6.0, 3.3))
+        if len(res.get("stages") or []) > 1:
+            draw_stages_png(asm, res["stages"], res["out_dir"], os.path.join(d, "stages.png"),
+                            f"{name}: the equilibrium at each actuation level")
         entries.append((name, res))
         print(f"[{name}] pictures in {d} ({time.perf_counter() - t:.0f} s)", flush=True)
     if not args.scenes:
