@@ -1,5 +1,6 @@
 """Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``;
-``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.check_scenes`).
+``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.check_scenes`);
+``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified by simulation, :mod:`morphsim.design_cli`).
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
 interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
@@ -41,6 +42,10 @@ def _parser():
 
     sweep_arguments(sub.add_parser("sweep", help="run a family of scenes (a sweep file) locally or on a Dask "
                                    "cluster; 'sweep report DIR' draws its figures"))
+    from .design_cli import add_arguments as design_arguments
+
+    design_arguments(sub.add_parser("design", help="design a pattern for a target surface or crease, run it and "
+                                    "report the distance to the target (a design file or a kind: designed scene)"))
     return p
 
 
@@ -63,6 +68,10 @@ def main(argv=None) -> int:
         from .sweep import main as sweep_main
 
         return sweep_main(args)
+    if args.command == "design":
+        from .design_cli import main as design_main
+
+        return design_main(args)
     from .scene import SceneError, load_scene
 
     try:

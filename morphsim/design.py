@@ -309,7 +309,9 @@ def surface_distance(design, X, x, mask=None, sphere_radius: Optional[float] = N
     else:                                  # to the tangent plane at the nearest point of a dense sampling
         c0 = np.asarray(_center_of(design), float)
         r_max = float(np.hypot(*(X[sel] - c0).T).max())
-        Rg, Tg = np.meshgrid(np.sqrt(np.linspace(0.0, 1.0, 600)) * r_max, np.linspace(-math.pi, math.pi, 1441))
+        # 400 radii x 720 angles: the tangent plane of the nearest sample is within kappa d^2 / 2 ~ 1e-5 of the
+        # surface (d: half the sample spacing, <= 0.0035 on a unit disc)
+        Rg, Tg = np.meshgrid(np.linspace(0.0, 1.0, 400) * r_max, np.linspace(-math.pi, math.pi, 721)[:-1])
         P = np.stack([c0[0] + Rg.ravel() * np.cos(Tg.ravel()), c0[1] + Rg.ravel() * np.sin(Tg.ravel())], -1)
         h = 1e-6 * max(r_max, 1e-3)
 

@@ -94,6 +94,7 @@ class Profile:
     z: Callable[[np.ndarray], np.ndarray]
     dz: Callable[[np.ndarray], np.ndarray]
     t_max: float
+    sphere_radius: Optional[float] = None     # set for a sphere (distances to it are then exact)
 
     @property
     def f0(self) -> float:
@@ -111,7 +112,7 @@ def sphere(radius: float) -> Profile:
     """Sphere of radius ``R`` from its top pole: ``t = rho``, ``f = R sin(rho/R)``, ``z = -R (1 - cos(rho/R))``."""
     R = check_positive("radius", radius)
     return Profile(f"a sphere of radius {R:g}", lambda t: R * np.sin(t / R), lambda t: np.cos(t / R),
-                   lambda t: -R * (1 - np.cos(t / R)), lambda t: -np.sin(t / R), math.pi * R)
+                   lambda t: -R * (1 - np.cos(t / R)), lambda t: -np.sin(t / R), math.pi * R, R)
 
 
 def paraboloid(curvature: float, extent: Optional[float] = None) -> Profile:

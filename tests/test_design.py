@@ -323,7 +323,7 @@ def test_designed_sphere_cap_simulated_lies_on_the_sphere():
 @pytest.mark.slow
 def test_designed_paraboloid_simulated_lies_on_the_paraboloid():
     """Apex curvature 1 (radius of curvature 1), disc 0.8 (reachable 1.342): distance to the paraboloid
-    (tangent plane of the nearest of 864k target points) within 0.005 (measured 3.4e-3 max, rms 2.6e-4)."""
+    (tangent plane of the nearest of 288k target points) within 0.005 (measured 3.4e-3 max, rms 2.6e-4)."""
     d, sd = _simulated({"paraboloid": {"curvature": 1.0}})
     assert sd.normal_max < 0.005, sd
     assert sd.rms < 1e-3, sd
@@ -409,3 +409,58 @@ def test_designed_crease_pair_reaches_its_target_in_simulation():
     assert m.y0 == pytest.approx(-0.6, abs=1e-3) and m.y1 == pytest.approx(0.6, abs=1e-3)
     assert m.target == pytest.approx(-0.6, abs=1e-3)
     assert m.relative_error < 0.10, m
+
+
+# ----------------------------------------------------------------------------------------------
+# morphsim design FILE
+# ----------------------------------------------------------------------------------------------
+def _write(tmp_path, text, name="d.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+@pytest.mark.parametrize("text, match", [
+    ("design: surface\nname: x\nmaterial: {lambda_par: 0.85, thickness: 0.005}\ntarget: {sphere: {radius: 1.5}}\n"
+     "disc: 1.6\nmesh: {edge: 0.04}\n", r"target: a sphere of radius 1.5 .* reachable out to reference radius 1.453.*"
+                                        r"disc = 1.6 exceeds it: give disc <= 1.453"),
+    ("design: surface\nname: x\nmaterial: {lambda_par: 0.85, thickness: 0.005}\ntarget: {sphere: {radius: 1.5}}\n"
+     "colour: red\n", r"colour: unknown key; allowed keys: design, name"),
+    ("design: torus\nname: x\nmaterial: {lambda_par: 0.85}\ntarget: {}\n", r"design = 'torus': allowed: surface, crease"),
+    ("design: crease\nname: x\nmaterial: {lambda_par: 0.9, thickness: 0.005}\ntarget: {total: 0.5}\n",
+     r"target.total = 0.5: not reachable .* between -0.8568 and -0.03178 rad"),
+    ("design: surface\nname: x\nmaterial: {lambda_par: 0.85, thickness: 0.005}\ntarget: {sphere: {radius: 0}}\n",
+     r"target.sphere.radius = 0.0: must be > 0"),
+])
+def test_design_cli_bad_input_exits_2_naming_the_key(tmp_path, capsys, text, match):
+    import re
+
+    from morphsim.cli import main
+
+    assert main(["design", _write(tmp_path, text), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert re.search(match, err), err
+    assert "Traceback" not in err
+
+
+def test_design_cli_runs_writes_and_reports(tmp_path, capsys):
+    """A coarse run (edge 0.04) of the shipped paraboloid design: the scene, the picture and design.json are
+    written (measured at edge 0.04: max distance 4.0e-3 outside the tip's blunted zone, 8.8e-3 at the
+    coarse tip; the issue's 0.005 R is checked at edge 0.02 above)."""
+    import json
+    import os
+
+    from morphsim.cli import main
+    from morphsim.scene import load_scene
+
+    out = tmp_path / "o"
+    assert main(["design", "scenes/design/paraboloid.yaml", "--out", str(out), "--edge", "0.04"]) == 0
+    text = capsys.readouterr().out
+    assert "distance to the target surface after rigid alignment: max" in text
+    rep = json.loads((out / "design.json").read_text())
+    assert rep["converged"] and rep["edge"] == 0.04
+    assert rep["surfaces"][0]["outside_blunted"]["surface_max"] < 0.01
+    assert rep["surfaces"][0]["all"]["surface_rms"] < 0.002
+    assert os.path.getsize(out / "design.png") > 10000
+    sc = load_scene(str(out / "design_paraboloid.yaml"))           # the written scene is a valid designed scene
+    assert sc.patterns["A"].kind == "designed"
