@@ -303,7 +303,7 @@ def crease_picture(res, design, rep, path, title=""):
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))])
     yb = np.interp(cp.l, arc, P[:, 1])
     y = np.linspace(P[:, 1].min(), P[:, 1].max(), 400)
-    fig, ax = plt.subplots(1, 2, figsize=(10.0, 4.0), gridspec_kw={"width_ratios": [1.4, 1]})
+    fig, ax = plt.subplots(1, 2, figsize=(10.5, 4.0), gridspec_kw={"width_ratios": [1.4, 1]})
     ax[0].plot(y, design.profile(y), "-", color="k", lw=1.2, label=f"designed pair: crease_gc (alpha {design.alpha:.4f})")
     ax[0].plot(yb[cp.used], cp.predicted[cp.used], "o", mfc="none", color="k", ms=4, label="crease_gc, bin means")
     ax[0].plot(yb[cp.used], cp.measured[cp.used], "s", color="tab:red", ms=4, label="simulation (angle deficits per bin)")
@@ -315,17 +315,16 @@ def crease_picture(res, design, rep, path, title=""):
     ax[0].set_title(f"{title}: total on the span: target {tgt:.3f}, simulated {m.measured:.3f} rad "
                     f"({100 * m.relative_error:.1f} %)", fontsize=9)
     ax[0].legend(fontsize=7)
-    x = res.x
-    T = res.assembly.model.T
-    ax[1].remove()
-    ax3 = fig.add_subplot(1, 2, 2, projection="3d")
-    ax3.plot_trisurf(x[:, 0], x[:, 1], x[:, 2], triangles=T, cmap="viridis", linewidth=0, antialiased=False)
-    for c3 in res.assembly.interface_curves_3d(x):
-        ax3.plot(c3[:, 0], c3[:, 1], c3[:, 2], color="tab:red", lw=1.5)
-    ax3.set_box_aspect((np.ptp(x[:, 0]), np.ptp(x[:, 1]), max(np.ptp(x[:, 2]), 1e-3)))
-    ax3.view_init(elev=28, azim=-60)
-    ax3.set_axis_off()
-    ax3.set_title("simulated sheet, crease in red", fontsize=9)
+    asm = res.assembly
+    X, z = asm.model.X, res.x[:, 2] - res.x[:, 2].min()
+    tri = ax[1].tripcolor(X[:, 0], X[:, 1], asm.model.T, z, shading="gouraud", cmap="viridis")
+    fig.colorbar(tri, ax=ax[1], label="simulated height")
+    ax[1].plot(P[:, 0], P[:, 1], "-", color="tab:red", lw=1.2, label="interface (crease)")
+    for c in asm.centers:
+        ax[1].plot(*c, "k+", ms=8)
+    ax[1].set_aspect("equal")
+    ax[1].legend(fontsize=7, loc="lower right")
+    ax[1].set_title("reference disc: height of the simulated sheet (centres +)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

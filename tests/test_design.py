@@ -69,7 +69,7 @@ def test_forward_map_pulls_back_to_the_programmed_metric(alpha_of_r, dalpha):
     assert np.abs(s2.z(r) - s.z(r)).max() < 1e-6
 
 
-@pytest.mark.parametrize("alpha", [1.2, -1.0, math.pi / 2, 1.45])
+@pytest.mark.parametrize("alpha", [0.3, 1.2, -1.0, math.pi / 2, 1.45])
 @pytest.mark.parametrize("lp", [0.85, 1.2])
 def test_constant_alpha_gives_the_exact_cone(alpha, lp):
     mat = LCE(lp)
@@ -81,7 +81,7 @@ def test_constant_alpha_gives_the_exact_cone(alpha, lp):
         return
     s = rv.forward_lce(pat, mat, 1.0)
     p = disc_points(1.0, center=(0.3, 0.0))
-    assert np.abs(s.map(p) - c.map(p)).max() < 1e-10          # the same twist origin r0 = 1: no alignment
+    assert np.abs(s.map(p) - c.map(p)).max() < 1e-10          # the same twist origin r0 = 1: no alignment (1e-15)
 
 
 def test_excess_length_has_no_surface_of_revolution():
@@ -105,7 +105,7 @@ def _target_rho_f(d, r):
 
 @pytest.mark.parametrize("target", TARGETS)
 def test_inverse_composed_with_forward_returns_the_target(target):
-    """Forward map of the designed pattern: f(rho) and z(rho) of the target, to 1e-6 (measured <1e-11)
+    """Forward map of the designed pattern: f(rho) and z(rho) of the target, to 1e-6 (measured 7e-14 to 5e-10)
     over 0.98 of the reachable radius (alpha has a square-root end where f/r meets a stretch)."""
     d = revolution(target, MAT)
     R = 0.98 * min(d.reachable_radius, 2.0)
@@ -121,7 +121,7 @@ def test_inverse_composed_with_forward_returns_the_target(target):
 def test_designed_metric_is_the_target_surfaces_metric(target):
     """First principles for the inverse: the target surface placed at the reference points (its own f, z
     at the design's t(r), with the designed pattern's twist) pulls back to the designed programmed metric
-    (measured 1e-9 to 1.3e-8: the finite differences' error h^2 |y'''| / 6, largest for the small sphere
+    (measured 1.2e-9 to 2.4e-8: the finite differences' error h^2 |y'''| / 6, largest for the small sphere
     near the centre, where the twist's log r is steep; a wrong formula errs by more than 1e-3)."""
     d = revolution(target, MAT, center=(-0.2, 0.1))
     R = 0.95 * min(d.reachable_radius, 2.0)
