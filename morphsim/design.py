@@ -30,7 +30,7 @@ import numpy as np
 from .patterns import LCE, Gel, check_positive
 from . import revolution as rv
 
-__all__ = ["DesignError", "parse_target", "revolution", "surface_distance", "SurfaceDistance",
+__all__ = ["DesignError", "parse_target", "revolution", "crease", "surface_distance", "SurfaceDistance",
            "TARGET_KINDS", "domain_extent"]
 
 
@@ -159,6 +159,14 @@ def revolution(profile, material, radius: Optional[float] = None, center=(0.0, 0
                                                   if isinstance(material, LCE) else ", or widen lam_range"))
     d.text = what
     return d
+
+
+def crease(material, **target):
+    """The twinned log-spiral pair for a crease target: :func:`morphsim.crease_design.crease` (``total=`` or
+    ``profile=``, ``half_length``, ``spacing``, ``cones_only``)."""
+    from .crease_design import crease as _crease
+
+    return _crease(material, **target)
 
 
 # ----------------------------------------------------------------------------------------------

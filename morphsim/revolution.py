@@ -341,6 +341,7 @@ class LCEDesign:
     t_of_r: Callable
     rho_of_t: Callable
     handedness: int = 1
+    text: str = ""                         # the target and material in words (for messages)
     _surface: Optional[Surface] = field(default=None, repr=False)
 
     def predicted(self, radius: Optional[float] = None) -> Surface:
@@ -483,6 +484,7 @@ class GelDesign:
     limit: str
     lam_range: Tuple[float, float]
     t_of_r: Callable
+    text: str = ""                         # the target and gel in words (for messages)
 
     def predicted(self, radius: Optional[float] = None) -> Surface:
         return forward_gel(self.lam, self.dlam, self.reachable_radius if radius is None else radius, self.center)

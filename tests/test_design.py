@@ -464,3 +464,13 @@ def test_design_cli_runs_writes_and_reports(tmp_path, capsys):
     assert os.path.getsize(out / "design.png") > 10000
     sc = load_scene(str(out / "design_paraboloid.yaml"))           # the written scene is a valid designed scene
     assert sc.patterns["A"].kind == "designed"
+
+
+def test_designed_alpha_derivative_matches_finite_differences():
+    """alpha'(r) of a designed pattern (the spline's derivative; bend and splay use it) against central
+    differences of alpha (step 1e-5: truncation h^2 |alpha'''| / 6 < 1e-8; measured 3.2e-10)."""
+    d = revolution({"gaussian": {"height": 0.3, "width": 0.4}}, MAT)
+    r = np.linspace(0.01, 0.95 * min(d.reachable_radius, 2.0), 200)
+    h = 1e-5
+    fd = (d.pattern.alpha(r + h) - d.pattern.alpha(r - h)) / (2 * h)
+    assert np.abs(d.pattern.dalpha(r) - fd).max() < 1e-8
