@@ -361,11 +361,12 @@ def parse_sweep(raw: Any, path: Optional[str] = None) -> SweepSpec:
     from .scene import SceneError
 
     base_axis = next((ax for ax in axes if "base" in ax[0]), None)
-    if base_axis is not None and len(base_axis[0]) > 1:
-        raise SweepError("vary.zip: base cannot vary inside a zip group; vary it as its own key (vary.base)")
+    base_where = _where(raw["vary"], "base") if base_axis else "base"
     bases = {}
-    for i, b in enumerate([p["base"] for p in base_axis] if base_axis else [raw["base"]]):
-        scene, label = _load_base(b, f"vary.base[{i}]" if base_axis else "base", folder)
+    for i, b in enumerate(dict.fromkeys(p["base"] for p in base_axis) if base_axis else [raw["base"]]):
+        if _base_id(b) in bases:
+            continue
+        scene, label = _load_base(b, f"{base_where}[{i}]" if base_axis else "base", folder)
         bases[_base_id(b)] = (scene, label)
         for k, v in fixed.items():
             _check_key(scene, f"set.{k}", k, [v], SWEEP_DEFAULTS)
@@ -376,7 +377,8 @@ def parse_sweep(raw: Any, path: Optional[str] = None) -> SweepSpec:
         for ax in axes:
             for k in ax[0]:
                 if k != "base":
-                    _check_key(scene, _where(raw["vary"], k), k, [p[k] for p in ax], fixed)
+                    vals = [p[k] for p in ax if p.get("base", b) == b]
+                    _check_key(scene, _where(raw["vary"], k), k, vals, fixed)
 
     spec = SweepSpec(name=name, base=raw["base"], fixed=fixed, axes=axes, keys=keys, collect=collect,
                      timeout_s=None if timeout is None else float(timeout), runner=runner, description=desc,

@@ -30,8 +30,12 @@ the first launch of every kernel, i.e. compilation or a cache read) apart.
 
 The sweep is one-at-a-time around a base point (edge 0.04, thickness 0.01, edge-integrated metric,
 springs, f64, Taichi, all threads, FIRE) plus edge sweeps of the base settings (and of a few alternatives,
-on the cone).  Each run is a fresh subprocess (Taichi's runtime is global to a process), niced.  Rows are
-appended to the CSV as they finish; ``--resume`` skips the configurations already in it.
+on the cone).  The runs are one sweep (:mod:`morphsim.sweep`: a ``zip`` group of the scene file and every
+setting, :func:`sweep_run` as its runner), each in a fresh niced process (Taichi's runtime is global to a
+process), ``--workers`` at a time (default 1: the timings are the point), into ``out/error_vs_runtime/``
+(the sweep's own table there too).  The rows are appended to the CSV when the sweep ends (Ctrl-C
+included); ``--resume`` skips the configurations already in the CSV and keeps the runs complete in the
+sweep's folder.
 
 Outputs: ``docs/error_vs_runtime.csv`` (one row a run), ``docs/error_vs_runtime.png`` (log-log error
 against wall time, one panel per error measure, Pareto fronts highlighted) and
@@ -45,7 +49,6 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -130,15 +133,23 @@ def errors(asm, x, ev) -> dict:
 # one run (in a subprocess)
 # ----------------------------------------------------------------------------------------------
 def run_one(cfg: dict, max_steps: int) -> dict:
+    """One configuration in this process (the sweep runs :func:`sweep_run` in a fresh one instead)."""
+    from morphsim.scene import parse_scene
+
+    raw, source = scene_raw(cfg["scene"])
+    row = dict(cfg)
+    row.update(measure(parse_scene(configure(raw, cfg, max_steps)), source))
+    return row
+
+
+def measure(scene, source: str) -> dict:
+    """Mesh, kernels (first launch of each: set-up), solve and :func:`errors` of a configured scene."""
     import numpy as np
 
     from morphsim.assemble import assemble, scene_initial_shape
     from morphsim.run import make_backend
-    from morphsim.scene import parse_scene
     from morphsim.solver import solve
 
-    raw, source = scene_raw(cfg["scene"])
-    scene = parse_scene(configure(raw, cfg, max_steps))
     t = time.perf_counter()
     asm = assemble(scene)
     prep = time.perf_counter() - t
@@ -154,11 +165,51 @@ def run_one(cfg: dict, max_steps: int) -> dict:
     setup = time.perf_counter() - t
     res = solve(be, asm.model, scene.solver, x0, every=10 ** 9)
     ev = asm.evaluate(res.x, 1.0)
-    row = dict(cfg)
+    row = {}
     row.update(triangles=asm.model.n_triangles, steps=res.steps, wall_s=res.wall_s, setup_s=setup, prep_s=prep,
                converged=bool(res.converged), reason=res.reason, source=source)
     row.update(errors(asm, res.x, ev))
     return row
+
+
+NICE_ENV = "MORPHSIM_EVR_NICE"
+
+
+def sweep_run(scene, out_dir: str) -> dict:
+    """The sweep's runner (``runner: tools/error_vs_runtime.py:sweep_run``): :func:`run_one`'s measurement
+    of the run's scene (already configured by the sweep); returns a summary with the row under ``evr``."""
+    os.nice(int(os.environ.get(NICE_ENV, "0")))
+    with open(os.path.join(out_dir, "params.json")) as fh:
+        base = json.load(fh)["base"]
+    row = measure(scene, os.path.relpath(base, ROOT))
+    return {"scene": scene.name, "converged": row["converged"], "reason": row["reason"], "steps": row["steps"],
+            "wall_s": row["wall_s"], "strain_ok": True, "evr": row}
+
+
+#: the sweep's keys of a configuration: config key -> scene key
+SCENE_KEYS = {"edge": "mesh.edge", "thickness": "material.thickness", "metric": "model.metric",
+              "stretch": "model.stretch", "precision": "solver.precision", "backend": "solver.backend",
+              "threads": "solver.threads", "damping": "solver.damping", "dt_safety": "solver.dt_safety",
+              "ramp_steps": "solver.ramp_steps", "max_steps": "solver.max_steps"}
+
+
+def sweep_spec(runs, max_steps: int, timeout: float):
+    """The configurations as one sweep: a zip group of the scene file (``base``), :data:`SCENE_KEYS` and
+    the buckle of pattern A (``BUCKLE``)."""
+    from morphsim.sweep_spec import parse_sweep
+
+    cols = {"base": [os.path.join(ROOT, SCENE_FILES[c["scene"]]) for _, c in runs]}
+    for k, key in SCENE_KEYS.items():
+        conv = float if k in ("edge", "thickness", "dt_safety") else int if k in ("threads", "ramp_steps",
+                                                                                  "max_steps") else str
+        cols[key] = [conv(c.get(k, max_steps if k == "max_steps" else BASE.get(k))) for _, c in runs]
+    cols["patterns.A.buckle"] = [BUCKLE.get(c["scene"], {}).get("A", scene_raw(c["scene"])[0]["patterns"]["A"]
+                                                               .get("buckle", "up")) for _, c in runs]
+    raw = {"name": "error_vs_runtime", "base": cols["base"][0],
+           "set": {"output.record": False, "output.vtu": False, "output.every": 10 ** 9},
+           "vary": {"zip": [cols]}, "collect": ["summary.evr"], "timeout_s": timeout,
+           "runner": os.path.abspath(__file__) + ":sweep_run"}
+    return parse_sweep(raw, os.path.join(ROOT, "tools", "error_vs_runtime_sweep.yaml"))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -266,39 +317,37 @@ def append_csv(path, row):
 
 
 def sweep(args):
+    from morphsim.sweep import run_sweep
+
     runs = plan(args.quick, args.scenes, args.edges, args.fine)
     done = {key_of(r) for r in read_csv(args.csv)} if args.resume else set()
     if not args.resume and os.path.isfile(args.csv):
         os.remove(args.csv)
-    t_all = time.perf_counter()
-    print(f"{len(runs)} runs ({len(done)} already in {args.csv})", flush=True)
-    for i, (label, cfg) in enumerate(runs):
-        if key_of(cfg) in done:
-            continue
-        cmd = ["nice", "-n", str(args.nice), sys.executable, os.path.abspath(__file__), "--worker", json.dumps(cfg),
-               "--max-steps", str(args.max_steps)]
-        t = time.perf_counter()
-        try:
-            p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=args.timeout)
-            line = [l for l in p.stdout.splitlines() if l.startswith("RESULT ")]
-        except subprocess.TimeoutExpired:
-            p, line = None, []
-        if line:
-            row = json.loads(line[-1][7:])
+    todo = [(label, cfg) for label, cfg in runs if key_of(cfg) not in done]
+    print(f"{len(runs)} runs ({len(runs) - len(todo)} already in {args.csv})", flush=True)
+    if not todo:
+        return
+    os.environ[NICE_ENV] = str(args.nice)
+    for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(k, str(os.cpu_count()))     # BLAS as in a plain run (the sweep's default is 1)
+    spec = sweep_spec(todo, args.max_steps, args.timeout)
+    res = run_sweep(spec, args.out, workers=args.workers, resume=args.resume,
+                    log=lambda m: print(f"morphsim: {m}", file=sys.stderr, flush=True))
+    for r in res.rows:
+        label, cfg = todo[r["run"]]
+        got = json.loads(r["summary.evr"]) if r.get("summary.evr") else None
+        row = dict(cfg, variation=label)
+        if got is not None:
+            row.update(got)
         else:
-            row = dict(cfg, triangles=0, steps=0, wall_s=time.perf_counter() - t, setup_s=math.nan, prep_s=math.nan,
-                       converged=False, reason="timeout" if p is None else "error", source="")
+            row.update(triangles=0, steps=0, wall_s=r["run_s"] or math.nan, setup_s=math.nan, prep_s=math.nan,
+                       converged=False, reason="timeout" if "timeout_s" in (r["error"] or "") else "error",
+                       source="")
             row.update({k: math.nan for k in ERRORS})
-            if p is not None:
-                print(p.stderr[-1500:], file=sys.stderr)
-        row["variation"] = label
+            print(f"{cfg['scene']} {label}: {r['error']}", file=sys.stderr)
         append_csv(args.csv, row)
-        errs = " ".join(f"{k}={row[k]:.3g}" for k in ERRORS if isinstance(row.get(k), float) and math.isfinite(row[k]))
-        print(f"[{i + 1}/{len(runs)} {time.perf_counter() - t_all:6.0f}s] {cfg['scene']:18s} {label:9s} "
-              f"edge={cfg['edge']:<6g} h={cfg['thickness']:<6g} {cfg['metric']:8s} {cfg['stretch']:11s} "
-              f"{cfg['precision']} {cfg['backend']:6s} t{cfg['threads']} {cfg['damping']:8s} dt{cfg['dt_safety']:g} -> "
-              f"{row['triangles']} tri, {row['steps']} steps, {row['wall_s']:.1f} s (+{row['setup_s']:.1f}), "
-              f"{row['reason']}; {errs}", flush=True)
+    print(f"appended {len(res.rows)} rows to {args.csv}" + (" (interrupted: --resume runs the rest)"
+                                                            if res.interrupted else ""), flush=True)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -685,11 +734,9 @@ def main():
     p.add_argument("--max-steps", type=int, default=150000, help="solver.max_steps of every run")
     p.add_argument("--timeout", type=float, default=600, help="seconds per run before it is abandoned")
     p.add_argument("--nice", type=int, default=10)
-    p.add_argument("--worker", help=argparse.SUPPRESS)
+    p.add_argument("--workers", type=int, default=1, help="runs at a time (default 1: the timings are the point)")
+    p.add_argument("--out", default=os.path.join(ROOT, "out", "error_vs_runtime"), help="the sweep's folder")
     a = p.parse_args()
-    if a.worker:
-        print("RESULT " + json.dumps(run_one(json.loads(a.worker), a.max_steps)), flush=True)
-        return
     if not a.plot_only:
         sweep(a)
     analyse(a)

@@ -4,8 +4,11 @@
     python tools/stability.py --large         # also the ~200k-triangle mesh (4000 steps, a few minutes more)
     python tools/stability.py --cases thin sliver --no-measure
 
-Each case runs in a fresh, niced subprocess through ``morphsim.run.run_scene`` (the same path as
-``morphsim scene``), into ``out/stability/<case>/`` (``summary.json``, ``final.vtu``).  Per case the table
+The cases are one sweep (:mod:`morphsim.sweep`, ``vary: {base: [case files]}``): each case runs in its
+own niced process through ``morphsim.run.run_scene`` (the same path as ``morphsim scene``, called by
+:func:`sweep_case`), into ``out/stability/runs/base=<case>/`` (``summary.json`` with this tool's row under
+``stability``, ``final.vtu``); ``--workers`` cases at a time (default 1: the table reports wall times),
+``--resume`` keeps the cases complete in ``out/stability``.  Per case the table
 gives the outcome (converged, or stopped with the solver's message), steps, wall time, the final strain
 (95th percentile outside the blunted zones; over all triangles when the blunted zones cover the sheet),
 whether ``final.vtu`` holds finite positions, the mesh's minimum angle, and -- unless ``--no-measure`` --
@@ -27,7 +30,6 @@ import glob
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -107,7 +109,9 @@ def measured_dt_limit(backend, model, x_eq, s: float, steps: int = 300, amplitud
 # ----------------------------------------------------------------------------------------------
 # one case (in a subprocess)
 # ----------------------------------------------------------------------------------------------
-def run_case(path: str, out_root: str, measure: bool, max_steps=None) -> dict:
+def run_case(path: str, out_root: str, measure: bool, max_steps=None, scene=None, out_dir=None) -> dict:
+    """One case's row: ``path`` its scene file (``scene``: that scene as the sweep built it; ``out_dir``: its
+    folder, default ``out_root/<case>``)."""
     import meshio
     import numpy as np
 
@@ -116,11 +120,11 @@ def run_case(path: str, out_root: str, measure: bool, max_steps=None) -> dict:
     from morphsim.run import make_backend, run_scene
     from morphsim.scene import load_scene
 
-    scene = load_scene(path)
+    scene = load_scene(path) if scene is None else scene
     case = os.path.splitext(os.path.basename(path))[0]
     if max_steps:
         scene = scene.with_overrides(solver={"max_steps": int(max_steps)})
-    out_dir = os.path.join(out_root, case)
+    out_dir = out_dir or os.path.join(out_root, case)
     t = time.perf_counter()
     asm = assemble(scene)
     prep = time.perf_counter() - t
@@ -279,6 +283,58 @@ with the state written, as designed (row from the first run of this suite); a co
 """
 
 NOTES_PLACEHOLDER = "<!-- notes -->"
+#: environment of the sweep's runs: measure the stability limits ("1") or not ("0"); niceness of each run
+MEASURE_ENV, NICE_ENV = "MORPHSIM_STABILITY_MEASURE", "MORPHSIM_STABILITY_NICE"
+
+
+def sweep_case(scene, out_dir: str) -> dict:
+    """The sweep's runner (``runner: tools/stability.py:sweep_case``): :func:`run_case` of the case in
+    ``out_dir`` (its file from the run's ``params.json``, read as it is: the sweep varies only the file);
+    returns the run's summary with the row under
+    ``stability`` and writes it as the run's ``summary.json``."""
+    from morphsim.output import write_summary
+
+    os.nice(int(os.environ.get(NICE_ENV, "0")))
+    with open(os.path.join(out_dir, "params.json")) as fh:
+        path = json.load(fh)["base"]
+    case = os.path.splitext(os.path.basename(path))[0]
+    # the case file itself (its own solver.threads and all), not the sweep's defaults: the table as before
+    row = run_case(path, os.path.dirname(out_dir), os.environ.get(MEASURE_ENV) == "1" and case != "large",
+                   out_dir=out_dir)
+    with open(os.path.join(out_dir, "summary.json")) as fh:
+        summary = json.load(fh)
+    summary["stability"] = row
+    write_summary(os.path.join(out_dir, "summary.json"), summary)
+    return summary
+
+
+def run_cases(names, a) -> list:
+    """The cases as one sweep on ``a.workers`` local workers: their rows (a case that failed: its error)."""
+    from morphsim.sweep import run_sweep
+    from morphsim.sweep_spec import parse_sweep
+
+    os.environ[MEASURE_ENV] = "0" if a.no_measure else "1"
+    os.environ[NICE_ENV] = str(a.nice)
+    raw = {"name": "stability", "base": os.path.join(CASE_DIR, names[0] + ".yaml"),
+           "vary": {"base": [os.path.join(CASE_DIR, n + ".yaml") for n in names]},
+           "collect": ["summary.stability"], "timeout_s": a.timeout,
+           "runner": os.path.abspath(__file__) + ":sweep_case"}
+    spec = parse_sweep(raw, os.path.join(CASE_DIR, "stability_sweep.yaml"))
+    res = run_sweep(spec, a.out, workers=a.workers, resume=a.resume,
+                    log=lambda m: print(f"morphsim: {m}", file=sys.stderr, flush=True))
+    rows = []
+    for r in res.rows:
+        name = os.path.splitext(os.path.basename(r["base"]))[0]
+        cell = r.get("summary.stability")
+        row = json.loads(cell) if isinstance(cell, str) and cell else None
+        if row is None:
+            row = {"case": name, "error": r["error"] or "the run wrote no row"}
+        rows.append(row)
+        print(f"{name:20s} {r['run_s'] or 0:6.1f} s  " + json.dumps(
+            {k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()
+             if k in ("triangles", "min_angle", "converged", "reason", "steps", "solve_s", "strain_p95_outside",
+                      "strain_p95_all", "vtu_finite", "ratio_s0", "ratio_s1", "error", "message")}), flush=True)
+    return rows
 
 
 def main():
@@ -291,14 +347,11 @@ def main():
     p.add_argument("--no-measure", action="store_true", help="skip the measured stability limits")
     p.add_argument("--timeout", type=float, default=900)
     p.add_argument("--nice", type=int, default=10)
+    p.add_argument("--workers", type=int, default=1, help="cases at a time (default 1: the wall times are the table's)")
+    p.add_argument("--resume", action="store_true", help="keep the cases complete in --out (morphsim sweep --resume)")
     p.add_argument("--notes", help="a Markdown file whose text replaces the notes placeholder")
     p.add_argument("--table-only", action="store_true", help="rewrite the Markdown from --json")
-    p.add_argument("--worker", help=argparse.SUPPRESS)
-    p.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
     a = p.parse_args()
-    if a.worker:
-        print("RESULT " + json.dumps(run_case(a.worker, a.out, a.measure)), flush=True)
-        return
     if a.table_only:
         rows = json.load(open(a.json))
     else:
@@ -306,28 +359,9 @@ def main():
         extra = sorted(os.path.splitext(os.path.basename(f))[0] for f in glob.glob(os.path.join(CASE_DIR, "*.yaml")))
         if not a.cases:
             names += [c for c in extra if c not in ORDER]
-        rows = []
         old = {r["case"]: r for r in json.load(open(a.json))} if os.path.isfile(a.json) else {}
-        for name in names:
-            path = os.path.join(CASE_DIR, name + ".yaml")
-            cmd = ["nice", "-n", str(a.nice), sys.executable, os.path.abspath(__file__), "--worker", path,
-                   "--out", a.out] + ([] if a.no_measure or name == "large" else ["--measure"])
-            t = time.perf_counter()
-            try:
-                pr = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=a.timeout)
-                line = [l for l in pr.stdout.splitlines() if l.startswith("RESULT ")]
-                if line:
-                    row = json.loads(line[-1][7:])
-                else:
-                    row = {"case": name, "error": "the run crashed: " + pr.stderr.strip().splitlines()[-1][-300:]}
-            except subprocess.TimeoutExpired:
-                row = {"case": name, "error": f"no result within {a.timeout:.0f} s"}
-            rows.append(row)
-            old[name] = row
-            print(f"{name:20s} {time.perf_counter() - t:6.1f} s  " + json.dumps(
-                {k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()
-                 if k in ("triangles", "min_angle", "converged", "reason", "steps", "solve_s", "strain_p95_outside",
-                          "strain_p95_all", "vtu_finite", "ratio_s0", "ratio_s1", "error", "message")}), flush=True)
+        for row in run_cases(names, a):
+            old[row["case"]] = row
         os.makedirs(os.path.dirname(a.json), exist_ok=True)
         order = {n: i for i, n in enumerate(ORDER)}
         rows = sorted(old.values(), key=lambda r: (order.get(r["case"], 99), r["case"]))

@@ -4,7 +4,7 @@ after another in one process (``run_scene`` in a loop), and the engine's overhea
     python tools/sweep_benchmark.py                      # writes docs/sweep_benchmark.md and .json
     python tools/sweep_benchmark.py --edge 0.05 --runs 4 # a quicker look
 
-The runs: ``scenes/cone.yaml`` at ``mesh.edge`` ``--edge`` (default 0.03), thickness 0.008 .. 0.015 (one
+The runs: ``scenes/cone.yaml`` at ``mesh.edge`` ``--edge`` (default 0.02), thickness 0.008 .. 0.015 (one
 per run), ``output.vtu`` / ``record`` off, one thread per run (the sweep's default ``solver.threads: 1``;
 the baseline runs the very same scenes).  Three timings, each wall clock:
 
@@ -88,13 +88,13 @@ def main():
     from morphsim.timing import cpu_name
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--edge", type=float, default=0.03)
+    ap.add_argument("--edge", type=float, default=0.02)
     ap.add_argument("--runs", type=int, default=8)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "sweep_benchmark"))
     ap.add_argument("--md", default=os.path.join(ROOT, "docs", "sweep_benchmark.md"))
     ap.add_argument("--json", default=os.path.join(ROOT, "docs", "sweep_benchmark.json"))
-    ap.add_argument("--max-load", type=float, default=0.5)
+    ap.add_argument("--max-load", type=float, default=0.6)
     ap.add_argument("--wait", type=float, default=300)
     a = ap.parse_args()
     spec = spec_of(a.edge, a.runs)
