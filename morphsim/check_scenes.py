@@ -115,7 +115,8 @@ def analyse(asm, x, summary: Optional[dict] = None, crease: bool = True) -> dict
     if summary is not None:
         for k in ("converged", "steps", "wall_s", "reason", "residual", "backend", "device"):
             res[k] = summary.get(k)
-    for key, check in (("cone", v.cone_check), ("two_cone", v.two_cone_check), ("twisted_cone", v.twisted_cone_check)):
+    for key, check in (("cone", v.cone_check), ("two_cone", v.two_cone_check), ("twisted_cone", v.twisted_cone_check),
+                       ("designed", v.designed_check)):
         r = _record(check(asm, x, vmask))
         if r is not None:
             res[key] = r
@@ -302,8 +303,8 @@ def _jsonable(obj):
 
 
 def exact_rms(r) -> Optional[float]:
-    """The record's distance to its exact reference (two-cone, cone or twisted cone), or None."""
-    for k in ("two_cone", "cone", "twisted_cone"):
+    """The record's distance to its exact reference (two-cone, cone, twisted cone, designed target), or None."""
+    for k in ("two_cone", "cone", "twisted_cone", "designed"):
         if k in r:
             return r[k]["shape_rms"]
     return None
@@ -333,6 +334,8 @@ def table_rows(results: List[dict]) -> List[str]:
         shape_s = fmt(exact_rms(r))
         if "two_cone" in r:
             shape_s += f" ({r['two_cone']['family']}, {r['two_cone']['relative']})"
+        if "designed" in r:
+            shape_s += f" (to the target; surface max {r['designed']['surface_max']:.2g})"
         ang = r.get("cone", r.get("twisted_cone", {})).get("half_angle_error_deg")
         cr = "; ".join(crease_text(c) for c in r.get("crease", []))
         rows.append(f"| {r['scene']} | {'yes' if r.get('converged') else 'NO'} | {r.get('steps')} | "
@@ -388,7 +391,9 @@ DEFINITIONS = (
     "Strain: the paper's measure (rms of the principal strains relative to the programmed metric) over "
     "triangles outside the blunted zones (10 thicknesses from centres and interfaces).  Exact shape RMS: "
     "distance to the exact isometry after the best rigid alignment (mirror tried), vertices outside the blunted "
-    "zones, in units of the disc radius; two-cone scenes: the closest of every centre assignment and up choice.  "
+    "zones, in units of the disc radius; two-cone scenes: the closest of every centre assignment and up choice; "
+    "designed scenes (`kind: designed`, a designed gel swelling): to the target surface (`morphsim.design."
+    "surface_distance`), with the largest distance to the target surface.  "
     "Cone angle: rings from r = max(0.2, 12 h).  Crease L2 rel (`morphsim.validation.crease_profile`): angle "
     "deficits within a strip of max(10 h, 3 edge) of the interface, binned in bins of max(0.1, 3 edge), against "
     "`crease_gc` (plus the strip's smooth curvature), length-weighted L2 over the bins whose strip lies inside "

@@ -31,7 +31,7 @@ from .patterns import LCE, Gel, check_positive
 from . import revolution as rv
 
 __all__ = ["DesignError", "parse_target", "revolution", "crease", "surface_distance", "SurfaceDistance",
-           "TARGET_KINDS", "domain_extent"]
+           "TARGET_KINDS", "domain_extent", "scene_swelling", "scene_gel_design", "pattern_design"]
 
 
 class DesignError(ValueError):
@@ -250,20 +250,81 @@ def scene_pattern(spec, material=None):
     return scene_design(spec, material).pattern
 
 
+SWELLING_KEYS = ("target", "at_center", "range")
+
+
+def scene_swelling(swelling, path: str) -> dict:
+    """Validate a designed gel's ``swelling: {target: <a target as for kind designed>, at_center: 1.0,
+    range: [lo, hi]}`` (``at_center``: the linear stretch at the pattern's centre, default 1; ``range``:
+    the stretches the gel can reach, default any positive); returns it as a plain mapping with defaults.
+    Raises :class:`~morphsim.SceneError` naming ``path``."""
+    for k in swelling:
+        if k not in SWELLING_KEYS:
+            raise _scene_error(f"{path}.{k}: unknown key; allowed keys: {', '.join(SWELLING_KEYS)} (a designed "
+                               "swelling), or give swelling a number or an expression in x, y, r")
+    if "target" not in swelling:
+        raise _scene_error(f"{path}.target: missing (required for a designed swelling); allowed keys: "
+                           f"{', '.join(SWELLING_KEYS)}")
+    scene_target(swelling["target"], f"{path}.target")
+    try:
+        lam0 = _num(swelling.get("at_center", 1.0), f"{path}.at_center")
+        rng = swelling.get("range")
+        if rng is not None:
+            if not isinstance(rng, (list, tuple)) or len(rng) != 2:
+                raise DesignError(f"{path}.range = {rng!r}: expected [lo, hi], the stretches the gel can reach")
+            lo, hi = _num(rng[0], f"{path}.range[0]", positive=False), _num(rng[1], f"{path}.range[1]")
+            if not 0 <= lo < lam0 <= hi:
+                raise DesignError(f"{path}.range = {list(rng)!r}: expected 0 <= lo < at_center = {lam0:g} <= hi")
+            rng = [lo, hi]
+    except DesignError as exc:
+        raise _scene_error(exc) from None
+    return {"target": dict(swelling["target"]), "at_center": lam0, "range": rng}
+
+
+def scene_gel_design(swelling: dict, center, path: str):
+    """The :class:`~morphsim.revolution.GelDesign` of a validated designed swelling (:func:`scene_swelling`)
+    about ``center`` (cached).  Raises :class:`~morphsim.SceneError` naming ``path``."""
+    import json
+
+    key = ("gel", json.dumps(swelling, sort_keys=True, default=str), tuple(float(c) for c in center))
+    if key not in _CACHE:
+        try:
+            _CACHE[key] = revolution(swelling["target"], Gel(swelling["at_center"]), center=tuple(center),
+                                     lam_range=swelling["range"], path=f"{path}.target")
+        except DesignError as exc:
+            raise _scene_error(exc) from None
+    return _CACHE[key]
+
+
+def pattern_design(spec):
+    """The design behind a scene pattern ``spec``: its ``designed`` target's (LCE) or its region's designed
+    gel swelling's; None for any other pattern."""
+    if spec.kind == "designed":
+        return scene_design(spec)
+    m = spec.material
+    if m is not None and m.kind == "gel" and isinstance(m.swelling, dict):
+        return scene_gel_design(m.swelling, spec.center, f"{m.path}.swelling")
+    return None
+
+
 def check_scene_designs(patterns, domain_spec, dom):
-    """Every designed pattern of a scene must reach the whole domain: else :class:`~morphsim.SceneError`
-    naming ``patterns.<P>.target``, the domain key, the reachable radius and what to change."""
+    """Every designed pattern (or designed gel swelling) of a scene must reach the whole domain: else
+    :class:`~morphsim.SceneError` naming ``patterns.<P>.target`` (or the swelling's key), the domain key, the
+    reachable radius and what to change."""
     for spec in patterns.values():
-        if spec.kind != "designed":
+        d = pattern_design(spec)
+        if d is None:
             continue
-        d = scene_design(spec)
+        gel = spec.kind != "designed"
         ext = domain_extent(domain_spec, dom, spec.center)
         if ext > d.reachable_radius * (1 + 1e-9):
+            key = f"{spec.material.path}.swelling.target" if gel else f"patterns.{spec.name}.target"
             raise _scene_error(
-                f"patterns.{spec.name}.target: {d.text} is reachable out to reference radius {d.reachable_radius:.4g}, "
+                f"{key}: {d.text} is reachable out to reference radius {d.reachable_radius:.4g}, "
                 f"{d.limit}; {_domain_key(domain_spec)} reaches {ext:.4g} from the pattern centre "
                 f"{list(spec.center)}: shrink the domain to within {d.reachable_radius:.4g} of the centre, or choose "
-                "a target with less curvature or a material with more contrast (lambda_par further from 1)")
+                "a target with less curvature or " + ("widen the swelling's range" if gel else
+                                                      "a material with more contrast (lambda_par further from 1)"))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -123,10 +123,12 @@ def load_design(path: str):
     if not isinstance(raw, dict):
         raise _error(f"design file {path!r}: expected a mapping (design: surface | crease, ...)")
     if "patterns" in raw:                                  # a scene file
-        kinds = [p.get("kind") for p in (raw["patterns"] or {}).values() if isinstance(p, dict)]
-        if "designed" not in kinds:
-            raise _error(f"{path}: a scene without kind: designed patterns; allowed: a design file (design: surface | "
-                         "crease) or a scene with a designed pattern")
+        pats = [p for p in (raw["patterns"] or {}).values() if isinstance(p, dict)]
+        mats = [raw.get("material")] + [p.get("material") for p in pats]
+        if "designed" not in [p.get("kind") for p in pats] and not any(
+                isinstance(m, dict) and isinstance(m.get("swelling"), dict) for m in mats):
+            raise _error(f"{path}: a scene without kind: designed patterns or a designed gel swelling; allowed: a "
+                         "design file (design: surface | crease) or a scene with a designed pattern")
         return "surface", raw, None, raw
     for k in raw:
         if k not in DESIGN_KEYS:
@@ -210,14 +212,13 @@ def run_design(path: str, out_dir: Optional[str] = None, edge: Optional[float] =
               "wall_s": s["wall_s"], "triangles": s["triangles"], "edge": scene.edge,
               "thickness": scene.material.thickness, "strain_p95_outside": s["strain"]["outside"]["p95"]}
     if kind == "surface":
-        from .design import scene_design
+        from .design import pattern_design
 
-        designed = [p for p in scene.patterns.values() if p.kind == "designed"]
-        reps = [surface_report(scene, res, scene_design(p)) for p in designed]
+        designed = [pattern_design(p) for p in scene.patterns.values() if pattern_design(p) is not None]
+        reps = [surface_report(scene, res, d) for d in designed]
         report["surfaces"] = reps
         if picture:
-            report["picture"] = surface_picture(res, scene_design(designed[0]), reps[0],
-                                                os.path.join(out_dir, "design.png"), name)
+            report["picture"] = surface_picture(res, designed[0], reps[0], os.path.join(out_dir, "design.png"), name)
     else:
         rep = crease_report(res, crease_d)
         report["crease"] = rep
@@ -265,7 +266,9 @@ def surface_picture(res, design, rep, path, title=""):
     R, t, _ = rigid_align(sd.aligned, exact, allow_reflection=True)
     xs = x @ R.T + t
     prof = design.profile
-    tt = np.linspace(0.0, float(design.t_of_r(np.array([np.hypot(*(X - design.pattern.center).T).max()]))[0]), 400)
+    from .design import _center_of
+
+    tt = np.linspace(0.0, float(design.t_of_r(np.array([np.hypot(*(X - _center_of(design)).T).max()]))[0]), 400)
     fig, ax = plt.subplots(1, 2, figsize=(10.0, 4.2))
     rad = np.hypot(xs[:, 0], xs[:, 1])
     ax[0].plot(rad, xs[:, 2], ".", ms=1.0, color="tab:red", alpha=0.35, label="simulation (every vertex)")

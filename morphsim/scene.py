@@ -76,7 +76,8 @@ class MaterialSpec:
     ``lambda_perp`` across it; default ``lambda_par ** -0.5``), ``gel`` (isotropic in-plane linear stretch
     ``swelling``: a number, or an expression in ``x``, ``y`` and ``r``, the distance from the pattern's
     centre; programmed metric ``swelling^2 I``, actuated thickness ``swelling * thickness``) or ``passive``
-    (no shape change).  ``thickness`` (scene length), ``mu`` and ``density`` belong to the whole sheet
+    (no shape change); a designed gel's ``swelling`` is ``{target: ..., at_center: 1, range: [lo, hi]}``
+    (:func:`morphsim.design.scene_swelling`).  ``thickness`` (scene length), ``mu`` and ``density`` belong to the whole sheet
     (the top-level ``material``); a pattern's own material inherits them.  ``path``: where it was given."""
 
     lambda_par: Optional[float]
@@ -384,6 +385,10 @@ def _parse_material(raw, path: str = "material", sheet: Optional[MaterialSpec] =
         swelling = m["swelling"]
         if isinstance(swelling, str):
             _xyr_code(swelling, f"{path}.swelling")
+        elif isinstance(swelling, dict):              # designed: the swelling that makes a target surface
+            from .design import scene_swelling
+
+            swelling = scene_swelling(swelling, f"{path}.swelling")
         else:
             swelling = _number(swelling, f"{path}.swelling", lo=0, lo_open=True)
     base = sheet if sheet is not None else MaterialSpec(
@@ -641,7 +646,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         raise SceneError("interfaces: not used with mesh.file (the file's mesh has one region)")
     interfaces = _parse_interfaces(raw, patterns, dom)
     regions = _parse_regions(raw, patterns, dom) if mesh_file is None else {n: p.center for n, p in patterns.items()}
-    if any(p.kind == "designed" for p in patterns.values()):
+    if any(p.kind == "designed" or isinstance(getattr(p.material, "swelling", None), dict) for p in patterns.values()):
         from .design import check_scene_designs
 
         check_scene_designs(patterns, domain, dom)
@@ -752,6 +757,10 @@ def make_material(spec: MaterialSpec, center=(0.0, 0.0)):
     if spec.kind == "passive":
         return PassiveMaterial()
     if spec.kind == "gel":
+        if isinstance(spec.swelling, dict):
+            from .design import scene_gel_design
+
+            return scene_gel_design(spec.swelling, center, f"{spec.path}.swelling").gel
         if not isinstance(spec.swelling, str):
             return Gel(spec.swelling)
         return Gel(swelling_function(spec.swelling, f"{spec.path}.swelling", center))

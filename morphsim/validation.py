@@ -247,6 +247,34 @@ def cone_check(asm, x, vmask=None) -> Optional[ConeCheck]:
 
 
 @dataclass
+class DesignedCheck:
+    """A single designed pattern (``kind: designed``, or a gel with a designed swelling) against its target
+    surface (:func:`morphsim.design.surface_distance`, over the vertices outside the blunted zones):
+    ``shape_rms`` the point-to-point RMS after the rigid alignment, ``surface_max`` / ``surface_rms`` the
+    distance to the target surface (length)."""
+
+    target: str
+    shape_rms: float
+    surface_max: float
+    surface_rms: float
+
+
+def designed_check(asm, x, vmask=None) -> Optional[DesignedCheck]:
+    """One pattern, designed for a target surface, no interfaces: the distance to the target; else None."""
+    if len(asm.names) != 1 or asm.interfaces:
+        return None
+    spec = asm.scene.patterns[asm.names[0]]
+    if spec.kind != "designed" and not isinstance(getattr(spec.material, "swelling", None), dict):
+        return None
+    from .design import pattern_design, surface_distance
+
+    d = pattern_design(spec)
+    vmask = outside_vertices(asm) if vmask is None else vmask
+    sd = surface_distance(d, asm.model.X, x, vmask, sphere_radius=getattr(d.profile, "sphere_radius", None))
+    return DesignedCheck(target=d.text, shape_rms=sd.rms, surface_max=sd.normal_max, surface_rms=sd.normal_rms)
+
+
+@dataclass
 class TwistedConeCheck:
     """Two concentric log-spirals of opposite angle across a circle ``r = r0`` (fig. 10c): distance to
     each region's own cone with the unrotated circle at ``r0`` (``shape_rms``), to region A's cone

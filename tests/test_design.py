@@ -329,6 +329,32 @@ def test_designed_paraboloid_simulated_lies_on_the_paraboloid():
     assert sd.rms < 1e-3, sd
 
 
+def test_designed_gel_swelling_in_a_scene(tmp_path):
+    """A gel whose swelling is designed in the scene file (material.swelling: {target: ...}): the simulated
+    sheet at edge 0.04 lies on the paraboloid (measured at the shipped edge 0.02, h 0.01: max 1.5e-3,
+    designed_gel_paraboloid.yaml; at edge 0.04: max 2.5e-3, rms 5.0e-4), and its bad keys and an
+    unreachable range name the key."""
+    from morphsim import SceneError, load_scene, run_scene
+    from morphsim.design import pattern_design, surface_distance
+
+    sc = load_scene("scenes/designed_gel_paraboloid.yaml").with_overrides({"mesh.edge": 0.04})
+    d = pattern_design(sc.patterns["cap"])
+    assert d.lam(0.0) == pytest.approx(1.0) and float(d.lam(1.0)) < 1.0      # shrinks outward
+    res = run_scene(sc, out_dir=str(tmp_path), record=False)
+    assert res.summary["converged"], res.summary["message"]
+    sd = surface_distance(d, res.assembly.model.X, res.x)
+    assert sd.normal_max < 0.005, sd
+    with pytest.raises(SceneError, match=r"material\.swelling\.shape: unknown key; allowed keys: target, at_center, range"):
+        sc.with_overrides({"material.swelling.shape": 1})
+    with pytest.raises(SceneError, match=r"material\.swelling\.target\.paraboloid\.curvature = -1.0: must be > 0"):
+        sc.with_overrides({"material.swelling.target.paraboloid.curvature": -1})
+    with pytest.raises(SceneError, match=r"material\.swelling\.target: a paraboloid of apex curvature 1 with a gel of "
+                                         r"central stretch 1 and stretches in \[0.9, 1.1\] is reachable out to reference "
+                                         r"radius 0\.\d+, where the stretch lam reaches the lower bound 0.9.*"
+                                         r"domain\.disc\.radius = 1.0 reaches 1"):
+        sc.with_overrides({"material.swelling.range": [0.9, 1.1]})
+
+
 # ----------------------------------------------------------------------------------------------
 # crease design
 # ----------------------------------------------------------------------------------------------

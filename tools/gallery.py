@@ -218,6 +218,8 @@ def write_index(entries, path, note=""):
             lines += [f"![crease]({name}/crease.png)", ""]
         if len(res.get("stages") or []) > 1:
             lines += [f"![stages]({name}/stages.png)", ""]
+        if os.path.isfile(os.path.join(os.path.dirname(path), name, "target.png")):
+            lines += [f"![target and result]({name}/target.png)", ""]
     with open(path, "w") as fh:
         fh.write("\n".join(lines))
 
