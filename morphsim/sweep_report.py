@@ -125,6 +125,8 @@ def report(out: str, log=lambda m: None) -> str:
         raise SweepError(f"report DIR = {out!r}: no sweep.json there; allowed: the --out folder of a sweep")
     with open(meta_path, encoding="utf-8") as fh:
         meta = json.load(fh)
+    if not any(os.path.isfile(os.path.join(out, f)) for f in ("results.parquet", "results.csv")):
+        raise SweepError(f"report DIR = {out!r}: no results table there yet (results.parquet / results.csv)")
     rows = read_table(out)
     keys, collect = meta["keys"], meta["collect"]
     # one picture per axis: a zip group's keys vary together, so against its first key only
