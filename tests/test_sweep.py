@@ -314,3 +314,23 @@ def test_cli_help_does_not_import_dask():
             "print(any(m.split('.')[0] in ('dask', 'distributed') for m in sys.modules))")
     p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert p.stdout.strip() == "False", p.stderr
+
+
+def test_tools_sweeps_are_valid_sweeps():
+    """The tools' sweeps (tools/error_vs_runtime.py, tools/stability.py) build sweeps whose every scene parses:
+    the quick cone plan as one zip group of the scene file and its settings, in the plan's order."""
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    try:
+        import error_vs_runtime as evr
+    finally:
+        sys.path.pop(0)
+    from morphsim.sweep_spec import point_scene
+
+    runs = evr.plan(True, ["cone", "circles_elliptic"], [0.08])
+    spec = evr.sweep_spec(runs, 150000, 600)
+    assert spec.n_runs == len(runs) and spec.runner.endswith("error_vs_runtime.py:sweep_run")
+    for (label, cfg), p in zip(runs, spec.points):
+        s = point_scene(spec, p)
+        assert (s.edge, s.material.thickness, s.solver["damping"], s.solver["threads"]) == (
+            cfg["edge"], cfg["thickness"], cfg["damping"], cfg["threads"])
+        assert s.patterns["A"].buckle == ("down" if cfg["scene"] == "circles_elliptic" else "up")
