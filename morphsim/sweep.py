@@ -3,8 +3,9 @@
 The engine: expand the sweep file's grid (:mod:`morphsim.sweep_spec`), give every run its own folder
 ``OUT/runs/<key=value__...>/`` (``scene.yaml``: the run's whole scene, ``task.json``, ``params.json``,
 ``run.log``, then the run's ``summary.json`` / ``final.vtu`` / ``figures.json`` and ``result.json``, its
-row), run each in its own process (``python -m morphsim.sweep_task``: the Taichi / Warp runtimes are
-global to a process) and write one table, ``OUT/results.csv`` and ``OUT/results.parquet``, one row per run.
+row), run each in its own process (:mod:`morphsim.sweep_launch`: forked from a template with the imports
+done, or a fresh ``python -m morphsim.sweep_task``; the Taichi / Warp runtimes are global to a process,
+and each run starts its own) and write one table, ``OUT/results.csv`` and ``OUT/results.parquet``, one row per run.
 
 Where the runs go:
 
@@ -114,8 +115,8 @@ def _error_text(rc: int, summary: Optional[dict], log_path: str) -> str:
 
 
 def execute(task: dict) -> dict:
-    """Run one sweep point (``task``: from :func:`_task`) in a fresh ``python -m morphsim.sweep_task``
-    process and return its row (also written to ``result.json``).  Returns the stored row instead when the
+    """Run one sweep point (``task``: from :func:`_task`) in a process of its own
+    (:func:`morphsim.sweep_launch.launch`) and return its row (also written to ``result.json``).  Returns the stored row instead when the
     run is already complete from this sweep (a recomputation Dask asked for) or from an earlier one with
     ``resume``.  A ``STOP`` file in the sweep's folder stops the process; the row is then ``interrupted``
     and nothing is written."""
@@ -135,31 +136,28 @@ def execute(task: dict) -> dict:
     worker = f"{socket.gethostname()}:{os.getpid()}"
     _write_json(os.path.join(d, "attempt.json"), {"attempts": attempts, "token": task["token"], "worker": worker,
                                                   "pid": os.getpid(), "started": time.time()})
-    env = dict(os.environ)
-    for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        env.setdefault(k, "1")                   # one core per run (the scene's solver.threads: 1 by default)
+    from .sweep_launch import launch
+
     log_path = os.path.join(d, "run.log")
     t = time.perf_counter()
-    with open(log_path, "w", encoding="utf-8") as log:
-        p = subprocess.Popen([sys.executable, "-m", "morphsim.sweep_task", d, "--parent", str(os.getpid())],
-                             stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-        stopped = None
-        while p.poll() is None:
+    p = launch(d, log_path)
+    stopped = None
+    while p.poll() is None:
+        try:
+            p.wait(timeout=0.25)
+        except subprocess.TimeoutExpired:
+            pass
+        if os.path.exists(task["stop_file"]):
+            stopped = "interrupted"
+        elif task["timeout_s"] is not None and time.perf_counter() - t > task["timeout_s"]:
+            stopped = "timeout"
+        if stopped and p.poll() is None:
+            p.terminate()
             try:
-                p.wait(timeout=0.25)
+                p.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                pass
-            if os.path.exists(task["stop_file"]):
-                stopped = "interrupted"
-            elif task["timeout_s"] is not None and time.perf_counter() - t > task["timeout_s"]:
-                stopped = "timeout"
-            if stopped and p.poll() is None:
-                p.terminate()
-                try:
-                    p.wait(timeout=5)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    p.wait()
+                p.kill()
+                p.wait()
     run_s = time.perf_counter() - t
     rc = p.returncode
     row = {"run": task["index"], "name": task["name"], "params": task["params"], "exit_code": rc,
@@ -329,8 +327,12 @@ class _DaskPool:
             log(f"Dask scheduler {address}: {len(self.client.nthreads())} workers, "
                 f"{sum(self.client.nthreads().values())} threads")
         else:
-            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, silence_logs=logging.ERROR)
+            import dask
+
+            # non-daemonic workers may fork the runs from a template with the imports done (sweep_launch)
+            with dask.config.set({"distributed.worker.daemon": False}):
+                self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
             log(f"local Dask cluster: {workers} worker processes, one thread each")
         self.futures = {}

@@ -5,7 +5,8 @@ names; ``runner``: None for :func:`morphsim.run.run_scene`, else ``"file.py:func
 ``"module:function"`` called as ``function(scene, out_dir)`` and returning the summary dict or a
 :class:`morphsim.run.RunResult`), runs the scene and writes ``summary.json`` (the run's) and
 ``figures.json`` (the collected figures), both atomically.  Exit status as ``morphsim scene``: 0 converged
-within the strain bar, 1 ran but not converged or over the bar, 2 the scene was rejected.
+within the strain bar, 1 ran but not converged or over the bar, 2 the scene was rejected, 4 an unexpected
+error (its traceback in the run's log).
 
 The Taichi / Warp runtimes are global to a process, so each run gets a fresh one.  With ``--parent PID``
 the process ends itself (exit 3) once that process is gone (a Dask worker lost mid-run): a retry on
@@ -22,8 +23,8 @@ import time
 
 __all__ = ["main", "load_runner"]
 
-#: exit status when the parent process (the worker that started the run) is gone
-ORPHANED = 3
+#: exit status when the parent process (the worker that started the run) is gone; after an unexpected error
+ORPHANED, CRASHED = 3, 4
 
 
 def _watch_parent(pid: int, every: float = 0.5):
@@ -111,7 +112,13 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if a.parent:
         _watch_parent(a.parent)
-    return run(a.run_dir)
+    try:
+        return run(a.run_dir)
+    except Exception:                       # a bug, not a scene: its own exit status (a failed row)
+        import traceback
+
+        traceback.print_exc()
+        return CRASHED
 
 
 if __name__ == "__main__":
