@@ -300,8 +300,10 @@ def test_grid_spaces_zip_and_names():
     assert run_name({"a": "x/y"}) == "a=x_y"
 
 
-def test_thread_pool_without_dask(tmp_path):
-    """The fallback pool (no Dask): the same rows."""
+def test_thread_pool_without_dask(tmp_path, monkeypatch):
+    """The fallback pool (no Dask), with each run a fresh interpreter (the Dask tests fork them from the
+    template): the same rows."""
+    monkeypatch.setenv("MORPHSIM_SWEEP_LAUNCH", "subprocess")
     path = _spec(str(tmp_path), {"material.thickness": [0.01, -0.01]}, collect=["cone_angle_deg"])
     spec = parse_sweep(yaml.safe_load(open(path)), path)
     res = run_sweep(spec, str(tmp_path / "out"), pool=_ThreadPool(2, lambda m: None))
