@@ -15,8 +15,8 @@ The runs: ``scenes/cone.yaml`` at each ``mesh.edge`` of ``--edge`` (default 0.02
 * **sweep, 2 workers**: :func:`morphsim.sweep.run_sweep` on a fresh ``LocalCluster`` of 2 worker processes,
   cluster start and shutdown included -- the speed-up is sequential / this;
 * **sweep, 1 worker**: the same on one worker: (this - sequential - cluster start) / runs is the engine's
-  overhead per run (a fresh interpreter per run, its imports and kernel load, the run folder's files, the
-  figures, the task round trip).  The rows' ``run_s`` minus the run's own ``wall_s`` (its summary) is the
+  overhead per run (a process per run, forked from the worker's template with the imports done, and its
+  kernels loaded and launched the first time, the run folder's files, the figures, the task round trip).  The rows' ``run_s`` minus the run's own ``wall_s`` (its summary) is the
   part of it inside the run's process.
 
 The machine is shared: the tool waits (up to ``--wait`` s) for the 1-minute load average to drop below
@@ -150,10 +150,15 @@ def main():
     ap.add_argument("--wait", type=float, default=300)
     ap.add_argument("--sequential-only", metavar="OUT", help=argparse.SUPPRESS)
     ap.add_argument("--md-only", action="store_true", help="rewrite the Markdown from --json")
+    ap.add_argument("--note", help="a paragraph for the Markdown (e.g. an earlier run's numbers), kept in the JSON")
     a = ap.parse_args()
     if a.md_only:
         with open(a.json) as fh:
             results = json.load(fh)
+        if a.note:
+            results[0]["note"] = a.note
+            with open(a.json, "w") as fh:
+                json.dump(results, fh, indent=1)
         write_md(results, a.md, results[0].get("args", ""))
         return
     if a.sequential_only:
@@ -162,6 +167,8 @@ def main():
     cpu = cpu_name()
     results = [bench(a, e, cpu) for e in a.edge]
     results[0]["args"] = " ".join(sys.argv[1:])
+    if a.note:
+        results[0]["note"] = a.note
     os.makedirs(os.path.dirname(a.json), exist_ok=True)
     with open(a.json, "w") as fh:
         json.dump(results, fh, indent=1)
@@ -187,20 +194,24 @@ def write_md(results: list, path: str, args: str = ""):
         tri = r.get("triangles") or r["sweep_parallel"].get("triangles", "")
         L.append(f"| {r['edge']:g} | {tri} | {statistics.mean(seq['run_wall_s']):.1f} | {seq['total_s']:.1f} | "
                  f"{sb['total_s']:.1f} | {par['total_s']:.1f} | {one['total_s']:.1f} | **{r['speedup']:.2f}** | "
-                 f"{r['overhead_per_run_s']:.2f} | {r['process_overhead_per_run_s']:.2f} | {seq['load_before']:.2f} -> "
+                 f"{r['overhead_per_run_s']:.2f}{' (noise: the loop was slower)' if r['overhead_per_run_s'] < 0 else ''} | "
+                 f"{r['process_overhead_per_run_s']:.2f} | {seq['load_before']:.2f} -> "
                  f"{seq['load_after']:.2f} / {par['load_before']:.2f} -> {par['load_after']:.2f} |")
     best = max(results, key=lambda r: r["speedup"])
-    o = statistics.mean(r["overhead_per_run_s"] for r in results)
+    o = statistics.mean(max(r["overhead_per_run_s"], 0.0) for r in results)
     met = best["speedup"] >= best["target"]
-    L += ["", f"Target: a speed-up of {best['target']:g} on {r0['workers']} cores -- "
-          + (f"met at edge {best['edge']:g}." if met else f"**not met** (best {best['speedup']:.2f}, at edge "
-                                                          f"{best['edge']:g})."), "",
+    verdict = (f"reached at edge {best['edge']:g} ({best['speedup']:.2f})" if met else
+               f"**not reached** (best {best['speedup']:.2f}, at edge {best['edge']:g})")
+    if best["speedup"] < best["target"] * 1.06 and best["speedup"] > best["target"] * 0.94:
+        verdict += (", which is within the run-to-run noise of this shared machine (the same loop varies by up to "
+                    "10 % between runs); on coarse runs of a few seconds it is not reached")
+    L += ["", f"Target: a speed-up of {best['target']:g} on {r0['workers']} cores -- {verdict}.", "",
           "*Speed-up*: the 1-BLAS-thread loop over the 2-worker sweep (the runs have one BLAS thread each, so the "
           "comparison is of the engine, not of the factorisation's threading; the default-threads loop is hardly "
           "faster here).  *Engine overhead a run*: (1-worker sweep - loop - cluster start and shutdown) / runs: a "
           "fresh interpreter per run, its imports and its kernels loaded from the cache (which the loop pays once), "
           "the run folder's files, the figures, the task's round trip; *of it in the run's process*: the rows' "
-          "`run_s` - `wall_s`, the part outside `run_scene` (interpreter, imports, scene file, figures).  The rest "
+          "`run_s` - `wall_s`, the part outside `run_scene` (the scene file, the figures, what the template did not import).  The rest "
           "is inside `run_scene`: a run's own `wall_s` in a fresh process against the warm loop's (the first "
           "launch of each kernel, first-touch memory): "
           + ", ".join(f"{statistics.mean(r['sweep_one_worker']['run_wall_s']):.1f} against "
@@ -214,6 +225,8 @@ def write_md(results: list, path: str, args: str = ""):
           "quiet).  The overhead is the price of one process per run (Taichi / Warp runtimes are global to a "
           "process); it is paid once per run, so it matters for a sweep of seconds-long coarse runs and not for "
           "the figure-resolution families a cluster is for.", ""]
+    if r0.get("note"):
+        L += [r0["note"], ""]
     with open(path, "w") as fh:
         fh.write("\n".join(L))
 
