@@ -706,6 +706,9 @@ def _set_path(raw: dict, key: str, value) -> None:
                 node[part] = value
             else:
                 if node.get(part) is None:
+                    if parts[i + 1].isdigit():            # an entry of a list the scene does not have
+                        raise SceneError(f"{key}: the scene has no list {here} to index; give the whole list "
+                                         f"({here}: [...]) instead")
                     node[part] = {}
                 node = node[part]
         else:

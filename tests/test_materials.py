@@ -234,3 +234,5 @@ def test_with_overrides_on_every_kind_of_key():
     assert g.material.swelling == "1 + 0.1 * x" and g.patterns["cap"].center == (0.1, 0.0)
     with pytest.raises(SceneError, match=r"patterns\.A\.material\.swelling: not used by material kind 'lce'"):
         s.with_overrides({"patterns.A.material.swelling": 1.2})
+    with pytest.raises(SceneError, match=r"interfaces\.0\.family: the scene has no list interfaces to index"):
+        load_scene("scenes/cone.yaml").with_overrides({"interfaces.0.family": "plus"})
