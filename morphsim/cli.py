@@ -125,10 +125,7 @@ def main(argv=None) -> int:
                 f"({outside} outside its triangles extrapolated from the nearest ones); relaxed at full actuation")
         res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log,
                         asm=asm, x0=x0)
-    except StartError as exc:
-        print(f"\nmorphsim: error: {exc}", file=sys.stderr)
-        return 2
-    except SceneError as exc:
+    except (StartError, SceneError) as exc:
         print(f"\nmorphsim: error: {exc}", file=sys.stderr)
         return 2
     if not quiet:

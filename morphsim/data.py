@@ -30,7 +30,7 @@ Every failure raises :class:`DataError` naming the scene key (``key = value: wha
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Dict, Optional
 
 import numpy as np
@@ -165,14 +165,15 @@ def read_mesh(path: str):
 
 def read_cell_data(path: str, key: str) -> CellData:
     """Read a mesh file's triangles and cell data (module docstring); ``key`` is the scene key naming the
-    file (for messages).  Cached by path and modification time."""
+    file (for messages).  Cached by path and modification time: a file named by two keys (``mesh.file`` and
+    its pattern) is read once."""
     import meshio
 
     if not os.path.isfile(path):
         raise DataError(f"{key} = {path!r}: file not found")
-    stamp = (os.path.abspath(path), os.path.getmtime(path), key)
+    stamp = (os.path.abspath(path), os.path.getmtime(path))
     if stamp in _CACHE:
-        return _CACHE[stamp]
+        return replace(_CACHE[stamp], key=key)
     try:
         m = read_mesh(path)
     except ValueError as exc:

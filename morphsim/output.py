@@ -9,7 +9,7 @@ from typing import Dict
 
 import numpy as np
 
-__all__ = ["write_vtu", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
+__all__ = ["write_vtu", "write_json", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
            "STRAIN_BAR"]
 
 #: the strain bar of the evidence (strain p95 outside the blunted zones): an equilibrium above it is not the
@@ -31,6 +31,7 @@ def write_vtu(path: str, x: np.ndarray, X: np.ndarray, T: np.ndarray, cell_data:
 
 
 def _clean(obj):
+    """``obj`` with NumPy scalars as Python values and non-finite floats as None (JSON null)."""
     if isinstance(obj, dict):
         return {k: _clean(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -45,13 +46,19 @@ def _clean(obj):
     return obj
 
 
-def write_summary(path: str, summary: dict):
+def write_json(path: str, obj, indent: int = 1, default=None):
+    """Write ``obj`` as JSON to ``path`` atomically (a temporary file of this process, then a rename), so
+    that a reader never sees half a file; ``default`` as for ``json.dump``."""
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
+    tmp = f"{path}.{os.getpid()}.tmp"
     with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(_clean(summary), fh, indent=2)
+        json.dump(obj, fh, indent=indent, default=default)
         fh.write("\n")
     os.replace(tmp, path)
+
+
+def write_summary(path: str, summary: dict):
+    write_json(path, _clean(summary), indent=2)
 
 
 def failed_evaluation(n_triangles: int) -> dict:

@@ -177,9 +177,8 @@ def profile_from_points(samples, name: str = "profile") -> Profile:
     dsp = sp.derivative()
     dense = np.linspace(0.0, rho[-1], 20 * len(rho))
     slope = dsp(dense)
-    bad = np.abs(slope) > 1 + 1e-9
-    if np.any(bad):
-        i = int(np.argmax(bad))
+    i = _first_steep(slope)
+    if i is not None:
         raise ProfileError(f"{name}: |df/drho| = {abs(slope[i]):.4g} > 1 at rho = {dense[i]:.4g}: no surface of "
                            "revolution has this meridian (a parallel's radius cannot change faster than the arc "
                            "length along the meridian); allowed: |df/drho| <= 1")
@@ -221,10 +220,15 @@ def _abc(alpha, lp, lq):
     return (lp * lp * c * c + lq * lq * s * s, (lp * lp - lq * lq) * s * c, lp * lp * s * s + lq * lq * c * c)
 
 
-def _embed_check(slope, r, what):
+def _first_steep(slope) -> Optional[int]:
+    """The first index where ``|df/drho| > 1`` (beyond rounding): no surface of revolution there; or None."""
     bad = np.abs(slope) > 1 + 1e-9
-    if np.any(bad):
-        i = int(np.argmax(bad))
+    return int(np.argmax(bad)) if np.any(bad) else None
+
+
+def _embed_check(slope, r, what):
+    i = _first_steep(slope)
+    if i is not None:
         raise ProfileError(f"{what}: |df/drho| = {abs(slope[i]):.4g} > 1 at reference radius r = {r[i]:.4g}: the "
                            "metric has no embedding as a surface of revolution there (too much length along the "
                            "parallels: an excess angle, like an anticone)")

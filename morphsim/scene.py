@@ -264,29 +264,30 @@ def xy_function(expr: str, path: str):
         x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
         return _evaluate(_code, x.shape, x=x, y=y)
 
-    g = np.linspace(-1.0, 1.0, 21) + 0.013           # off the axes and the origin, where atan2 is undefined
+    _check_on_square(code, path, expr, "angle")
+    return f
+
+
+def _check_on_square(code, path: str, expr: str, what: str, with_r: bool = False):
+    """SceneError unless the compiled expression in ``x``, ``y`` (and ``r = hypot(x, y)``) gives finite
+    values on a 21 x 21 grid over [-1, 1]^2, shifted off the axes and the origin (where atan2 is
+    undefined)."""
+    g = np.linspace(-1.0, 1.0, 21) + 0.013
     X, Y = np.meshgrid(g, g)
+    extra = {"r": np.hypot(X, Y)} if with_r else {}
     try:
-        ok = np.all(np.isfinite(f(X.ravel(), Y.ravel())))
+        ok = np.all(np.isfinite(_evaluate(code, X.shape, x=X, y=Y, **extra)))
     except Exception as exc:                          # a wrong call such as atan2(x)
         _fail(path, expr, f"does not evaluate ({type(exc).__name__}: {exc})")
     if not ok:
-        _fail(path, expr, "must give a finite angle at every point of the domain")
-    return f
+        _fail(path, expr, f"must give a finite {what} at every point of the domain")
 
 
 def _xyr_code(expr, path):
     """Compile a swelling expression in ``x``, ``y`` and ``r``; SceneError when it uses other names or does
     not evaluate to finite values on [-1, 1]^2."""
     code = _compile_expression(expr, path, ("x", "y", "r"), "1 + 0.3 * r**2")
-    g = np.linspace(-1.0, 1.0, 21) + 0.013
-    X, Y = np.meshgrid(g, g)
-    try:
-        v = _evaluate(code, X.shape, x=X, y=Y, r=np.hypot(X, Y))
-    except Exception as exc:
-        _fail(path, expr, f"does not evaluate ({type(exc).__name__}: {exc})")
-    if not np.all(np.isfinite(v)):
-        _fail(path, expr, "must give a finite stretch at every point of the domain")
+    _check_on_square(code, path, expr, "stretch", with_r=True)
     return code
 
 

@@ -76,11 +76,9 @@ def _read_json(path: str):
 
 
 def _write_json(path: str, obj):
-    tmp = f"{path}.{os.getpid()}.tmp"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(obj, fh, indent=1, default=str)
-        fh.write("\n")
-    os.replace(tmp, path)
+    from .output import write_json
+
+    write_json(path, obj, default=str)
 
 
 def is_complete(run_dir: str, collect: Iterable[str] = ()) -> Optional[dict]:
@@ -638,10 +636,7 @@ def main(args) -> int:
         if args.scheduler and args.workers:
             log("--workers is for the local cluster; the scheduler's workers run the sweep")
         res = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume, log=log)
-    except SweepError as exc:
-        print(f"morphsim: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:
+    except (SweepError, OSError) as exc:
         print(f"morphsim: error: {exc}", file=sys.stderr)
         return 2
     if res.interrupted:

@@ -56,12 +56,9 @@ def load_runner(spec: str):
 
 def _write_json(path: str, obj):
     from .check_scenes import _jsonable
+    from .output import write_json
 
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(_jsonable(obj), fh, indent=1)
-        fh.write("\n")
-    os.replace(tmp, path)
+    write_json(path, _jsonable(obj))
 
 
 def run(run_dir: str) -> int:
