@@ -1,13 +1,12 @@
-"""Force-and-step kernels, one framework per module, behind one small interface.
-
-``load_backend(name)`` imports only the chosen framework.  Each backend is a class constructed as
-``Backend(model, device="cpu", precision="f64", threads=None)`` (``model``: :class:`morphsim.model.Model`;
+"""Force-and-step kernels, one framework per module, behind one small interface: a leaf library that imports
+nothing from ``morphsim`` (the backend registry, :mod:`morphsim.sim.backends`, picks and imports one).  Each backend is a class constructed as
+``Backend(model, device="cpu", precision="f64", threads=None)`` (``model``: :class:`morphsim.sim.model.Model`;
 ``device``: "cpu" or "cuda"; ``precision``: "f64" or "f32"; ``threads``: CPU threads, None = all) with:
 
 * ``set_state(x, v)``: positions and velocities, (n, 3) float64 arrays.
 * ``get_state() -> (x, v)``: copies as (n, 3) float64 arrays.
 * ``forces(s) -> (n, 3)``: total force ``-dE/dx`` at actuation ``s`` for the current positions.
-* ``energies(s) -> (stretch, bend)``: the energy terms of ``morphsim/model.py`` at the current positions.
+* ``energies(s) -> (stretch, bend)``: the energy terms of ``morphsim/sim/model.py`` at the current positions.
 * ``step(s, dt, gamma) -> stats``: one damped drift-kick (symplectic Euler) step
   ``x <- x + dt v``, ``f <- f(x, s)``, ``v <- (v + dt f / m) / (1 + gamma dt)``, so that the force and
   velocity left behind belong to the same positions (FIRE mixes them; mixing a stale force stalls FIRE,
@@ -22,16 +21,3 @@
 Forces are gathered: each element writes its per-corner contributions to its own buffer, then one
 pass per vertex sums its corners through the model's CSR maps (no float atomics).
 """
-
-BACKENDS = ("taichi", "warp")
-
-
-def load_backend(name: str):
-    """Return the backend class for ``name`` ("taichi" or "warp"), importing only that framework."""
-    if name == "taichi":
-        from .taichi_backend import TaichiBackend
-        return TaichiBackend
-    if name == "warp":
-        from .warp_backend import WarpBackend
-        return WarpBackend
-    raise ValueError(f"solver.backend = {name!r}: allowed {', '.join(BACKENDS)}")

@@ -1,6 +1,6 @@
 """Taichi backend of the shell forces and the damped step (interface: ``kernels/__init__.py``).
 
-The energy is the one of ``morphsim/model.py``; ``kernels/reference.py`` is its NumPy twin and the
+The energy is the one of ``morphsim/sim/model.py``; ``morphsim/sim/reference.py`` is its NumPy twin and the
 test oracle (its docstring has the hinge-angle sign and the gradient formulas used here).
 
 One ``step`` (drift-kick: ``x <- x + dt v``, ``f <- f(x, s)``, ``v <- (v + dt f / m) / (1 + gamma dt)``)
@@ -240,7 +240,7 @@ class TaichiBackend:
         if ti.static(want_energy):
             energy = w * theta * theta
         else:
-            # force = c dtheta/dx (gradient formulas: kernels/reference.py)
+            # force = c dtheta/dx (gradient formulas: morphsim/sim/reference.py)
             c = -2.0 * w * theta
             f2 = (-c * le / N1.dot(N1)) * N1
             f3 = (-c * le / N2.dot(N2)) * N2

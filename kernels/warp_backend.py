@@ -1,6 +1,6 @@
 """NVIDIA Warp backend of the shell forces and the damped step (interface: ``kernels/__init__.py``).
 
-The energy is the one of ``morphsim/model.py``; ``kernels/reference.py`` is its NumPy twin and the
+The energy is the one of ``morphsim/sim/model.py``; ``morphsim/sim/reference.py`` is its NumPy twin and the
 test oracle.  One step is four launches and one 5-float copy:
 
 1. ``tri_forces_springs`` *or* ``tri_forces_nh`` (only the model's stretch mode): one thread per
@@ -50,7 +50,7 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         return _KERNELS[precision]
     if precision not in _PRECISIONS:
         raise ValueError(f"precision = {precision!r}: allowed 'f64' or 'f32'")
-    from morphsim._quiet import init_warp
+    from kernels.quiet import init_warp
 
     init_warp()
     scalar = _PRECISIONS[precision][0]
@@ -149,7 +149,7 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     def hinge_forces(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
                      w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
                      hinge_f: wp.array(dtype=vec3)):
-        # E = w theta^2, force_j = -2 w theta dtheta/dx_j (gradient as in kernels/reference.py)
+        # E = w theta^2, force_j = -2 w theta dtheta/dx_j (gradient as in morphsim/sim/reference.py)
         e = wp.tid()
         h = hinges[e]
         x0 = x[h[0]]

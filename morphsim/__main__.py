@@ -1,6 +1,6 @@
 """``python -m morphsim ...`` is the ``morphsim`` command."""
 import sys
 
-from .cli import main
+from morphsim.cli import main
 
 sys.exit(main())

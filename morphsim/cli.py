@@ -1,6 +1,6 @@
 """Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``;
-``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.check_scenes`);
-``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified by simulation, :mod:`morphsim.design_cli`).
+``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.validation.check_scenes`);
+``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified by simulation, :mod:`morphsim.design.command`).
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
 interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
@@ -34,15 +34,15 @@ def _parser():
     s.add_argument("--quiet", action="store_true", help="no progress display")
     v = sub.add_parser("validate", help="check a scene file without running it")
     v.add_argument("file")
-    from .check_scenes import add_arguments
+    from morphsim.validation.check_scenes import add_arguments
 
     add_arguments(sub.add_parser("check-scenes", help="run scenes and compare them with the exact references and "
                                  "crease_gc (the validation table)"))
-    from .sweep import add_arguments as sweep_arguments
+    from morphsim.sweep.engine import add_arguments as sweep_arguments
 
     sweep_arguments(sub.add_parser("sweep", help="run a family of scenes (a sweep file) locally or on a Dask "
                                    "cluster; 'sweep report DIR' draws its figures"))
-    from .design_cli import add_arguments as design_arguments
+    from morphsim.design.command import add_arguments as design_arguments
 
     design_arguments(sub.add_parser("design", help="design a pattern for a target surface or crease, run it and "
                                     "report the distance to the target (a design file or a kind: designed scene)"))
@@ -61,18 +61,19 @@ def _progress_line(fr, p95):
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "check-scenes":
-        from .check_scenes import run
+        from morphsim.validation.check_scenes import run
 
         return run(args)
     if args.command == "sweep":
-        from .sweep import main as sweep_main
+        from morphsim.sweep.engine import main as sweep_main
 
         return sweep_main(args)
     if args.command == "design":
-        from .design_cli import main as design_main
+        from morphsim.design.command import main as design_main
 
         return design_main(args)
-    from .scene import SceneError, load_scene
+    from morphsim.base.errors import SceneError
+    from morphsim.scene.parse import load_scene
 
     try:
         scene = load_scene(args.file)
@@ -91,8 +92,8 @@ def main(argv=None) -> int:
         print(f"morphsim: error: {exc}", file=sys.stderr)
         return 2
 
-    from .restart import StartError
-    from .run import run_scene
+    from morphsim.base.errors import StartError
+    from morphsim.pipeline.run import run_scene
 
     quiet = args.quiet or not sys.stderr.isatty()
     last = [0.0]
@@ -114,8 +115,8 @@ def main(argv=None) -> int:
     try:
         asm = x0 = None
         if args.start is not None:
-            from .assemble import assemble
-            from .restart import interpolate_shape, read_start
+            from morphsim.pipeline.assemble import assemble
+            from morphsim.io.restart import interpolate_shape, read_start
 
             start = read_start(args.start)
             asm = assemble(scene)

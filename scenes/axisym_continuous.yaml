@@ -1,6 +1,6 @@
 # Fig. 5d: two rotationally symmetric patterns, alpha_A(r) = r^2 about (0.4, 0) and alpha_B(r) = -r about
 # (-0.4, 0) (the paper's pattern 1 at (c, 0)), joined along their continuous-metric interface (n_A =
-# +-n_B, eq. 3.2 / morphsim.interface.continuous_condition): a loop through both centres that crosses
+# +-n_B, eq. 3.2 / morphsim.theory.interface.continuous_condition): a loop through both centres that crosses
 # the y axis at y = 0.12225 and y = -0.58182 (roots found by scanning x = 0 and brentq).  It is traced
 # through its top point [0, 0.12225] and continued through both centres.  The domain is the rectangle
 # [-1, 1] x [-0.35, 0.85], whose bottom edge cuts the loop's lower arc almost at right angles: a closed

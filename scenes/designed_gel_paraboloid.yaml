@@ -1,6 +1,6 @@
 # Inverse design for a gel (material kind gel with a designed swelling): the isotropic in-plane stretch
 # lambda(r), 1 at the centre, whose metric lambda^2 |dX|^2 is the paraboloid z = -s^2 / 2 of apex
-# curvature 1 (the conformal factor: d ln r = d rho / f, lambda = f / r; morphsim/revolution.py).  The gel
+# curvature 1 (the conformal factor: d ln r = d rho / f, lambda = f / r; morphsim/theory/revolution.py).  The gel
 # shrinks outward, to 0.847 at the rim of the unit disc.  Expect a smooth paraboloidal cap; the
 # validation table gives its distance to the target after rigid alignment, and
 # `morphsim design scenes/designed_gel_paraboloid.yaml` draws the meridian over the target's.

@@ -1,6 +1,6 @@
 # Fig. 7e: log-spirals alpha_A = 1.173 about (-0.4, 0) and alpha_B = -1.249 about (0.4, 0), joined along
 # their continuous-metric interface (n_A = +-n_B): the circle through both centres of radius
-# c / |sin(alpha_A - alpha_B)| = 0.6069 centred at (0, -0.4564) (morphsim.interface.
+# c / |sin(alpha_A - alpha_B)| = 0.6069 centred at (0, -0.4564) (morphsim.theory.interface.
 # log_spiral_continuous_circle), traced through its top point [0, 0.150468] and continued through both
 # centres.  The domain is the unit disc moved up to centre (0, 0.25), so that it cuts the circle's bottom
 # at about 44 degrees (the circle is not closed inside the domain: a closed loop through two centres

@@ -3,7 +3,7 @@ import json
 
 import yaml
 
-from morphsim.scene import parse_scene
+from morphsim.scene.parse import parse_scene
 
 SPIRALS = yaml.safe_load(open("scenes/spirals.yaml"))
 

@@ -4,11 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from morphsim.analysis import (blunted_mask, closest_on_polyline, crease_curvature_profile, interior_vertices,
-                               length_angle_deficits, principal_strains, profile_along_curve, rigid_align,
-                               strain, strain_summary, triangle_metric, vertex_angle_deficits)
-from morphsim.domain import Disc, Rectangle
-from morphsim.mesh import conforming_mesh
+from morphsim.sim.measures import blunted_mask, closest_on_polyline, crease_curvature_profile, interior_vertices, length_angle_deficits, principal_strains, profile_along_curve, strain, strain_summary, triangle_metric, vertex_angle_deficits
+from morphsim.geometry.align import rigid_align
+from morphsim.geometry.domain import Disc, Rectangle
+from morphsim.geometry.mesh import conforming_mesh
 
 
 def polar_mesh(N=24, rings=8, R=1.0):

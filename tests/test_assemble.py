@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.assemble import assemble, assembly_warnings, straight_into_centres
-from morphsim.scene import load_scene, parse_scene
-from morphsim.solver import auto_ramp_steps, bending_period, max_steps_message, stable_dt, stalled
+from morphsim.pipeline.assemble import assemble, assembly_warnings, straight_into_centres
+from morphsim.scene.parse import load_scene, parse_scene
+from morphsim.solvers.relax import auto_ramp_steps, max_steps_message, stalled
+from morphsim.sim.scales import bending_period, stable_dt
 
 
 def _log_spiral_into(c, beta=0.28, r0=0.5, r1=1e-6, n=4000):
@@ -109,7 +110,7 @@ CIRCLE_UNIFORM = {"name": "cu", "material": {"lambda_par": 0.9, "thickness": 0.0
 def test_a_default_seed_on_an_interface_steps_off_it_and_says_so():
     """B's default seed (its centre key, (0, 0)) lies on the interface traced through (0, 0): it is moved next
     to it, on the side that separates the regions, and the warning names the key to set."""
-    from morphsim.scene import load_scene
+    from morphsim.scene.parse import load_scene
 
     asm = assemble(load_scene(json.loads(json.dumps(CIRCLE_UNIFORM))))
     assert len(asm.warnings) >= 1 and asm.warnings[0].startswith("regions.B: pattern B's centre [0.0, 0.0] lies on "
@@ -125,7 +126,8 @@ def test_a_default_seed_on_an_interface_steps_off_it_and_says_so():
 def test_a_default_seed_that_cannot_step_off_names_the_regions_key():
     """A log-spiral interface that winds into B's centre and back leaves both sides near the centre in A's
     region: no nearby seed works, and the message names regions.B (not the mesher's seeds[1])."""
-    from morphsim.scene import SceneError, load_scene
+    from morphsim.base.errors import SceneError
+    from morphsim.scene.parse import load_scene
 
     raw = yaml.safe_load(open("scenes/spiral_circle_bisector.yaml"))
     raw["patterns"] = {"A": {"kind": "circle", "center": [-0.45, 0.0]},
@@ -139,7 +141,8 @@ def test_a_default_seed_that_cannot_step_off_names_the_regions_key():
 
 
 def test_mesher_messages_name_the_scene_keys():
-    from morphsim.scene import SceneError, load_scene
+    from morphsim.base.errors import SceneError
+    from morphsim.scene.parse import load_scene
 
     raw = json.loads(json.dumps(CIRCLE_UNIFORM))
     raw["regions"] = {"A": [-0.5, 0.3], "B": [-0.6, -0.2]}          # both on A's side

@@ -1,4 +1,4 @@
-"""The two-level start (``solver.coarse``, morphsim/coarse.py): ramp and Newton on a coarser mesh, the shape
+"""The two-level start (``solver.coarse``, morphsim/pipeline/coarse.py): ramp and Newton on a coarser mesh, the shape
 carried onto the scene's mesh, Newton there.
 
 * On a small stitched scene (spirals.yaml at edge 0.08, ramped on edge 0.16) it reaches the residual target
@@ -18,10 +18,10 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
-from morphsim.run import run_scene
-from morphsim.scene import SceneError
-from morphsim.validation import shape_rms
+from morphsim.pipeline.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
+from morphsim.pipeline.run import run_scene
+from morphsim.base.errors import SceneError
+from morphsim.validation.references import shape_rms
 from scene_helpers import small_spirals
 
 

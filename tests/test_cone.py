@@ -22,7 +22,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import morphsim as ms
-from morphsim.cones import cone, flat_spiral_alpha, two_cone_isometry
+from morphsim.theory.cones import cone, flat_spiral_alpha, two_cone_isometry
 
 RNG = np.random.default_rng(7)
 MAT_A = ms.LCE(0.8)                      # lambda_perp = 0.8^-1/2 (heating: l_par < l_perp)
@@ -331,9 +331,9 @@ def test_two_cone_bad_input():
 
 
 def test_package_exports():
-    import morphsim.cones as mod                     # importing the submodule first must not break ms.cone
+    import morphsim.theory.cones as mod                     # importing the submodule first must not break ms.cone
     k = ms.cone(ms.Circle(), MAT_A)
     assert k.kind == "cone" and k == mod.cone(ms.Circle(), MAT_A)
     assert ms.flat_spiral_alpha is flat_spiral_alpha and ms.two_cone_isometry is two_cone_isometry
-    from morphsim.curvature import crease_gc, geodesic_curvature
+    from morphsim.theory.curvature import crease_gc, geodesic_curvature
     assert ms.crease_gc is crease_gc and ms.geodesic_curvature is geodesic_curvature

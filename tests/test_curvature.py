@@ -35,9 +35,8 @@ import numpy as np
 import pytest
 
 import morphsim as ms
-from morphsim.cones import cone, flat_spiral_alpha, two_cone_isometry
-from morphsim.curvature import (crease_gc, curve_frame, geodesic_curvature, interface_kind,
-                                spiral_continuous_gc_example, spiral_twinning_gc_example, total_gc)
+from morphsim.theory.cones import cone, flat_spiral_alpha, two_cone_isometry
+from morphsim.theory.curvature import crease_gc, curve_frame, geodesic_curvature, interface_kind, spiral_continuous_gc_example, spiral_twinning_gc_example, total_gc
 
 MAT_A = ms.LCE(0.8)
 MAT_B = ms.LCE(0.6, 1.3)
@@ -390,7 +389,7 @@ def _compatible_spiral_curve(alpha, center, mat, sign, r0=0.6, th0=0.3):
     beta = alpha + sign theta_c with the radial direction, so it is the log-spiral curve
     r = r0 exp((theta - th0) cot beta) (tangent ~ cos(beta) e_r + sin(beta) e_theta, director
     cos(alpha) e_r + sin(alpha) e_theta: angle sign theta_c between them, |U t| = 1 exactly)."""
-    from morphsim.compat import active_passive_angle
+    from morphsim.theory.compat import active_passive_angle
 
     beta = alpha + sign * active_passive_angle(mat.lambda_par, mat.lambda_perp)
     cot = math.cos(beta) / math.sin(beta)
@@ -426,7 +425,7 @@ def test_active_passive_angle_deficit_route():
     below; the band x in [0.3, 0.9] away from the centre."""
     import triangle
 
-    from morphsim.compat import active_passive_angle
+    from morphsim.theory.compat import active_passive_angle
 
     mat = ms.LCE(0.9)
     active = ms.LogSpiral(-active_passive_angle(mat.lambda_par, mat.lambda_perp), (0.0, 0.0))

@@ -1,4 +1,4 @@
-"""Programmed data from files (issue 11, morphsim/data.py): a mesh file's per-cell director, stretches or
+"""Programmed data from files (issue 11, morphsim/io/data.py): a mesh file's per-cell director, stretches or
 metric; a director angle on a grid; the MorphoShell-style converter; every error names the key.
 
 Measured (Intel Xeon, 2 cores, the default solver), for the bounds below: the circle pattern read from a
@@ -16,7 +16,8 @@ import sys
 import numpy as np
 import pytest
 
-from morphsim.scene import SceneError, load_scene, parse_scene
+from morphsim.base.errors import SceneError
+from morphsim.scene.parse import load_scene, parse_scene
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -44,18 +45,18 @@ def _write(path, points, tris, cells):
 @pytest.fixture(scope="module")
 def disc():
     """A unit disc at edge 0.1 (centre a vertex): points (n, 3), triangles, centroids."""
-    from morphsim.domain import Disc
-    from morphsim.mesh import conforming_mesh
+    from morphsim.geometry.domain import Disc
+    from morphsim.geometry.mesh import conforming_mesh
 
     m = conforming_mesh(Disc(1.0), 0.1, points=[(0.0, 0.0)])
     return np.c_[m.V, np.zeros(len(m.V))], m.T, m.V[m.T].mean(axis=1)
 
 
 def test_circle_from_a_vtu_gives_the_exact_cone_angle(tmp_path):
-    from morphsim.cones import cone
-    from morphsim.patterns import LCE, Circle
-    from morphsim.run import run_scene
-    from morphsim.validation import cone_r_min, fit_cone_half_angle
+    from morphsim.theory.cones import cone
+    from morphsim.theory.patterns import LCE, Circle
+    from morphsim.pipeline.run import run_scene
+    from morphsim.validation.references import cone_r_min, fit_cone_half_angle
 
     f = tmp_path / "circle.vtu"
     _tool("make_data_examples").circle_disc(str(f), edge=0.02)
@@ -73,8 +74,8 @@ def test_cell_metric_stretches_and_director_agree(tmp_path, disc):
     """The same circle pattern given three ways -- director + the material's stretches, director + per-cell
     stretches, the metric components -- gives the same programmed lengths; each equals the LCE metric at
     the centroid (eq. 2.2), i.e. model.metric: centroid on the file's mesh is each cell's own metric."""
-    from morphsim.assemble import assemble
-    from morphsim.patterns import LCE, Circle, metric
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.theory.patterns import LCE, Circle, metric
 
     pts, T, C = disc
     psi = np.arctan2(C[:, 1], C[:, 0]) + np.pi / 2
@@ -98,8 +99,8 @@ def test_cell_metric_stretches_and_director_agree(tmp_path, disc):
 
 def test_shared_edges_take_the_mean_of_their_cells(tmp_path, disc):
     """model.metric edge (the default) on a file's mesh: every interior edge one length, the mean of the
-    two cells' own lengths (morphsim.programmed mode cells)."""
-    from morphsim.assemble import assemble
+    two cells' own lengths (morphsim.sim.programmed mode cells)."""
+    from morphsim.pipeline.assemble import assemble
 
     pts, T, C = disc
     _write(tmp_path / "c.vtu", pts, T, {"director_angle": np.arctan2(C[:, 1], C[:, 0]) + np.pi / 2})
@@ -118,7 +119,7 @@ def test_grid_director_is_the_log_spiral_within_the_interpolation_bound():
     """scenes/data_grid_spiral.yaml: the bilinear interpolation of (cos 2psi, sin 2psi) on a grid of spacing
     h errs by at most h^2 / 8 |second derivatives| ~ h^2 / (8 r^2) x 4 (the factor 2 of 2psi, squared) in
     angle; at r >= 0.2 with h = 0.021: 1.4e-3 rad.  Its metric therefore matches kind log_spiral's."""
-    from morphsim.scene import make_pattern
+    from morphsim.scene.build import make_pattern
 
     scene = load_scene("scenes/data_grid_spiral.yaml")
     pat = make_pattern(scene.patterns["A"])
@@ -136,7 +137,7 @@ def test_grid_director_is_the_log_spiral_within_the_interpolation_bound():
 def test_morphoshell_style_converter(tmp_path, disc):
     """tools/convert_morphoshell.py: per-cell angle (degrees here) and stretch under other names -> morphsim's
     cell data; lambda_perp = lambda^-nu."""
-    from morphsim.data import read_cell_data
+    from morphsim.io.data import read_cell_data
 
     pts, T, C = disc
     lam = 0.8 + 0.1 * C[:, 0]

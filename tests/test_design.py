@@ -8,10 +8,11 @@ import tempfile
 import numpy as np
 import pytest
 
-from morphsim import revolution as rv
-from morphsim.cones import cone, cone_factors
-from morphsim.design import DesignError, parse_target, revolution
-from morphsim.patterns import LCE, Axisymmetric, Gel, LogSpiral, metric
+from morphsim.theory import revolution as rv
+from morphsim.theory.cones import cone, cone_factors
+from morphsim.base.errors import DesignError
+from morphsim.theory.targets import parse_target, revolution
+from morphsim.theory.patterns import LCE, Axisymmetric, Gel, LogSpiral, metric
 
 MAT = LCE(0.85)                       # lambda_perp = 0.85 ** -0.5 = 1.0847
 
@@ -298,7 +299,8 @@ def test_designed_scene_errors_name_the_key():
 
 def _simulated(target, sphere_radius=None):
     from morphsim import load_scene, run_scene
-    from morphsim.design import scene_design, surface_distance
+    from morphsim.scene.designed import scene_design
+    from morphsim.validation.targets import surface_distance
 
     sc = load_scene(_designed_scene(target))
     with tempfile.TemporaryDirectory() as tmp:
@@ -335,7 +337,8 @@ def test_designed_gel_swelling_in_a_scene(tmp_path):
     designed_gel_paraboloid.yaml; at edge 0.04: max 2.5e-3, rms 5.0e-4), and its bad keys and an
     unreachable range name the key."""
     from morphsim import SceneError, load_scene, run_scene
-    from morphsim.design import pattern_design, surface_distance
+    from morphsim.scene.designed import pattern_design
+    from morphsim.validation.targets import surface_distance
 
     sc = load_scene("scenes/designed_gel_paraboloid.yaml").with_overrides({"mesh.edge": 0.04})
     d = pattern_design(sc.patterns["cap"])
@@ -363,11 +366,11 @@ CREASE_MAT = LCE(0.9)
 
 def test_crease_total_is_the_integral_of_eq_4_9():
     """crease_gc on x = 0 (A: alpha at (-c, 0) on the left of the upward traversal) is eq. 4.9 as derived in
-    morphsim.curvature; its total by scipy quad of the closed form (independent integration) agrees."""
+    morphsim.theory.curvature; its total by scipy quad of the closed form (independent integration) agrees."""
     from scipy.integrate import quad
 
-    from morphsim.crease_design import crease_profile_of, crease_total
-    from morphsim.curvature import spiral_twinning_gc_example
+    from morphsim.theory.crease_design import crease_profile_of, crease_total
+    from morphsim.theory.curvature import spiral_twinning_gc_example
 
     for alpha, c in ((1.25, 0.4), (math.pi / 2, 0.3), (-1.0, 0.5)):
         y = np.linspace(-0.6, 0.6, 101)
@@ -381,7 +384,7 @@ def test_crease_total_is_the_integral_of_eq_4_9():
 
 
 def test_crease_design_reaches_its_total():
-    from morphsim.crease_design import crease, crease_total
+    from morphsim.theory.crease_design import crease, crease_total
 
     d = crease(CREASE_MAT, total=-0.6)
     assert d.total == pytest.approx(-0.6, abs=1e-9)
@@ -395,7 +398,8 @@ def test_crease_design_reaches_its_total():
 
 
 def test_unreachable_crease_total_says_why():
-    from morphsim.crease_design import CreaseDesignError, crease
+    from morphsim.base.errors import CreaseDesignError
+    from morphsim.theory.crease_design import crease
 
     with pytest.raises(CreaseDesignError, match=r"crease.total = 0.5: not reachable by twinned log-spiral pairs .*"
                                                 r"cone-making angles \(\|alpha\| in \[0.8249, 1.571\]\), spacing 0.4.*"
@@ -408,7 +412,7 @@ def test_unreachable_crease_total_says_why():
 def test_crease_profile_target_recovers_the_pair():
     """A profile made by (alpha 1.3, c 0.35) is fitted back (spacing free) to 1e-6; a constant profile is
     not in the family, and the design says so."""
-    from morphsim.crease_design import crease, crease_profile_of
+    from morphsim.theory.crease_design import crease, crease_profile_of
 
     y = np.linspace(-0.6, 0.6, 41)
     d = crease(CREASE_MAT, profile=np.stack([y, crease_profile_of(1.3, 0.35, CREASE_MAT, y)], -1), spacing=None)
@@ -424,7 +428,8 @@ def test_designed_crease_pair_reaches_its_target_in_simulation():
     h 0.005: the angle deficits in the crease strip (validation.crease_profile) over the 12 bins tiling
     |y| <= 0.6 sum to within 10 % of the target (measured -0.624, 4.0 %; 3.3 % at edge 0.02)."""
     from morphsim import load_scene, run_scene
-    from morphsim.crease_design import crease, measured_total
+    from morphsim.theory.crease_design import crease
+    from morphsim.validation.targets import measured_total
 
     d = crease(CREASE_MAT, total=-0.6)
     sc = load_scene(d.scene("designed_crease_test", edge=0.03))
@@ -477,7 +482,7 @@ def test_design_cli_runs_writes_and_reports(tmp_path, capsys):
     import os
 
     from morphsim.cli import main
-    from morphsim.scene import load_scene
+    from morphsim.scene.parse import load_scene
 
     out = tmp_path / "o"
     assert main(["design", "scenes/design/paraboloid.yaml", "--out", str(out), "--edge", "0.04"]) == 0

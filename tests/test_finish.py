@@ -1,4 +1,4 @@
-"""The second-order finish (morphsim/finish.py) and its hand-over from dynamic relaxation.
+"""The second-order finish (morphsim/solvers/newton.py) and its hand-over from dynamic relaxation.
 
 * On a small stitched scene (spirals.yaml, a log-spiral and a circle pattern across a traced interface,
   at edge 0.08) the default ``finish: newton`` reaches the residual target 1e-8 and the same state as
@@ -13,10 +13,10 @@
 import numpy as np
 import pytest
 
-from morphsim.finish import Factor, newton
-from morphsim.run import run_scene
-from morphsim.terms import assembly
-from morphsim.validation import shape_rms
+from morphsim.solvers.newton import Factor, newton
+from morphsim.pipeline.run import run_scene
+from morphsim.sim.terms import assembly
+from morphsim.validation.references import shape_rms
 from scene_helpers import small_spirals
 from test_reference import random_config, random_model
 
@@ -85,7 +85,7 @@ def test_factor_solves_spd_systems_and_flags_indefinite():
 
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
 def test_compiled_hessians_equal_the_numpy_ones(stretch):
-    """Warp kernels (morphsim/terms/compiled.py) against the NumPy definitions: the same formulas in another
+    """Warp kernels (morphsim/sim/terms/compiled.py) against the NumPy definitions: the same formulas in another
     order of operations, so they agree to round-off (relative 1e-12 of the largest entry; measured ~1e-16)."""
     model = random_model(stretch)
     x = random_config(model)

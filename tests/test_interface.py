@@ -22,10 +22,8 @@ from scipy.optimize import brentq
 from scipy.special import ellipe
 
 import morphsim as ms
-from morphsim.compat import active_passive_angle, compatibility
-from morphsim.interface import (allowed_families, axisymmetric_twinning_ode, cartesian_from_elliptic,
-                                concentric_twinning, continuous_condition, elliptic_coordinates, focal_distances,
-                                interface_net, log_spiral_continuous_circle, log_spiral_twinning, trace_interface)
+from morphsim.theory.compat import active_passive_angle, compatibility
+from morphsim.theory.interface import allowed_families, axisymmetric_twinning_ode, cartesian_from_elliptic, concentric_twinning, continuous_condition, elliptic_coordinates, focal_distances, interface_net, log_spiral_continuous_circle, log_spiral_twinning, trace_interface
 
 C = 0.5
 MAT = ms.LCE(0.8)
@@ -374,7 +372,7 @@ def test_closed_form_bad_input():
 def test_net_and_plots():
     from matplotlib.figure import Figure
 
-    from morphsim.plot import draw_interface_net, draw_reference
+    from morphsim.viz.reference import draw_interface_net, draw_reference
 
     dom = ms.Disc(1.0)
     fig = Figure()
@@ -394,7 +392,7 @@ def test_net_and_plots():
 
 
 def test_import_morphsim_does_not_import_matplotlib():
-    code = ("import sys, morphsim, morphsim.interface, morphsim.plot; morphsim.trace_interface; "
+    code = ("import sys, morphsim, morphsim.theory.interface, morphsim.viz.reference; morphsim.trace_interface; "
             "assert 'matplotlib' not in sys.modules, 'matplotlib imported'")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=__import__("os").path.dirname(
         __import__("os").path.dirname(__file__)))

@@ -18,7 +18,8 @@ import sys
 import numpy as np
 import pytest
 
-from morphsim.scene import SceneError, load_scene, parse_scene
+from morphsim.base.errors import SceneError
+from morphsim.scene.parse import load_scene, parse_scene
 
 GEL = {"name": "g", "material": {"kind": "gel", "swelling": 1.2, "thickness": 0.01}, "domain": {"disc": {"radius": 1.0}},
        "mesh": {"edge": 0.1}, "patterns": {"G": {}}}
@@ -66,8 +67,8 @@ def test_stereographic_swelling_is_the_spheres_metric():
 
 
 def test_gel_disc_with_stereographic_swelling_is_a_spherical_cap(tmp_path):
-    from morphsim.run import run_scene
-    from morphsim.validation import shape_rms
+    from morphsim.pipeline.run import run_scene
+    from morphsim.validation.references import shape_rms
 
     # "up to a constant": c / (1 + r^2 / 4 R0^2) is the sphere of radius R = c R0, mapped from c X (the metric
     # c^2 (1 + c^2 r^2 / 4 R^2)^-2 |dX|^2 of the map X -> stereographic_R(c X))
@@ -90,8 +91,8 @@ def test_gel_disc_with_stereographic_swelling_is_a_spherical_cap(tmp_path):
 def test_a_gels_thickness_swells_with_it():
     """Bending weights at full actuation use the actuated thickness: lambda h for a gel (isotropic swelling
     in 3D), not the volume-conserving h / lambda^2 of an LCE: the weights differ by (lambda^3)^3."""
-    from morphsim.assemble import assemble
-    from morphsim.model import build_model
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.sim.model import build_model
 
     asm = assemble(parse_scene(_gel()))
     m = asm.model
@@ -105,7 +106,7 @@ def test_a_gels_thickness_swells_with_it():
 # ----------------------------------------------------------------------------------------------
 def test_two_stretch_interface_is_compatible_from_first_principles():
     """lce_two_stretches.yaml's alpha from its header: e_r . a e_r agrees on both sides of every radial line."""
-    from morphsim.patterns import LCE, Circle, LogSpiral, metric
+    from morphsim.theory.patterns import LCE, Circle, LogSpiral, metric
 
     scene = load_scene("scenes/lce_two_stretches.yaml")
     alpha = scene.patterns["A"].alpha
@@ -119,7 +120,7 @@ def test_two_stretch_interface_is_compatible_from_first_principles():
 
 
 def test_lce_of_two_stretches_converges_within_the_strain_bar(tmp_path):
-    from morphsim.run import run_scene
+    from morphsim.pipeline.run import run_scene
 
     scene = load_scene("scenes/lce_two_stretches.yaml").with_overrides({"mesh.edge": 0.03},
                                                                        output={"dir": str(tmp_path)})
@@ -136,7 +137,7 @@ def test_lce_of_two_stretches_converges_within_the_strain_bar(tmp_path):
 # ----------------------------------------------------------------------------------------------
 def test_gel_gel_interface_is_the_continuous_line():
     """Swellings 1 + 0.3 x and 1 - 0.3 x agree on x = 0: the continuous family traces it."""
-    from morphsim.assemble import assemble
+    from morphsim.pipeline.assemble import assemble
 
     raw = _gel(patterns={"L": {"material": {"kind": "gel", "swelling": "1 - 0.3 * x"}},
                          "R": {"material": {"kind": "gel", "swelling": "1 + 0.3 * x"}}},
@@ -150,8 +151,8 @@ def test_gel_gel_interface_is_the_continuous_line():
 
 
 def test_passive_material_region_and_lce_gel_pair():
-    from morphsim.assemble import assemble
-    from morphsim.patterns import Gel, Passive
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.theory.patterns import Gel, Passive
 
     base = {"name": "ap", "material": {"lambda_par": 0.9, "thickness": 0.01}, "domain": {"disc": {"radius": 1.0}},
             "mesh": {"edge": 0.1}, "regions": {"A": [0.0, 0.5], "P": [0.0, -0.5]}}

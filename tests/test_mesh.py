@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from morphsim.domain import Disc, Polygon, Rectangle
-from morphsim.mesh import AREA_FACTOR, check_regions, conforming_mesh, mesh_quality
+from morphsim.geometry.domain import Disc, Polygon, Rectangle
+from morphsim.geometry.mesh import AREA_FACTOR, check_regions, conforming_mesh, mesh_quality
 
 
 def signed_areas(m):

@@ -1,4 +1,4 @@
-"""Calibration of the hinge weight (``HINGE_C`` in morphsim/model.py) against the plate energy.
+"""Calibration of the hinge weight (``HINGE_C`` in morphsim/sim/model.py) against the plate energy.
 
 A flat rectangle 1 x 0.5 is wrapped isometrically onto a cylinder of radius R; with ``rest1 = rest0``
 the sheet at s = 1 is the reference, so the bending energy should be the plate energy
@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 import triangle
 
-from kernels import reference as R
-from morphsim.model import HINGE_C, build_model
+from morphsim.sim import reference as R
+from morphsim.sim.model import HINGE_C, build_model
 
 H = 0.01
 
@@ -113,8 +113,8 @@ def test_hinge_calibration_holds_on_meshes_it_was_not_fitted_on(domain):
     at 0.01; ellipse 1.004 / 0.972, 1.002 / 0.985; rectangle 0.958 / 0.970, 0.986 / 0.975.  What is
     missing are the boundary triangles' hinges (a fraction ~ perimeter x edge / area): at edge 0.04 the
     rectangle is 9 % low (0.913)."""
-    from morphsim.domain import Disc, Ellipse, Rectangle
-    from morphsim.mesh import conforming_mesh
+    from morphsim.geometry.domain import Disc, Ellipse, Rectangle
+    from morphsim.geometry.mesh import conforming_mesh
 
     dom = {"disc": Disc(0.5), "ellipse": Ellipse(0.6, 0.3), "rectangle": Rectangle(1.0, 0.5)}[domain]
     errors = {}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import morphsim as ms
-from morphsim.compat import compatibility, metric_from_stretches
+from morphsim.theory.compat import compatibility, metric_from_stretches
 
 RNG = np.random.default_rng(1)
 PTS = RNG.uniform(-1, 1, size=(200, 2))
@@ -191,8 +191,8 @@ def test_field_scene_gives_the_log_spiral_shape(tmp_path):
     alignment (the two meshes differ by a few vertices), the same shape within 1e-3 of the domain size
     (measured 4.8e-4 at edge 0.08)."""
     import morphsim as ms
-    from morphsim.coarse import carry_shape
-    from morphsim.validation import shape_rms
+    from morphsim.pipeline.coarse import carry_shape
+    from morphsim.validation.references import shape_rms
 
     sp = ms.load_scene("scenes/spirals.yaml").with_overrides({"mesh.edge": 0.08, "output.record": False,
                                                              "output.vtu": False})

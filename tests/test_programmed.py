@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from morphsim.analysis import length_angle_deficits
-from morphsim.domain import Disc, Rectangle
-from morphsim.mesh import conforming_mesh
-from morphsim.programmed import pattern_metrics, programmed_lengths
-from morphsim.patterns import LCE, Circle, Uniform
+from morphsim.sim.measures import length_angle_deficits
+from morphsim.geometry.domain import Disc, Rectangle
+from morphsim.geometry.mesh import conforming_mesh
+from morphsim.sim.programmed import pattern_metrics, programmed_lengths
+from morphsim.theory.patterns import LCE, Circle, Uniform
 
 MAT = LCE(0.8)
 VERTICAL = [np.array([[0.0, -1.0], [0.0, 1.0]])]
@@ -144,8 +144,8 @@ def test_invalid_integrated_triangles_fall_back_to_the_centroid_metric():
     """Strong contraction next to a circle pattern's centre on a coarse mesh: some triangles' three
     edge-integrated lengths make no triangle; those take the centroid metric, all others keep theirs."""
     from morphsim import Circle, LCE, metric as metric_of
-    from morphsim.domain import Disc
-    from morphsim.mesh import conforming_mesh
+    from morphsim.geometry.domain import Disc
+    from morphsim.geometry.mesh import conforming_mesh
 
     mesh = conforming_mesh(Disc(1.0), 0.04, seeds=[(0.013, 0.021)])
     mat = LCE(0.3)

@@ -1,13 +1,13 @@
-"""kernels/reference.py: analytic forces vs finite differences, invariances, the hinge angle sign."""
+"""morphsim/sim/reference.py: analytic forces vs finite differences, invariances, the hinge angle sign."""
 import math
 
 import numpy as np
 import pytest
 import triangle
 
-from kernels import reference as R
-from morphsim.domain import Disc
-from morphsim.model import build_model
+from morphsim.sim import reference as R
+from morphsim.geometry.domain import Disc
+from morphsim.sim.model import build_model
 
 
 def disc_mesh(spacing=0.3, area=0.03):

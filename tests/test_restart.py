@@ -1,4 +1,4 @@
-"""Starting from an earlier result (morphsim/restart.py, ``morphsim scene --start``)."""
+"""Starting from an earlier result (morphsim/io/restart.py, ``morphsim scene --start``)."""
 import json
 
 import meshio
@@ -7,10 +7,11 @@ import pytest
 import yaml
 
 from morphsim.cli import main
-from morphsim.mesh import conforming_mesh
-from morphsim.domain import Disc
-from morphsim.output import write_vtu
-from morphsim.restart import StartError, interpolate_shape, read_start
+from morphsim.geometry.mesh import conforming_mesh
+from morphsim.geometry.domain import Disc
+from morphsim.io.output import write_vtu
+from morphsim.base.errors import StartError
+from morphsim.io.restart import interpolate_shape, read_start
 
 
 def _write_affine(path, edge=0.2):

@@ -7,7 +7,8 @@ import sys
 import pytest
 import yaml
 
-from morphsim.scene import SceneError, load_scene, parse_scene
+from morphsim.base.errors import SceneError
+from morphsim.scene.parse import load_scene, parse_scene
 
 BASE = yaml.safe_load(open("scenes/spirals.yaml"))
 

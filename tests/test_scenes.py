@@ -1,10 +1,10 @@
 """The shipped scenes (scenes/*.yaml): every file parses and assembles; a fast subset is simulated on
 coarse meshes (edge 0.05, thickness unchanged) and compared with the exact references
-(``morphsim.validation``: the definitions of docs/validation.md).
+(``morphsim.validation.references``: the definitions of docs/validation.md).
 
 Bounds are set from measurement (edge 0.05, the default backend, f64, Newton finish), with a margin of at
 most x2 unless a comment at the assert says otherwise (values re-measured with the current solver and
-``morphsim.validation``; earlier measurements in brackets):
+``morphsim.validation.references``; earlier measurements in brackets):
 
 * circle_hyperbolic: RMS distance to the closest two-cone isometry 0.0278 [0.0248] (the other placement
   of cone 2: 0.263);
@@ -37,8 +37,9 @@ import os
 import numpy as np
 import pytest
 
-from morphsim.check_scenes import load
-from morphsim.validation import centre_branches, crease_profiles, twisted_cone_check, two_cone_check
+from morphsim.validation.check_scenes import load
+from morphsim.validation.references import centre_branches, twisted_cone_check, two_cone_check
+from morphsim.validation.crease import crease_profiles
 
 SCENES = sorted(glob.glob(os.path.join("scenes", "*.yaml")))
 COARSE = 0.05
@@ -63,7 +64,7 @@ def test_the_scene_set_is_complete():
 
 @pytest.mark.parametrize("path", SCENES, ids=[os.path.basename(p) for p in SCENES])
 def test_scene_parses_and_assembles(path):
-    from morphsim.assemble import assemble
+    from morphsim.pipeline.assemble import assemble
 
     with open(path) as fh:
         head = [l for l in fh.read().splitlines() if l.startswith("#")]
@@ -105,7 +106,7 @@ def test_scene_parses_and_assembles(path):
 
 @pytest.fixture(scope="module")
 def coarse_runs(tmp_path_factory):
-    from morphsim.run import run_scene
+    from morphsim.pipeline.run import run_scene
 
     out = {}
     for name in ("circle_hyperbolic", "circle_elliptic", "flat_spirals_twinning", "twisting_cone"):

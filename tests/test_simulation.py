@@ -12,11 +12,12 @@ import pytest
 import yaml
 
 import morphsim as ms
-from morphsim.assemble import assemble, scene_initial_shape
-from morphsim.run import run_scene
-from morphsim.scene import load_scene, parse_scene
-from morphsim.solver import solve, stable_dt
-from morphsim.validation import fit_cone_half_angle, outside_vertices, shape_rms
+from morphsim.pipeline.assemble import assemble, scene_initial_shape
+from morphsim.pipeline.run import run_scene
+from morphsim.scene.parse import load_scene, parse_scene
+from morphsim.solvers.relax import solve
+from morphsim.sim.scales import stable_dt
+from morphsim.validation.references import fit_cone_half_angle, outside_vertices, shape_rms
 
 CONE = yaml.safe_load(open("scenes/cone.yaml"))
 
@@ -92,7 +93,7 @@ def test_spirals_converges(tmp_path):
 
 
 def test_taichi_and_warp_agree_on_a_scene():
-    from kernels import load_backend
+    from morphsim.sim.backends import load_backend
 
     scene = coarse_cone(0.1)
     asm = assemble(scene)
@@ -111,7 +112,7 @@ def test_taichi_and_warp_agree_on_a_scene():
 def test_guard_catches_an_injected_instability(tmp_path):
     """A time step 5x the estimated stable one (validation allows at most 2): the guard stops the run
     within a bounded number of steps, says what to change, and the outputs hold the last good state."""
-    from kernels import load_backend
+    from morphsim.sim.backends import load_backend
 
     scene = coarse_cone(0.08)
     asm = assemble(scene)
@@ -128,7 +129,7 @@ def test_stable_step_estimate_against_measured_limit():
     """The Gershgorin estimate is a lower bound of the measured critical step 2 / sqrt(lambda_max(M^-1 K))
     (power iteration on force differences) within a factor 1.3-2.5 on two meshes; dt_safety = 1.2 relies
     on the lower end."""
-    from kernels import reference as ref
+    from morphsim.sim import reference as ref
 
     for edge, sc in ((0.1, "cone"), (0.08, "spirals")):
         raw = yaml.safe_load(open(f"scenes/{sc}.yaml"))
@@ -168,7 +169,7 @@ def test_cli_run_is_lean_and_exit_status(tmp_path):
     p = tmp_path / "c.yaml"
     p.write_text(yaml.safe_dump(raw))
     code = ("import sys; from morphsim.cli import main; rc = main(['scene', %r, '--steps', '50', '--no-record', "
-            "'--quiet', '--out', %r]); bad = [m for m in ('taichi', 'rerun', 'morphsim.interface', "
+            "'--quiet', '--out', %r]); bad = [m for m in ('taichi', 'rerun', 'morphsim.theory.interface', "
             "'scipy.integrate') if m in sys.modules]; print('LOADED', bad); sys.exit(rc)") % (str(p), str(tmp_path / "o"))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert "LOADED []" in r.stdout, r.stdout + r.stderr[-2000:]

@@ -25,11 +25,12 @@ import pytest
 import yaml
 
 import morphsim as ms
-from morphsim.assemble import assemble, scene_initial_shape
-from morphsim.run import make_backend, run_scene
-from morphsim.scene import parse_scene
-from morphsim.solver import solve, stable_dt
-from morphsim.validation import fit_cone_half_angle
+from morphsim.pipeline.assemble import assemble, scene_initial_shape
+from morphsim.pipeline.run import make_backend, run_scene
+from morphsim.scene.parse import parse_scene
+from morphsim.solvers.relax import solve
+from morphsim.sim.scales import stable_dt
+from morphsim.validation.references import fit_cone_half_angle
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -128,8 +129,8 @@ def test_fire_limit_cycle_is_rescued_by_viscous_damping(tmp_path):
     hands over to viscous damping, which converges (measured: switch at step 10000, converged at ~24000).
     The rescue belongs to the dynamic path (``finish: dynamic``); the default Newton finish takes over
     200 steps after the abrupt ramp and converges without it (``test_abrupt_ramp_converges``)."""
-    from morphsim.run import run_scene
-    from morphsim.scene import load_scene
+    from morphsim.pipeline.run import run_scene
+    from morphsim.scene.parse import load_scene
 
     scene = load_scene(os.path.join(ROOT, "scenes", "stability", "abrupt_ramp.yaml"))
     scene = scene.with_overrides(solver={"max_steps": 40000, "finish": "dynamic"})
@@ -148,9 +149,9 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     5.9e-3 -- an equilibrium above the 0.003 bar, which the summary must flag (strain_ok false, message)."""
     import numpy as np
 
-    from morphsim.output import judge_strain
-    from morphsim.run import run_scene
-    from morphsim.scene import load_scene
+    from morphsim.io.output import judge_strain
+    from morphsim.pipeline.run import run_scene
+    from morphsim.scene.parse import load_scene
 
     scene = load_scene(os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml"))
     scene = scene.with_overrides(solver={"finish": "dynamic", "max_steps": 5000})
@@ -171,7 +172,7 @@ def test_a_ramp_longer_than_the_step_limit_stops_at_once_and_says_why(tmp_path):
     triangles into slivers (longest edge / height ~1e3), the stable step drops to ~1e-7 and the automatic
     ramp asks for ~2e7 steps.  The run stops before stepping (it used to spend its 60000 steps at s = 0.003
     and report 'still falling; raise max_steps') with a message naming the cause and what to change."""
-    from morphsim.scene import load_scene
+    from morphsim.scene.parse import load_scene
 
     raw = yaml.safe_load(open(os.path.join(ROOT, "scenes", "stability", "extreme_nh_0.45.yaml")))
     raw["material"] = {"lambda_par": 0.3, "thickness": 0.01}

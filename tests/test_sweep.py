@@ -20,9 +20,11 @@ import time
 import pytest
 import yaml
 
-from morphsim.sweep import ROW_TAIL, _DaskPool, _ThreadPool, read_table, run_sweep
-from morphsim.sweep_report import report
-from morphsim.sweep_spec import SweepError, parse_sweep, run_name
+from morphsim.sweep.engine import ROW_TAIL, _DaskPool, _ThreadPool, run_sweep
+from morphsim.sweep.table import read_table
+from morphsim.sweep.report import report
+from morphsim.base.errors import SweepError
+from morphsim.sweep.spec import parse_sweep, run_name
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONE = os.path.join(ROOT, "scenes", "cone.yaml")
@@ -326,7 +328,7 @@ def test_tools_sweeps_are_valid_sweeps():
         import error_vs_runtime as evr
     finally:
         sys.path.pop(0)
-    from morphsim.sweep_spec import point_scene
+    from morphsim.sweep.spec import point_scene
 
     runs = evr.plan(True, ["cone", "circles_elliptic"], [0.08])
     spec = evr.sweep_spec(runs, 150000, 600)

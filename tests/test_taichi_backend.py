@@ -1,4 +1,4 @@
-"""kernels/taichi_backend.py against kernels/reference.py (CPU; one ti.init per stretch mode x precision)."""
+"""kernels/taichi_backend.py against morphsim/sim/reference.py (CPU; one ti.init per stretch mode x precision)."""
 import math
 
 import numpy as np
@@ -6,11 +6,11 @@ import pytest
 import taichi as ti
 import triangle
 
-from kernels import load_backend
-from kernels import reference as R
+from morphsim.sim.backends import load_backend
+from morphsim.sim import reference as R
 from kernels.taichi_backend import TaichiBackend, fast_atan2
-from morphsim.domain import Disc
-from morphsim.model import build_model
+from morphsim.geometry.domain import Disc
+from morphsim.sim.model import build_model
 
 TOL = {"f64": 1e-10, "f32": 1e-4}
 

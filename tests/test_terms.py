@@ -9,8 +9,8 @@ Tolerances: central differences with step h = 1e-6 on O(1) coordinates have trun
 import numpy as np
 import pytest
 
-from morphsim import terms
-from morphsim.terms import assembly, hinge, neo_hookean, springs
+from morphsim.sim import terms
+from morphsim.sim.terms import assembly, hinge, neo_hookean, springs
 from test_reference import random_config, random_model
 
 H_FD = 1e-6
@@ -147,8 +147,8 @@ def test_neo_hookean_state_bound_grows_under_compression():
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
 def test_per_triangle_energies_match_the_reference_split(stretch):
     """The output fields (run.py) come from the terms: per-triangle stretch and half of each hinge's energy
-    on each of its triangles, against kernels/reference.py's own split (the same sums: round-off)."""
-    from kernels import reference as R
+    on each of its triangles, against morphsim/sim/reference.py's own split (the same sums: round-off)."""
+    from morphsim.sim import reference as R
 
     model = random_model(stretch)
     x = random_config(model)

@@ -1,4 +1,4 @@
-"""morphsim.validation on states whose answer is known without a simulation: exact isometries (the cone,
+"""morphsim.validation.references on states whose answer is known without a simulation: exact isometries (the cone,
 the twisted cone, every two-cone candidate) mapped onto coarse scene meshes, rigid motions and mirror
 images of them, and flat sheets.  The simulated scenes themselves are checked in tests/test_scenes.py.
 
@@ -12,13 +12,13 @@ import os
 import numpy as np
 import pytest
 
-from morphsim import check_scenes
-from morphsim.assemble import assemble
-from morphsim.cones import cone
-from morphsim.scene import SceneError
-from morphsim.validation import (ZERO_GC, centre_branches, cone_check, cone_r_min, crease_bin_length, crease_error,
-                                 crease_profile, crease_strip, fit_cone_half_angle, outside_vertices, shape_rms,
-                                 twisted_cone_check, two_cone_candidates, two_cone_check, vertex_regions)
+from morphsim.validation import check_scenes
+from morphsim.pipeline.assemble import assemble
+from morphsim.theory.cones import cone
+from morphsim.base.errors import SceneError
+from morphsim.validation.sheet import ZERO_GC
+from morphsim.validation.references import centre_branches, cone_check, cone_r_min, fit_cone_half_angle, outside_vertices, shape_rms, twisted_cone_check, two_cone_candidates, two_cone_check, vertex_regions
+from morphsim.validation.crease import crease_bin_length, crease_error, crease_profile, crease_strip
 
 
 def _asm(name, edge):

@@ -1,4 +1,4 @@
-"""Warp backend (kernels/warp_backend.py) against the NumPy reference (kernels/reference.py).
+"""Warp backend (kernels/warp_backend.py) against the NumPy reference (morphsim/sim/reference.py).
 
 Small disc mesh, random 3D configuration, both stretch modes, s in {0, 0.5, 1}, f64 (rel 1e-10) and
 f32 (rel 1e-4); the backend's forces against central differences of its own energies; step, mix,
@@ -9,11 +9,11 @@ import pytest
 import triangle
 import warp as wp
 
-from kernels import load_backend
-from kernels import reference as R
+from morphsim.sim.backends import load_backend
+from morphsim.sim import reference as R
 from kernels.warp_backend import WarpBackend
-from morphsim.domain import Disc
-from morphsim.model import build_model
+from morphsim.geometry.domain import Disc
+from morphsim.sim.model import build_model
 
 RTOL = {"f64": 1e-10, "f32": 1e-4}
 S_VALUES = (0.0, 0.5, 1.0)

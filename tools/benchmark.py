@@ -25,13 +25,13 @@ def _one(scene_path, backend, precision, threads, steps, device):
     sys.path.insert(0, ROOT)
     import numpy as np
 
-    from morphsim.assemble import assemble, scene_initial_shape
-    from morphsim.scene import load_scene
-    from morphsim.solver import stable_dt
+    from morphsim.pipeline.assemble import assemble, scene_initial_shape
+    from morphsim.scene.parse import load_scene
+    from morphsim.sim.scales import stable_dt
 
     scene = load_scene(scene_path)
     asm = assemble(scene)
-    from kernels import load_backend
+    from morphsim.sim.backends import load_backend
 
     t = time.perf_counter()
     be = load_backend(backend)(asm.model, device=device, precision=precision, threads=threads)

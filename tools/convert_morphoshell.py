@@ -4,7 +4,7 @@ MorphoShell-style inputs are a flat triangle mesh (legacy VTK or any format mesh
 triangle, the director's angle and the stretch along it, the stretch across following from an
 "opto-thermal Poisson ratio" nu: ``lambda_perp = lambda_par ** -nu``.  The array names differ between
 set-ups, so they are arguments here.  The output holds morphsim's cell-data names
-(``morphsim.data.CELL_NAMES``): ``director_angle``, ``lambda_par``, ``lambda_perp``.
+(``morphsim.io.data.CELL_NAMES``): ``director_angle``, ``lambda_par``, ``lambda_perp``.
 
     python tools/convert_morphoshell.py IN.vtk OUT.vtu --angle dirAng --stretch lambda [--nu 0.5]
            [--degrees]

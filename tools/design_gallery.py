@@ -22,8 +22,8 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from morphsim.design_cli import _jsonable, run_design  # noqa: E402
-from morphsim.timing import cpu_name  # noqa: E402
+from morphsim.design.command import _jsonable, run_design  # noqa: E402
+from morphsim.base.machine import cpu_name  # noqa: E402
 
 
 def _files(names):

@@ -88,7 +88,7 @@ def draw(preset: str, out: str, n_net: int = 7, density: int = 25, dpi: int = 13
     from matplotlib.figure import Figure
 
     import morphsim as ms
-    from morphsim.plot import draw_interface_net, draw_reference
+    from morphsim.viz.reference import draw_interface_net, draw_reference
 
     title, pats, mat, domain, specs, split = _preset(preset)
     p1, p2 = pats["1"], pats["2"]

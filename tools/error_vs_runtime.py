@@ -7,7 +7,7 @@
     python tools/error_vs_runtime.py --plot-only     # redo the figure, orders and Markdown from the CSV
     python tools/error_vs_runtime.py --edges 0.08 0.04 0.02 0.01 --scenes cone   # a custom edge sweep
 
-Scenes with exact references (the error measures are ``morphsim.validation``'s, the same definitions as
+Scenes with exact references (the error measures are ``morphsim.validation.references``'s, the same definitions as
 in docs/validation.md):
 
 * ``cone`` (``scenes/cone.yaml``): one circle pattern -> the exact cone ``morphsim.cone``; errors: the
@@ -16,7 +16,7 @@ in docs/validation.md):
 * ``circles_hyperbolic`` / ``circles_elliptic`` (``scenes/circle_hyperbolic.yaml``,
   ``scenes/circle_elliptic.yaml`` with A started down, ``BUCKLE``): two circle patterns at (+-0.4, 0) on
   the unit disc stitched along the hyperbola (orthogonal family through (0.15, 0)) or the closed ellipse
-  (bisector family through (0, 0.5), A inside); exact shapes from ``morphsim.cones.two_cone_isometry``
+  (bisector family through (0, 0.5), A inside); exact shapes from ``morphsim.theory.cones.two_cone_isometry``
   (``validation.two_cone_check``: every assignment of the centres and both ``up`` choices, the closest
   kept); errors: ``shape_rms`` and the crease curvature ``crease_gc_err`` (``validation.crease_profile``:
   angle deficits within ``max(10 h, 3 edge)`` of the interface in bins of ``max(0.1, 3 edge)`` against
@@ -30,7 +30,7 @@ the first launch of every kernel, i.e. compilation or a cache read) apart.
 
 The sweep is one-at-a-time around a base point (edge 0.04, thickness 0.01, edge-integrated metric,
 springs, f64, Taichi, all threads, FIRE) plus edge sweeps of the base settings (and of a few alternatives,
-on the cone).  The runs are one sweep (:mod:`morphsim.sweep`: a ``zip`` group of the scene file and every
+on the cone).  The runs are one sweep (:mod:`morphsim.sweep.engine`: a ``zip`` group of the scene file and every
 setting, :func:`sweep_run` as its runner), each in a fresh niced process (Taichi's runtime is global to a
 process), ``--workers`` at a time (default 1: the timings are the point), into ``out/error_vs_runtime/``
 (the sweep's own table there too).  The rows are appended to the CSV when the sweep ends (Ctrl-C
@@ -106,11 +106,12 @@ def configure(raw: dict, cfg: dict, max_steps: int) -> dict:
 # error measures against the exact references
 # ----------------------------------------------------------------------------------------------
 def errors(asm, x, ev) -> dict:
-    """All error measures of a final state ``x`` (``ev``: ``Assembly.evaluate``), by ``morphsim.validation``:
+    """All error measures of a final state ``x`` (``ev``: ``Assembly.evaluate``), by ``morphsim.validation.references``:
     the strain statistics outside the blunted zones; a single cone's |half-angle error| (degrees) and
     distance to the exact cone; a two-circle scene's distance to the closest exact two-cone isometry; the
     crease error of the first interface (``crease_profile``; NaN where the prediction is ~0)."""
-    from morphsim import validation
+    from morphsim.validation import references as validation
+    from morphsim.validation.crease import crease_profile
 
     out = {k: math.nan for k in ERRORS}
     summ = ev["summary"]["outside"]
@@ -123,7 +124,7 @@ def errors(asm, x, ev) -> dict:
     if t is not None:
         out["shape_rms"] = t.shape_rms
     if asm.interfaces:
-        cr = validation.crease_profile(asm, x, 0)
+        cr = crease_profile(asm, x, 0)
         if cr is not None and cr.l2_rel is not None:
             out["crease_gc_err"] = cr.l2_rel
     return out
@@ -134,7 +135,7 @@ def errors(asm, x, ev) -> dict:
 # ----------------------------------------------------------------------------------------------
 def run_one(cfg: dict, max_steps: int) -> dict:
     """One configuration in this process (the sweep runs :func:`sweep_run` in a fresh one instead)."""
-    from morphsim.scene import parse_scene
+    from morphsim.scene.parse import parse_scene
 
     raw, source = scene_raw(cfg["scene"])
     row = dict(cfg)
@@ -146,9 +147,9 @@ def measure(scene, source: str) -> dict:
     """Mesh, kernels (first launch of each: set-up), solve and :func:`errors` of a configured scene."""
     import numpy as np
 
-    from morphsim.assemble import assemble, scene_initial_shape
-    from morphsim.run import make_backend
-    from morphsim.solver import solve
+    from morphsim.pipeline.assemble import assemble, scene_initial_shape
+    from morphsim.pipeline.run import make_backend
+    from morphsim.solvers.relax import solve
 
     t = time.perf_counter()
     asm = assemble(scene)
@@ -196,7 +197,7 @@ SCENE_KEYS = {"edge": "mesh.edge", "thickness": "material.thickness", "metric": 
 def sweep_spec(runs, max_steps: int, timeout: float):
     """The configurations as one sweep: a zip group of the scene file (``base``), :data:`SCENE_KEYS` and
     the buckle of pattern A (``BUCKLE``)."""
-    from morphsim.sweep_spec import parse_sweep
+    from morphsim.sweep.spec import parse_sweep
 
     cols = {"base": [os.path.join(ROOT, SCENE_FILES[c["scene"]]) for _, c in runs]}
     for k, key in SCENE_KEYS.items():
@@ -317,7 +318,7 @@ def append_csv(path, row):
 
 
 def sweep(args):
-    from morphsim.sweep import run_sweep
+    from morphsim.sweep.engine import run_sweep
 
     runs = plan(args.quick, args.scenes, args.edges, args.fine)
     done = {key_of(r) for r in read_csv(args.csv)} if args.resume else set()
@@ -459,7 +460,7 @@ def fmt(v, spec=".3g"):
 
 
 def write_markdown(rows, ords, path, png, ords_coarse=None):
-    from morphsim.check_scenes import machine
+    from morphsim.validation.check_scenes import machine
 
     lines = ["# Error against run time", "",
              f"Machine: {machine()}; Taichi 1.7.4 / Warp 1.19 on the CPU.  Generated by "
@@ -476,7 +477,7 @@ def write_markdown(rows, ords, path, png, ords_coarse=None):
              "distance to the exact isometry after the best rigid alignment, over the vertices outside the "
              "blunted zones (unit: the disc radius; two circle patterns: the closest of every centre assignment "
              "and up choice); `crease_gc_err` -- relative L2 error of the measured crease curvature per reference length against `crease_gc` "
-             "(`morphsim.validation.crease_profile`, the definition of docs/validation.md: angle deficits within "
+             "(`morphsim.validation.crease.crease_profile`, the definition of docs/validation.md: angle deficits within "
              "max(10 h, 3 edge) of the interface in bins of max(0.1, 3 edge), length-weighted, over the bins clear "
              "of the tips and the rim; empty where no bin is clear, e.g. the hyperbola at edge 0.08).", "",
              "## Observed order in the edge length", "",

@@ -33,7 +33,7 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--tag", default="", help="suffix of the output names (docs/extreme<tag>.md)")
     args = ap.parse_args(argv)
-    from morphsim.timing import scene_job
+    from morphsim.base.machine import scene_job
 
     base = yaml.safe_load(open(BASE))
     rows = []

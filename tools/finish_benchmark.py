@@ -10,9 +10,9 @@ Each run is ``morphsim scene FILE`` in a fresh subprocess (Taichi's runtime is p
 ``out/finish_benchmark/<scene>/<finish>/``; wall time is the whole job (meshing, compilation, solve,
 outputs).  Per scene the table gives steps (dynamic steps + Newton iterations), wall seconds, the speed-up,
 the total energy of both, the strain p95 outside the blunted zones of both, the final residual, and the
-distance between the two final shapes after the best rigid alignment (``morphsim.validation.shape_rms``,
+distance between the two final shapes after the best rigid alignment (``morphsim.validation.references.shape_rms``,
 in units of the domain size: the square root of the reference area), and whether both ended on the same
-branch (``morphsim.validation.centre_branches`` of every pattern centre and junction: side of the rim plane
+branch (``morphsim.validation.references.centre_branches`` of every pattern centre and junction: side of the rim plane
 and peak / pit / flat, the same in both).  Writes
 ``docs/finish_benchmark.md`` and ``.json``.
 """
@@ -29,7 +29,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _run(scene, finish, out, threads, record):
-    from morphsim.timing import scene_job
+    from morphsim.base.machine import scene_job
 
     args = ["--threads", str(threads), "--finish", finish] + ([] if record else ["--no-record"])
     res = scene_job(scene, out, args, cwd=ROOT)
@@ -52,7 +52,7 @@ def _compare(out_a, out_b):
     import numpy as np
 
     sys.path.insert(0, ROOT)
-    from morphsim.validation import shape_rms
+    from morphsim.validation.references import shape_rms
 
     ma, mb = meshio.read(os.path.join(out_a, "final.vtu")), meshio.read(os.path.join(out_b, "final.vtu"))
     X = ma.point_data["reference"][:, :2]
@@ -66,17 +66,17 @@ def _compare(out_a, out_b):
 
 
 def _polish(scene_path, dyn_out, new_out, size):
-    """Newton (``morphsim.finish``, NumPy energies) from the dynamic run's final state: the minimum that state
+    """Newton (``morphsim.solvers.newton``, NumPy energies) from the dynamic run's final state: the minimum that state
     was creeping towards.  Its distance to the default run's result tells whether both paths reached the
     same minimum (the dynamic run stops at its force tolerance while still creeping)."""
     import meshio
     import numpy as np
 
-    from morphsim.assemble import assemble
-    from morphsim.finish import newton
-    from morphsim.scene import load_scene
-    from morphsim.terms import assembly
-    from morphsim.validation import shape_rms
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.solvers.newton import newton
+    from morphsim.scene.parse import load_scene
+    from morphsim.sim.terms import assembly
+    from morphsim.validation.references import shape_rms
 
     model = assemble(load_scene(scene_path)).model
     xd = np.asarray(meshio.read(os.path.join(dyn_out, "final.vtu")).points, dtype=np.float64)
@@ -89,14 +89,14 @@ def _polish(scene_path, dyn_out, new_out, size):
 
 def _branches(scene_path, outs):
     """The branch of every pattern centre and junction in each run's final state
-    (:func:`morphsim.validation.centre_branches`: up / down above the rim plane, peak / pit / flat by one
+    (:func:`morphsim.validation.references.centre_branches`: up / down above the rim plane, peak / pit / flat by one
     thickness against the surrounding ring), per run."""
     import meshio
     import numpy as np
 
-    from morphsim.assemble import assemble
-    from morphsim.scene import load_scene
-    from morphsim.validation import centre_branches
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.scene.parse import load_scene
+    from morphsim.validation.references import centre_branches
 
     asm = assemble(load_scene(scene_path))
     res = []
@@ -116,7 +116,7 @@ def main(argv=None):
                     help="take these runs from out/finish_benchmark/ when an earlier run of the tool left them")
     args = ap.parse_args(argv)
     sys.path.insert(0, ROOT)
-    from morphsim.scene import load_scene
+    from morphsim.scene.parse import load_scene
 
     # names relative to scenes/ without .yaml (stability/contraction_0.3 for the stability suite)
     names = args.scenes or sorted(os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "scenes", "*.yaml")))
@@ -158,7 +158,7 @@ def main(argv=None):
 
 
 def _write(rows, args):
-    from morphsim.timing import cpu_name
+    from morphsim.base.machine import cpu_name
 
     cpu = cpu_name()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
@@ -200,7 +200,7 @@ def _write(rows, args):
               "Same state: the issue's test against the dynamic run as it stops (shape within 1e-3 of the domain size, "
               "energy at most 0.1 % higher, strain p95 not higher, same branch).  Same minimum: the dynamic run's final "
               "state polished by Newton (it stops at its force tolerance while still creeping) against the default "
-              "run: shape within 1e-3, energy within 0.1 %.  A centre's branch (`morphsim.validation.centre_branches`): "
+              "run: shape within 1e-3, energy within 0.1 %.  A centre's branch (`morphsim.validation.references.centre_branches`): "
               "peak / pit when it stands more than one thickness off its surrounding ring, else flat, and up / down "
               "by its side of the rim plane."]
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "rows": rows,

@@ -7,12 +7,12 @@
 Per scene, into ``docs/gallery/<name>/``:
 
 * ``reference.png`` — director lines of each pattern in its own region, the interfaces (red), the
-  pattern centres (``morphsim.plot.draw_reference``);
+  pattern centres (``morphsim.viz.reference.draw_reference``);
 * ``surface.png`` — the actuated sheet from two views (oblique and side), faces coloured by the strain
   measure (log scale) and lightly shaded by their orientation, equal aspect;
 * ``crease.png`` (scenes with interfaces between director patterns) — measured vs predicted
-  dOmega/dl along each interface (``morphsim.validation.crease_profiles``, drawn by
-  ``morphsim.check_scenes.crease_plot``);
+  dOmega/dl along each interface (``morphsim.validation.crease.crease_profiles``, drawn by
+  ``morphsim.viz.crease.crease_plot``);
 * ``stages.png`` (staged actuation) — the equilibrium at each level from the side, in one box.
 
 and ``docs/gallery/index.md`` with every picture and each scene's summary numbers.  PNGs at dpi 100,
@@ -28,7 +28,8 @@ import time
 
 import numpy as np
 
-from morphsim import check_scenes as vs
+from morphsim.validation import check_scenes as vs
+from morphsim.viz.crease import crease_plot
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS_DIR = os.path.join(ROOT, "docs")
@@ -63,7 +64,7 @@ def region_lookup(asm):
 
 
 def draw_reference_png(asm, path, title=""):
-    from morphsim.plot import draw_reference
+    from morphsim.viz.reference import draw_reference
 
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(4.2, 4.2))
@@ -136,9 +137,9 @@ def _strain_bar(fig, rect):
 def draw_stages_png(asm, stages, out_dir, path, title=""):
     """Staged actuation: the equilibrium at each level (``final_<s>.vtu``) from the side (along +y), in one
     box so that the heights compare, faces coloured by the strain against that level's programmed metric."""
-    from morphsim.data import read_mesh
+    from morphsim.io.data import read_mesh
 
-    from morphsim.analysis import strain, triangle_metric
+    from morphsim.sim.measures import strain, triangle_metric
 
     plt = _mpl()
     T = asm.model.T
@@ -249,7 +250,7 @@ def main(argv=None) -> int:
         draw_surface_png(asm, x, ev["strain"], os.path.join(d, "surface.png"), f"{name}: actuated")
         if res.get("crease"):
             n = len(res["crease"])
-            vs.crease_plot(res, os.path.join(d, "crease.png"), name, figsize=(4.6 * n if n > 1 else 6.0, 3.3))
+            crease_plot(res, os.path.join(d, "crease.png"), name, figsize=(4.6 * n if n > 1 else 6.0, 3.3))
         if len(res.get("stages") or []) > 1:
             draw_stages_png(asm, res["stages"], res["out_dir"], os.path.join(d, "stages.png"),
                             f"{name}: the equilibrium at each actuation level")

@@ -23,8 +23,8 @@ def circle_disc(path: str, edge: float = 0.03, radius: float = 1.0) -> None:
     """A disc of ``radius`` meshed at ``edge`` with the circle pattern's director angle per cell."""
     import meshio
 
-    from morphsim.domain import Disc
-    from morphsim.mesh import conforming_mesh
+    from morphsim.geometry.domain import Disc
+    from morphsim.geometry.mesh import conforming_mesh
 
     mesh = conforming_mesh(Disc(radius), edge, points=[(0.0, 0.0)])
     c = mesh.V[mesh.T].mean(axis=1)

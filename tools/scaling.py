@@ -11,7 +11,7 @@ the least-squares slope of ``log(wall)`` against ``log(triangles)``.  The edge 0
 199k-triangle mesh of ``scenes/stability/large.yaml``.
 
 **Coarse start.**  The scene is run at ``--coarse-edge``; then at its own edge with ``--start`` the coarse
-``final.vtu`` (``morphsim/restart.py``: interpolated linearly on the coarse triangles in the reference
+``final.vtu`` (``morphsim/io/restart.py``: interpolated linearly on the coarse triangles in the reference
 plane, nearest coarse vertex for fine vertices outside them; relaxed at full actuation, so the Newton
 finish starts from it).  The flat start at the fine edge is the reference (energy, strain, shape).
 
@@ -33,7 +33,7 @@ OUT = os.path.join(ROOT, "out", "scaling")
 
 def _job(raw, name, threads, extra=()):
     """Run ``raw`` (a scene mapping) as ``morphsim scene``; returns wall seconds, rc and the summary."""
-    from morphsim.timing import scene_job
+    from morphsim.base.machine import scene_job
 
     d = os.path.join(OUT, name)
     os.makedirs(d, exist_ok=True)
@@ -79,7 +79,7 @@ def scaling(args):
     N = np.array([r["triangles"] for r in ok], float)
     W = np.array([r["wall_s"] for r in ok], float)
     slope = float(np.polyfit(np.log(N), np.log(W), 1)[0]) if len(ok) >= 2 else math.nan
-    from morphsim.timing import cpu_name
+    from morphsim.base.machine import cpu_name
 
     cpu = cpu_name()
     out = os.path.join(ROOT, "docs", "scaling")
@@ -150,7 +150,7 @@ def coarse_start(args):
     sys.path.insert(0, ROOT)
     import numpy as np
 
-    from morphsim.validation import shape_rms
+    from morphsim.validation.references import shape_rms
     ma = meshio.read(os.path.join(d, "final.vtu"))
     a, b = ma.points, meshio.read(os.path.join(rf["dir"], "final.vtu")).points
     Xr, tri = ma.point_data["reference"][:, :2], ma.cells_dict["triangle"]
@@ -159,7 +159,7 @@ def coarse_start(args):
     rows = {"coarse": _row(rc, args.coarse_edge), "flat_start": _row(rf, base["mesh"]["edge"]),
             "from_coarse": dict(_row(rs, base["mesh"]["edge"]), start=start_line),
             "shape_diff_vs_flat": float(shape_rms(a, b, np.ones(len(a), bool)) / size)}
-    from morphsim.timing import cpu_name
+    from morphsim.base.machine import cpu_name
 
     cpu = cpu_name()
     out = os.path.join(ROOT, "docs", "coarse_start")

@@ -12,7 +12,7 @@ The runs: ``scenes/cone.yaml`` at each ``mesh.edge`` of ``--edge`` (default 0.02
   thread like the sweep's runs (``OMP_NUM_THREADS=1``: the Newton finish's factorisation would otherwise use
   both cores and the comparison would be of BLAS threading, not of the engine); and once more with the
   library's default threads, for reference;
-* **sweep, 2 workers**: :func:`morphsim.sweep.run_sweep` on a fresh ``LocalCluster`` of 2 worker processes,
+* **sweep, 2 workers**: :func:`morphsim.sweep.engine.run_sweep` on a fresh ``LocalCluster`` of 2 worker processes,
   cluster start and shutdown included -- the speed-up is sequential / this;
 * **sweep, 1 worker**: the same on one worker: (this - sequential - cluster start) / runs is the engine's
   overhead per run (a process per run, forked from the worker's template with the imports done, and its
@@ -37,7 +37,7 @@ sys.path.insert(0, ROOT)
 
 
 def spec_of(edge: float, runs: int, scene: str = "scenes/cone.yaml"):
-    from morphsim.sweep_spec import parse_sweep
+    from morphsim.sweep.spec import parse_sweep
 
     raw = {"name": "sweep_benchmark", "base": os.path.join(ROOT, scene),
            "set": {"mesh.edge": edge, "output.vtu": False},
@@ -71,8 +71,8 @@ def sequential_process(a, edge: float, out: str, one_thread: bool) -> dict:
 
 
 def sequential(spec, out: str) -> dict:
-    from morphsim.run import run_scene
-    from morphsim.sweep_spec import point_scene
+    from morphsim.pipeline.run import run_scene
+    from morphsim.sweep.spec import point_scene
 
     t = time.perf_counter()
     walls = []
@@ -85,7 +85,7 @@ def sequential(spec, out: str) -> dict:
 
 
 def engine(spec, out: str, workers: int) -> dict:
-    from morphsim.sweep import make_pool, run_sweep
+    from morphsim.sweep.engine import make_pool, run_sweep
 
     t = time.perf_counter()
     pool = make_pool(workers, None, lambda m: None)
@@ -136,7 +136,7 @@ def bench(a, edge: float, cpu: str) -> dict:
 
 
 def main():
-    from morphsim.timing import cpu_name
+    from morphsim.base.machine import cpu_name
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="scenes/cone.yaml", help="the base scene (its thickness is varied)")

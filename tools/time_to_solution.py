@@ -38,7 +38,7 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "time_to_solution"))
     ap.add_argument("--args", nargs=argparse.REMAINDER, default=[], help="more arguments for morphsim scene")
     args = ap.parse_args(argv)
-    from morphsim.timing import cpu_name, scene_job
+    from morphsim.base.machine import cpu_name, scene_job
 
     rows = []
     for name in args.scenes:

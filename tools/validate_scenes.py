@@ -5,9 +5,9 @@
     python tools/validate_scenes.py twin_cones circle_elliptic --edge 0.05   # a quick, coarse look
     python tools/validate_scenes.py --reuse              # analyse out/<name>/final.vtu where present
 
-A thin command line over ``morphsim.check_scenes`` (the same as ``morphsim check-scenes``, with the
+A thin command line over ``morphsim.validation.check_scenes`` (the same as ``morphsim check-scenes``, with the
 report in ``docs/`` and the runs in ``out/<name>/`` of this checkout); the checks themselves are
-``morphsim.validation``.  A coarse look (``--edge``) reports into ``out/coarse-EDGE/``.
+``morphsim.validation.references``.  A coarse look (``--edge``) reports into ``out/coarse-EDGE/``.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import argparse
 import os
 import sys
 
-from morphsim import check_scenes
+from morphsim.validation import check_scenes
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -1,6 +1,6 @@
 # Stability case, as a new user would try it: very strong contraction (lambda_par = 0.45), a thin sheet
 # (h = 0.002), an off-centre log-spiral in an ellipse, with the neo-Hookean membrane.  Before the state
-# stiffness bound (morphsim/terms/neo_hookean.py, state_stiffness_rows) this blew up at step 6580: the
+# stiffness bound (morphsim/sim/terms/neo_hookean.py, state_stiffness_rows) this blew up at step 6580: the
 # Gershgorin bound of the rest state ignores that the membrane stiffens as phi = det(abar) / det(g)
 # grows under compression.  Expect: no blow-up; converges, or stops with a message that says what to change.
 name: stab_extreme_nh_0.45

@@ -1,0 +1,378 @@
+"""Scene -> interface curves -> conforming mesh -> programmed metric -> model, plus the initial shape.
+
+Each stage is a plain function of the previous stage's data; nothing is compiled here.  Interface
+tracing (SciPy's ODE integrator) is only imported when the scene has interfaces.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from morphsim.scene.parse import Scene
+from morphsim.base.errors import SceneError
+from morphsim.scene.build import make_domain, make_material, make_pattern
+
+__all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
+           "initial_shape"]
+
+
+@dataclass
+class Assembly:
+    scene: Scene
+    domain: object
+    material: object                      # the sheet's material (the top-level ``material``)
+    patterns: Dict[str, object]
+    names: List[str]                      # region index -> pattern name
+    interfaces: List[object]              # traced Interface objects (reference plane)
+    mesh: object
+    programmed: object
+    model: object
+    centers: List[np.ndarray]             # pattern centres inside the domain (mesh vertices)
+    timings: Dict[str, float] = field(default_factory=dict)
+    warnings: List[str] = field(default_factory=list)   # set-up advice (logged and in summary.json)
+    materials: Dict[str, object] = field(default_factory=dict)   # pattern name -> its region's material
+
+    def material_of(self, name: str):
+        """The material of pattern ``name``'s region (its own, or the sheet's)."""
+        return self.materials.get(name, self.material)
+
+    def region_pattern(self, region: int):
+        return self.patterns[self.names[region]]
+
+    def outside_blunted(self) -> np.ndarray:
+        """(m,) bool: triangles outside the blunted zones (ten thicknesses around the pattern centres and
+        the traced interfaces), computed once per assembly (it depends on the reference sheet only)."""
+        if getattr(self, "_outside", None) is None:
+            from morphsim.sim.measures import blunted_mask
+
+            cents = self.model.X[self.model.T].mean(axis=1)
+            self._outside = blunted_mask(cents, self.centers, [itf.points for itf in self.interfaces],
+                                         self.model.thickness)
+        return self._outside
+
+    def evaluate(self, x: np.ndarray, s: float = 1.0) -> dict:
+        """The state ``x`` (n, 3) at actuation ``s``: ``strain`` per triangle (RMS principal strain against
+        the programmed metric), ``mask`` (:meth:`outside_blunted`) and ``summary`` (its statistics inside and
+        outside the blunted zones, :func:`morphsim.sim.measures.strain_summary`)."""
+        from morphsim.sim.measures import strain, strain_summary, triangle_metric
+
+        model = self.model
+        eps = strain(triangle_metric(x, model.T, model.Dinv), model.programmed_metric(s))
+        mask = self.outside_blunted()
+        return {"strain": eps, "mask": mask, "summary": strain_summary(eps, mask)}
+
+    def interface_curves_3d(self, x: np.ndarray) -> List[np.ndarray]:
+        """The traced interfaces on the deformed sheet ``x``: per curve, the mesh vertices on it in order."""
+        from scipy.spatial import cKDTree
+
+        out = []
+        mesh = self.mesh
+        for i, itf in enumerate(self.interfaces):
+            ids = np.unique(mesh.interface_edges[np.asarray(mesh.curve_id) == i].reshape(-1))
+            if len(ids) < 2:
+                continue
+            _, j = cKDTree(mesh.V[ids]).query(itf.points)
+            seq = ids[j]
+            seq = seq[np.concatenate([[True], seq[1:] != seq[:-1]])]
+            out.append(x[seq])
+        return out
+
+
+def _continue_through_centres(itf, trace, centres, size, max_pieces=4):
+    """An interface that stops ("lost") at a pattern centre is continued on the far side of the centre
+    (same line, heading on), so that e.g. the x axis through two spiral centres is one curve."""
+    pts = itf.points
+    tol = 2e-3 * size
+    for end in (1, 0):                          # forward end, then backward end
+        for _ in range(max_pieces):
+            reason = itf.reason if end == 1 else itf.start_reason
+            if reason != "lost" or itf.closed:
+                break
+            tip = pts[-1] if end == 1 else pts[0]
+            prev = pts[-4] if end == 1 else pts[3]
+            near = [c for c in centres if np.linalg.norm(tip - c) < tol]
+            if not near:
+                break
+            c = near[0]
+            d = c - prev
+            d = d / np.linalg.norm(d)
+            start = c + 2 * tol * d
+            try:
+                more = trace(start, "forward", d)
+            except ValueError:
+                break
+            piece = np.vstack([c[None], more.points])
+            start_index = itf.start_index if end == 1 else itf.start_index + len(piece)
+            pts = np.vstack([pts, piece]) if end == 1 else np.vstack([piece[::-1], pts])
+            arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+            itf = type(itf)(points=pts, reason=more.reason if end == 1 else itf.reason,
+                            start_reason=more.reason if end == 0 else itf.start_reason, family=itf.family,
+                            length=float(arc[-1]), closed=False, s=arc - arc[start_index],
+                            start_index=start_index)
+    return itf
+
+
+def straight_into_centres(points: np.ndarray, centres, radius: float, tol: Optional[float] = None) -> np.ndarray:
+    """The polyline ``points`` with every run of samples within ``radius`` of a pattern centre that the
+    curve passes through (or ends at, within ``tol``) replaced by the centre itself, so that the curve
+    meets the centre along straight chords of length >= ``radius``.
+
+    A traced interface into a centre keeps integrator samples down to ~1e-6 from it, where a log-spiral
+    family still winds; the mesher would keep those corners and make edges far shorter than the mesh
+    edge (and a tiny stable time step).  Curves that only pass near a centre (closest sample farther than
+    ``tol``, default ``radius / 20``) are left alone.  Units: scene length.
+    """
+    pts = np.asarray(points, dtype=float)
+    tol = radius / 20.0 if tol is None else tol
+    for c in centres:
+        c = np.asarray(c, dtype=float)
+        d = np.linalg.norm(pts - c, axis=1)
+        near = d < radius
+        if not near.any():
+            continue
+        keep, i, n = [], 0, len(pts)
+        while i < n:
+            if not near[i]:
+                keep.append(pts[i])
+                i += 1
+                continue
+            j = i
+            while j < n and near[j]:
+                j += 1
+            if d[i:j].min() <= tol:
+                keep.append(c)                       # the run goes through (or ends at) the centre
+            else:
+                keep.extend(pts[i:j])
+            i = j
+        pts = np.asarray(keep)
+    return pts
+
+
+def trace_scene_interfaces(scene: Scene, domain, material, patterns) -> list:
+    """Trace every interface of the scene through its ``through`` point, both ways to its ends (or, with
+    ``towards``, only on the side heading towards that point), continuing through pattern centres.
+    ``material``: one material for every pattern, or ``{pattern name: material}``."""
+    if not scene.interfaces:
+        return []
+    from morphsim.theory.interface import trace_interface
+
+    centres = [np.asarray(c, float) for p in patterns.values() for c in getattr(p, "centers", [])]
+    size = domain.bbox_diag()
+    out = []
+    for i, spec in enumerate(scene.interfaces):
+        a, b = spec.between
+
+        pair = (material[a], material[b]) if isinstance(material, dict) else material
+
+        def trace(start, direction="both", heading=None):
+            return trace_interface(patterns[a], patterns[b], pair, start, spec.family, domain=domain,
+                                   direction=direction, heading=heading)
+        try:
+            if spec.towards is not None:
+                itf = trace(spec.through, "forward", np.subtract(spec.towards, spec.through))
+            else:
+                itf = trace(spec.through)
+            itf = _continue_through_centres(itf, trace, centres, size)
+        except ValueError as exc:
+            raise SceneError(f"interfaces[{i}] ({a}-{b}, {spec.family} through {list(spec.through)}): {exc}") from None
+        if len(itf.points) < 2:
+            raise SceneError(f"interfaces[{i}]: the traced curve is empty; move interfaces[{i}].through")
+        out.append(itf)
+    return out
+
+
+def initial_shape(X: np.ndarray, centers_signs, size: float, amplitude: float, width: float) -> np.ndarray:
+    """Flat positions lifted by a Gaussian bump at each pattern centre: height ``sign * amplitude * size``,
+    width ``width * size``.  Without centres in the domain, one upward bump at the domain's centroid."""
+    x = np.zeros((len(X), 3))
+    x[:, :2] = X
+    if not centers_signs:
+        centers_signs = [(X.mean(axis=0), 1.0)]
+    w = width * size
+    for c, sign in centers_signs:
+        d2 = np.sum((X - np.asarray(c)) ** 2, axis=1)
+        x[:, 2] += sign * amplitude * size * np.exp(-d2 / (w * w))
+    return x
+
+
+def centres_inside(patterns, names, domain) -> List[tuple]:
+    """``(pattern name, centre)`` for every pattern centre inside the domain, in pattern order (a centre
+    shared by two patterns appears once per pattern)."""
+    return [(n, np.asarray(c, dtype=float)) for n in names for c in getattr(patterns[n], "centers", [])
+            if domain.contains(np.asarray(c, dtype=float)[None])[0]]
+
+
+def assemble(scene: Scene) -> Assembly:
+    """Build everything the solver needs from a validated scene."""
+    import time
+
+    from morphsim.sim.programmed import programmed_lengths
+    from morphsim.sim.model import build_model
+    from morphsim.theory.patterns import metric
+
+    timings = {}
+    t = time.perf_counter()
+    domain = make_domain(scene.domain)
+    material = make_material(scene.material)
+    materials = {name: make_material(spec.material or scene.material, spec.center)
+                 for name, spec in scene.patterns.items()}
+    patterns = {name: make_pattern(spec, materials[name]) for name, spec in scene.patterns.items()}
+    names = list(patterns)
+    interfaces = trace_scene_interfaces(scene, domain, materials, patterns)
+    timings["trace_s"] = time.perf_counter() - t
+
+    centers = []
+    for _, c in centres_inside(patterns, names, domain):
+        if not any(np.allclose(c, k) for k in centers):
+            centers.append(c)
+
+    t = time.perf_counter()
+    # pattern centres are mesh vertices (a tip is a vertex, not inside a triangle); curves into a centre
+    # end in a straight chord of one mesh edge
+    curves = [straight_into_centres(itf.points, centers, scene.edge) for itf in interfaces]
+    warnings: List[str] = []
+    if scene.mesh_file is not None:            # the file's triangles, each with its own cell's data
+        from morphsim.io.data import read_cell_data
+        from morphsim.geometry.mesh import mesh_from_triangles
+
+        data = read_cell_data(scene.mesh_file, "mesh.file")
+        mesh = mesh_from_triangles(data.V, data.T)
+    else:
+        mesh = _mesh_with_region_seeds(scene, domain, curves, centers, names, warnings)
+    timings["mesh_s"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    region_metric = [(lambda p, pat=patterns[n], mat=materials[n]: metric(pat, mat, p)) for n in names]
+    programmed = programmed_lengths(mesh, region_metric,
+                                    mode=_metric_mode(scene),
+                                    n_gauss=scene.model["gauss_points"])
+    model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
+                        density=scene.material.density, stretch=scene.model["stretch"],
+                        thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
+    timings["model_s"] = time.perf_counter() - t
+
+    return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
+                    patterns=patterns, names=names, interfaces=interfaces, mesh=mesh, programmed=programmed,
+                    model=model, centers=centers, timings=timings, materials=materials)
+
+
+def _metric_mode(scene: Scene) -> str:
+    """``model.metric``; on a sheet read from ``mesh.file`` (piecewise-constant cell data) ``edge`` becomes
+    ``cells`` (each shared edge the mean of its two cells' lengths) and ``centroid`` keeps each cell's own
+    metric (:mod:`morphsim.sim.programmed`)."""
+    mode = scene.model["metric"]
+    return "cells" if scene.mesh_file is not None and mode == "edge" else mode
+
+
+def gel_thickness_ratio(mesh, region_materials) -> Optional[np.ndarray]:
+    """Actuated over reference thickness per triangle, ``(m,)``, or None where no region is a gel.  A gel
+    swells isotropically in 3D, so its thickness grows with the in-plane stretch ``lambda`` (taken at the
+    centroid); elsewhere NaN: volume is conserved (LCE, passive), as :func:`morphsim.sim.model.build_model`
+    assumes by default."""
+    from morphsim.theory.patterns import Gel
+
+    gels = [r for r, m in enumerate(region_materials) if isinstance(m, Gel)]
+    if not gels:
+        return None
+    ratio = np.full(len(mesh.T), np.nan)
+    cents = mesh.V[mesh.T].mean(axis=1)
+    for r in gels:
+        sel = np.asarray(mesh.region) == r
+        if np.any(sel):
+            ratio[sel] = region_materials[r].stretch(cents[sel])
+    return ratio
+
+
+#: a default region seed (the pattern's centre) on an interface (within the mesher's snap tolerance, where
+#: meshing would fail) is moved to the first of SEED_DIRECTIONS points at SEED_STEP edges around the centre,
+#: SEED_CLEARANCE edges or more off every curve, that gives a valid partition
+SEED_CLEARANCE = 0.5
+SEED_STEP = 2.0
+SEED_DIRECTIONS = 12
+
+
+def _user_names(message: str, names) -> str:
+    """The mesher's message in the scene's terms: ``seeds[i]`` -> ``regions.<pattern>``, ``curves[j]`` ->
+    ``interfaces[j]``."""
+    import re
+
+    message = re.sub(r"seeds\[(\d+)\]", lambda m: f"regions.{names[int(m.group(1))]}", message)
+    return re.sub(r"curves\[(\d+)\]", lambda m: f"interfaces[{m.group(1)}]", message)
+
+
+def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnings: List[str]):
+    """The conforming mesh with one region seed per pattern.  A seed the scene does not give (``regions:``)
+    is the pattern's centre; where that lies on an interface (an interface through the centre) it is moved
+    to a point near the centre off the curves, on the side that makes a valid partition (tried in turn),
+    and a warning says where.  Mesher messages name the scene's keys."""
+    from morphsim.geometry.mesh import SNAP, conforming_mesh
+    from morphsim.geometry.polyline import closest_on_polyline
+
+    seeds = [np.asarray(scene.regions[n], dtype=float) for n in names]
+    given = set(scene.raw.get("regions") or {}) if scene.raw is not None else set(names)
+
+    def on_curve(p, tol):
+        return [j for j, c in enumerate(curves) if closest_on_polyline(p[None], c, radius=tol)[0][0] <= tol]
+
+    def build(sd):
+        mesh = conforming_mesh(domain, scene.edge, curves=curves, seeds=sd, min_angle=scene.min_angle, points=centers)
+        if np.any(mesh.region < 0):
+            bad = mesh.V[mesh.T[mesh.region < 0]].mean(axis=1)[0]
+            raise SceneError(f"regions: {int(np.sum(mesh.region < 0))} triangles (e.g. near {np.round(bad, 3).tolist()}) "
+                             "are reached by no region seed; add a seed under regions: for the pattern that fills them")
+        return mesh
+
+    for i, n in enumerate(names):
+        hit = on_curve(seeds[i], SNAP * scene.edge) if n not in given else []
+        if not hit:
+            continue
+        c = seeds[i]
+        ang = 2 * np.pi * (np.arange(SEED_DIRECTIONS) + 0.5) / SEED_DIRECTIONS
+        cands = c + SEED_STEP * scene.edge * np.stack([np.cos(ang), np.sin(ang)], -1)
+        cands = [q for q in cands if domain.contains(q[None])[0] and not on_curve(q, SEED_CLEARANCE * scene.edge)]
+        for q in cands:
+            trial = list(seeds)
+            trial[i] = q
+            try:
+                build(trial)
+            except (ValueError, SceneError):
+                continue
+            seeds[i] = q
+            warnings.append(f"regions.{n}: pattern {n}'s centre {np.round(c, 4).tolist()} lies on interfaces"
+                            f"{hit}; its region seed was moved to {np.round(q, 4).tolist()} (set regions.{n} to choose)")
+            break
+        else:
+            raise SceneError(f"regions.{n}: pattern {n}'s centre {np.round(c, 4).tolist()}, its default region seed, "
+                             f"lies on interfaces{hit} and no point near it separates the regions; give regions: "
+                             f"{{{n}: [x, y]}}, a point inside {n}'s region")
+    try:
+        return build(seeds)
+    except ValueError as exc:
+        raise SceneError(f"mesh: {_user_names(str(exc), names)}") from None
+
+
+# Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in
+# the stability suite (lambda_par = 0.3); neo-Hookean stretching relaxes it (docs/stability.md).
+SPRINGS_MIN_RATIO = 0.6
+
+
+def assembly_warnings(scene: Scene, model) -> List[str]:
+    """Advice on a set-up that is valid but known to be risky."""
+    out = []
+    ratio = float(np.min(model.rest1 / model.rest0))
+    if scene.model["stretch"] == "springs" and ratio < SPRINGS_MIN_RATIO:
+        out.append(f"programmed edges shrink to {ratio:.2f} of their reference length (< {SPRINGS_MIN_RATIO}); "
+                   "spring stretching tends to crumple at such contraction, consider model.stretch: neo_hookean")
+    return out
+
+
+def scene_initial_shape(asm: Assembly) -> np.ndarray:
+    """The scene's symmetry-breaking start: a bump per pattern centre inside the domain, signed by
+    ``buckle`` (up = +z)."""
+    cs = [(c, 1.0 if asm.scene.patterns[n].buckle == "up" else -1.0)
+          for n, c in centres_inside(asm.patterns, asm.names, asm.domain)]
+    size = float(np.max(np.ptp(asm.mesh.V, axis=0)))
+    sv = asm.scene.solver
+    return initial_shape(asm.mesh.V, cs, size, sv["initial_amplitude"], sv["initial_width"])

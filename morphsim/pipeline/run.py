@@ -1,0 +1,251 @@
+"""Run a scene end to end: assemble, relax (on a coarse mesh first where ``solver.coarse`` says so), observe,
+write the outputs.  Orchestration only: the physics is in the modules it calls, the outputs' content in
+:mod:`morphsim.io.output`.
+
+Used by the command line and by the tests; everything a script needs is here, the CLI only parses
+arguments.  Outputs are written even when the run stops early (blow-up, Ctrl-C, step limit).
+"""
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from morphsim.pipeline.assemble import Assembly, assemble, scene_initial_shape
+from morphsim.scene.parse import Scene
+
+__all__ = ["run_scene", "RunResult", "make_backend"]
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    assembly: Assembly
+    x: np.ndarray
+    solve: object
+    out_dir: str
+
+
+def make_backend(model, solver: dict, log: Optional[Callable[[str], None]] = None, note: str = ""):
+    """``(backend, set-up seconds)``: the kernels of ``solver.backend`` for ``model``; ``log`` gets a line
+    saying which (with ``note`` appended)."""
+    from morphsim.sim.backends import load_backend
+
+    cls = load_backend(solver["backend"])
+    t = time.perf_counter()
+    be = cls(model, device=solver["device"], precision=solver["precision"], threads=solver["threads"])
+    setup_s = time.perf_counter() - t
+    if log is not None:
+        log(f"backend: {be.name} on {be.device}, {be.precision} (set-up {setup_s:.2f} s){note}")
+    return be, setup_s
+
+
+def _write_state(asm: Assembly, x: np.ndarray, s: float, path: Optional[str]):
+    """``(evaluation, stretch energies, bend energies)`` of the state ``x`` at actuation ``s`` (NaN strains
+    for a state that cannot be evaluated, e.g. crumpled), written to the VTU ``path`` unless None."""
+    from morphsim.io.output import cell_fields, failed_evaluation, write_vtu
+    from morphsim.sim.terms.assembly import per_triangle_energies
+
+    model = asm.model
+    try:
+        ev = asm.evaluate(x, s)
+    except ValueError:
+        ev = failed_evaluation(model.n_triangles)
+    es, eb = per_triangle_energies(model, x, s)
+    if path is not None:
+        write_vtu(path, x, model.X, model.T, cell_fields(asm, ev, es, eb, s))
+    return ev, es, eb
+
+
+class _Watch:
+    """Observers and the progress display of one mesh level: the recording's frames on ``asm``'s mesh
+    and the strain p95 of each displayed frame (evaluated once when both need it)."""
+
+    def __init__(self, asm: Assembly, recorder, progress: Optional[Callable], energies: Optional[Callable],
+                 step0: int = 0, t0: float = 0.0):
+        self.asm, self.recorder, self._progress, self.energies = asm, recorder, progress, energies
+        self._last = (None, float("nan"))             # (step, strain p95) of the last evaluated frame
+        self.step0, self.t0 = step0, t0               # frames of a later stage go on from the earlier ones
+
+    def _p95(self, fr, ev=None) -> float:
+        if self._last[0] != fr.step:
+            ev = ev or self.asm.evaluate(fr.x, fr.s)
+            self._last = (fr.step, ev["summary"]["outside"]["p95"])
+        return self._last[1]
+
+    def observe(self, fr):
+        ev = self.asm.evaluate(fr.x, fr.s)
+        self._p95(fr, ev)
+        # Newton frames carry their energies (the backend holds another state during the finish)
+        se, be = fr.energies if fr.energies is not None else self.energies(fr.s)
+        summ = ev["summary"]["outside"]
+        self.recorder.log_frame(self.step0 + fr.step, self.t0 + fr.time, fr.x, ev["strain"],
+                                {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
+                                 "bend_energy": be, "strain_rms": summ["rms"], "strain_p95": summ["p95"], "s": fr.s,
+                                 "phase": 1.0 if fr.phase == "newton" else 0.0},
+                                self.asm.interface_curves_3d(fr.x))
+
+    @property
+    def observers(self) -> list:
+        return [self.observe] if self.recorder is not None else []
+
+    @property
+    def progress(self) -> Optional[Callable]:
+        """The solver's progress callback: ``progress(frame, strain_p95)`` of the caller."""
+        if self._progress is None:
+            return None
+        return lambda fr: self._progress(fr, self._p95(fr))
+
+
+def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, log):
+    """Ramp and Newton on a mesh of edge ``edge_c`` (:mod:`morphsim.pipeline.coarse`), then Newton on ``asm``'s mesh
+    from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
+    level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
+    then runs the single-level path)."""
+    from morphsim.pipeline.coarse import CARRIED_MAX_ITER, carry_shape, coarse_scene
+    from morphsim.solvers.relax import SolveResult, finish_only, solve
+
+    t = time.perf_counter()
+    asm_c = assemble(coarse_scene(scene, edge_c))
+    mc = asm_c.model
+    log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
+        f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
+    backend, setup_s = make_backend(mc, scene.solver, log)
+    if recorder is not None:
+        recorder.set_mesh(mc.T)
+    watch = _Watch(asm_c, recorder, progress, backend.energies)
+    rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"],
+               observers=watch.observers, progress=watch.progress)
+    if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
+        rc.x = carry_shape(mc, rc.x, asm.model)[0]
+        rc.phases["dynamic"]["mesh"] = "coarse"
+        return rc, backend, setup_s, ""
+    if not rc.converged:
+        return None, backend, setup_s, (f"the ramp on the coarse mesh (edge {edge_c:g}) stopped ({rc.reason}: "
+                                        f"{rc.message}); ramped again on the scene's mesh")
+    x0, outside = carry_shape(mc, rc.x, asm.model)
+    coarse_s = time.perf_counter() - t
+    if recorder is not None:
+        recorder.set_mesh(asm.model.T)
+    last = rc.steps + rc.phases.get("newton", {}).get("iterations", 0)
+    watch = _Watch(asm, recorder, progress, None)
+    local = dict(scene.solver, finish_max_iter=min(scene.solver["finish_max_iter"], CARRIED_MAX_ITER))
+    rf = finish_only(asm.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
+                     t0=rc.time)
+    if not rf.converged and rf.reason != "interrupted":
+        return None, backend, setup_s, (f"Newton on the scene's mesh from the coarse mesh's shape stopped "
+                                        f"({rf.reason}: {rf.message}); ramped again on the scene's mesh")
+    phases = {"dynamic": dict(rc.phases["dynamic"], mesh="coarse"),
+              "coarse_newton": rc.phases.get("newton"),
+              "newton": rf.phases["newton"],
+              "coarse": {"edge": edge_c, "vertices": mc.n_vertices, "triangles": mc.n_triangles,
+                         "wall_s": coarse_s, "setup_s": setup_s, "extrapolated_vertices": outside}}
+    result = SolveResult(x=rf.x, v=rf.v, steps=rc.steps, time=rc.time, converged=rf.converged, reason=rf.reason,
+                         residual=rf.residual, kinetic=0.0, dt_stable=rc.dt_stable, wall_s=rc.wall_s + rf.wall_s,
+                         ramp_steps=rc.ramp_steps, rescue=rc.rescue, message=rf.message, history=rc.history,
+                         phases=phases, energy_history=rf.energy_history)
+    return result, backend, setup_s, ""
+
+
+def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_dir: str):
+    """The staged actuation ``scene.actuation = [s_1, s_2, ...]``: ramp from the previous level to the next
+    and relax there (dynamics, then the Newton finish at that level), writing ``final_<s>.vtu`` at each.
+    Stops at the first stage that does not reach an equilibrium.  Returns ``(last result, backend, set-up
+    seconds, per-stage records)``."""
+    from morphsim.solvers.relax import solve
+
+    model = asm.model
+    backend, setup_s = make_backend(model, scene.solver, log, f"; staged actuation {list(scene.actuation)}")
+    x, s_prev, step0, t0 = x_start, 0.0, 0, 0.0
+    stages, result = [], None
+    for s_k in scene.actuation:
+        watch = _Watch(asm, recorder, progress, backend.energies, step0=step0, t0=t0)
+        result = solve(backend, model, scene.solver, x, every=scene.output["every"], observers=watch.observers,
+                       progress=watch.progress, s_range=(s_prev, s_k))
+        x = result.x
+        ev, es, eb = _write_state(asm, x, s_k, os.path.join(out_dir, f"final_{s_k:g}.vtu") if scene.output["vtu"]
+                                  else None)
+        nw = result.phases.get("newton") or {}
+        stages.append({"s": s_k, "converged": bool(result.converged), "reason": result.reason,
+                       "dynamic_steps": result.steps, "newton_iterations": nw.get("iterations", 0),
+                       "residual": result.residual, "stretch_energy": float(np.sum(es)), "bend_energy": float(np.sum(eb)),
+                       "strain": ev["summary"], "vtu": f"final_{s_k:g}.vtu" if scene.output["vtu"] else None})
+        log(f"stage s = {s_k:g}: {'converged' if result.converged else result.reason}, residual {result.residual:.3g}, "
+            f"strain p95 {ev['summary']['outside'].get('p95', float('nan')):.3g}")
+        step0 += result.steps + nw.get("iterations", 0)
+        t0 += result.time
+        s_prev = s_k
+        if not result.converged:
+            break
+    return result, backend, setup_s, stages
+
+
+def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
+              progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
+              asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
+    """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``;
+    ``x0`` starts from an actuated shape on ``asm``'s mesh (no coarse ramp)."""
+    from morphsim.pipeline.coarse import coarse_edge, ramp_fits
+    from morphsim.io.output import run_summary, write_summary
+    from morphsim.solvers.relax import solve
+
+    out_dir = out_dir or scene.output["dir"]
+    record = scene.output["record"] if record is None else record
+    t_all = time.perf_counter()
+    if asm is None:
+        asm = assemble(scene)
+    model = asm.model
+    log(f"mesh: {model.n_vertices} vertices, {model.n_triangles} triangles, {len(asm.interfaces)} interfaces"
+        f" (trace {asm.timings['trace_s']:.2f} s, mesh {asm.timings['mesh_s']:.2f} s, "
+        f"model {asm.timings['model_s']:.2f} s)")
+    for w in asm.warnings:
+        log(f"warning: {w}")
+
+    os.makedirs(out_dir, exist_ok=True)
+    recorder = None
+    if record:
+        from morphsim.io.record import Recorder
+
+        recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T)
+    x_start = scene_initial_shape(asm) if x0 is None else x0
+    # a staged actuation ramps on the scene's mesh (the coarse start ends at s = 1)
+    edge_c = coarse_edge(scene, model.n_triangles) if x0 is None and len(scene.actuation) == 1 else None
+    if edge_c is not None and not ramp_fits(scene.solver, model):
+        edge_c = None
+
+    result = backend = fine_backend = None
+    compile_s, note, stages = 0.0, "", None
+    try:
+        if edge_c is not None:
+            result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log)
+            if note:
+                log(note)
+                if recorder is not None:
+                    recorder.set_mesh(model.T)
+        if result is None and len(scene.actuation) > 1:
+            result, backend, compile_s, stages = _staged(scene, asm, x_start, recorder, progress, log, out_dir)
+            fine_backend = backend
+        elif result is None:
+            backend, compile_s = make_backend(model, scene.solver, log)
+            fine_backend = backend
+            watch = _Watch(asm, recorder, progress, backend.energies)
+            result = solve(backend, model, scene.solver, x_start, every=scene.output["every"],
+                           observers=watch.observers, progress=watch.progress)
+            if note:
+                result.message = f"{note}. {result.message}".strip()
+    finally:
+        x = result.x if result is not None else fine_backend.get_state()[0] if fine_backend is not None else x_start
+        # written even when the run stopped early (a crumpled state gets NaN strains)
+        ev, es, eb = _write_state(asm, x, scene.actuation[-1],
+                                  os.path.join(out_dir, "final.vtu") if scene.output["vtu"] else None)
+        summary = run_summary(scene, asm, backend, result, ev, np.sum(es), np.sum(eb), time.perf_counter() - t_all,
+                              compile_s)
+        if stages is not None:
+            summary["stages"] = stages
+        write_summary(os.path.join(out_dir, "summary.json"), summary)
+        if recorder is not None:
+            recorder.close()
+    return RunResult(summary=summary, assembly=asm, x=x, solve=result, out_dir=out_dir)

@@ -1,0 +1,180 @@
+"""The discrete shell as plain arrays (no framework imports): masses, springs/triangles, hinges, stiffnesses.
+
+Energy (the one definition every backend and ``morphsim/sim/reference.py`` implement), at actuation ``s`` in
+[0, 1], for current positions ``x`` (n, 3):
+
+* Rest lengths ``L(s) = (1 - s) rest0 + s rest1`` per triangle-edge, ``(m, 3)``.  Local edge ``k`` of
+  triangle ``t`` joins ``T[t, k]`` to ``T[t, (k + 1) % 3]``.
+* Stretching, ``stretch == "springs"``:
+  ``E_s = sum_t sum_k spring_c[t] / 2 * (l_tk / L_tk(s) - 1)^2`` with ``l_tk`` the current edge length and
+  ``spring_c = SPRING_C * mu * h * area_ref`` (``SPRING_C = 4`` matches the small-strain areal energy of
+  the incompressible neo-Hookean membrane under an isotropic stretch: ``6 mu h eps^2`` per unit area).
+* Stretching, ``stretch == "neo_hookean"`` (supplement section 2):
+  ``E_s = sum_t mu h area_ref[t] / 2 * (tr(g abar^-1) + 1 / det(g abar^-1) - 3)`` where
+  ``g = F^T F``, ``F = [x1 - x0, x2 - x0] @ Dinv[t]`` (3 x 2) and ``abar(s)`` is the metric of the
+  triangle's rest lengths: ``(abar11, abar12, abar22) = len2metric[t] @ L(s)^2``.
+* Bending, hinges on interior edges, flat rest angle:
+  ``E_b = sum_e w_e(s) * theta_e^2`` with ``w_e(s) = (1 - s) hinge_w0 + s hinge_w1`` and ``theta_e`` the
+  signed dihedral angle (see ``hinge_angle`` in ``morphsim/sim/reference.py``).  ``hinge_w = HINGE_C * mu *
+  h_A^3 * |e|^2 / (A_1 + A_2)`` with rest (actuated) edge length ``|e|``, rest areas ``A_i`` and the
+  actuated thickness ``h_A = h * area_ref / area_rest`` (volume conserved; a gel's ``h_A = lambda h``,
+  ``build_model(thickness_ratio=...)``), so that a cylinder of
+  curvature kappa has the plate energy ``mu h^3 kappa^2 / 6`` per unit area (D = mu h^3 / 3 for an
+  incompressible sheet) -- calibrated in ``tests/test_model.py``.
+
+Hinge ``e = (v0, v1, v2, v3)``: the edge ``v0 -> v1``; ``v2`` is the third vertex of the triangle
+``(v0, v1, v2)`` (anticlockwise in the reference plane) and ``v3`` of the triangle ``(v1, v0, v3)``.
+
+Gather maps (per-corner buffers summed per vertex, no atomics): the triangle corner buffer has
+``3 m`` entries (index ``3 t + k`` is vertex ``T[t, k]``), the hinge corner buffer ``4 H`` entries
+(index ``4 e + j`` is vertex ``hinges[e, j]``).  ``tri_ptr``/``tri_idx`` and ``hinge_ptr``/``hinge_idx``
+are CSR lists of those entries per vertex.
+
+Units: lengths in the scene unit, shear modulus ``mu`` and density ``rho`` default to 1.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+__all__ = ["Model", "build_model", "SPRING_C", "HINGE_C", "triangle_areas_from_lengths",
+           "metric_from_lengths_map"]
+
+SPRING_C = 4.0
+HINGE_C = 0.1455          # calibrated: cylinder bending energy = plate energy (tests/test_model.py)
+
+
+@dataclass
+class Model:
+    X: np.ndarray            # (n, 2) reference positions
+    T: np.ndarray            # (m, 3) int32 triangles, anticlockwise in the reference plane
+    rest0: np.ndarray        # (m, 3) reference edge lengths
+    rest1: np.ndarray        # (m, 3) programmed (actuated) edge lengths
+    area_ref: np.ndarray     # (m,) reference areas
+    Dinv: np.ndarray         # (m, 2, 2) inverse of [X1 - X0, X2 - X0]
+    len2metric: np.ndarray   # (m, 3, 3) squared lengths -> (a11, a12, a22)
+    hinges: np.ndarray       # (H, 4) int32
+    hinge_w0: np.ndarray     # (H,) bending weight at s = 0
+    hinge_w1: np.ndarray     # (H,) bending weight at s = 1
+    spring_c: np.ndarray     # (m,) spring coefficient per triangle
+    hinge_tris: np.ndarray   # (H, 2) the triangles (v0, v1, v2) and (v1, v0, v3) of each hinge
+    hinge_k0: np.ndarray     # (H,) local index of the hinge edge in its first triangle
+    mass: np.ndarray         # (n,) lumped masses
+    tri_ptr: np.ndarray      # (n + 1,) int32
+    tri_idx: np.ndarray      # (3 m,) int32
+    hinge_ptr: np.ndarray    # (n + 1,) int32
+    hinge_idx: np.ndarray    # (4 H,) int32
+    thickness: float
+    mu: float = 1.0
+    density: float = 1.0
+    stretch: str = "springs"
+    edges: Optional[np.ndarray] = None   # (E, 2) unique edges (for analysis/plots)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.X)
+
+    @property
+    def n_triangles(self) -> int:
+        return len(self.T)
+
+    def rest_lengths(self, s: float) -> np.ndarray:
+        return (1.0 - s) * self.rest0 + s * self.rest1
+
+    def hinge_weights(self, s: float) -> np.ndarray:
+        return (1.0 - s) * self.hinge_w0 + s * self.hinge_w1
+
+    def programmed_metric(self, s: float = 1.0) -> np.ndarray:
+        """Each triangle's programmed metric at actuation ``s`` (m, 2, 2), from its rest lengths (reference
+        coordinates, dimensionless)."""
+        c = np.einsum("mij,mj->mi", self.len2metric, self.rest_lengths(s) ** 2)
+        return np.stack([np.stack([c[:, 0], c[:, 1]], -1), np.stack([c[:, 1], c[:, 2]], -1)], -2)
+
+
+def triangle_areas_from_lengths(L: np.ndarray) -> np.ndarray:
+    """Heron's formula, ``L`` (m, 3) -> (m,); a violated triangle inequality gives 0."""
+    a, b, c = L[:, 0], L[:, 1], L[:, 2]
+    q = (a + b + c) * (-a + b + c) * (a - b + c) * (a + b - c)
+    return 0.25 * np.sqrt(np.maximum(q, 0.0))
+
+
+def metric_from_lengths_map(X: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """Per triangle the 3x3 matrix M with ``(a11, a12, a22) = M @ (L0^2, L1^2, L2^2)``: the constant metric
+    (in reference coordinates) that gives the three edges ``e_k = X[T[k+1]] - X[T[k]]`` the lengths L_k."""
+    e = X[np.roll(T, -1, axis=1)] - X[T]                       # (m, 3, 2)
+    A = np.stack([e[..., 0] ** 2, 2 * e[..., 0] * e[..., 1], e[..., 1] ** 2], axis=-1)  # (m, 3, 3)
+    return np.linalg.inv(A)
+
+
+def _csr(values: np.ndarray, n: int):
+    order = np.argsort(values, kind="stable")
+    counts = np.bincount(values, minlength=n)
+    ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+    return ptr, order.astype(np.int32)
+
+
+def _hinges(T: np.ndarray):
+    m = len(T)
+    a = T.reshape(-1)
+    b = np.roll(T, -1, axis=1).reshape(-1)
+    c = np.roll(T, -2, axis=1).reshape(-1)          # opposite vertex of local edge k
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    key = lo.astype(np.int64) * (int(T.max()) + 1) + hi
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    same = np.nonzero(ks[1:] == ks[:-1])[0]
+    i1, i2 = order[same], order[same + 1]
+    hinges = np.stack([a[i1], b[i1], c[i1], c[i2]], axis=1).astype(np.int32)
+    tris = np.stack([i1 // 3, i2 // 3], axis=1)
+    uniq = np.unique(np.stack([lo, hi], 1), axis=0)
+    return hinges, tris, uniq
+
+
+def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: float, mu: float = 1.0,
+                density: float = 1.0, stretch: str = "springs", thickness_ratio: Optional[np.ndarray] = None) -> Model:
+    """Assemble the model from a reference mesh and programmed edge lengths ``rest1`` (m, 3).
+
+    ``thickness_ratio`` (m,): the actuated over the reference thickness of each triangle (a gel's
+    ``lambda``); NaN entries, or None, conserve volume (``h_A = h * area_ref / area_rest``)."""
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    T = np.ascontiguousarray(T, dtype=np.int32)
+    rest1 = np.ascontiguousarray(rest1, dtype=np.float64)
+    if stretch not in ("springs", "neo_hookean"):
+        raise ValueError(f"stretch = {stretch!r}: allowed 'springs' or 'neo_hookean'")
+    n, m = len(X), len(T)
+    e = X[np.roll(T, -1, axis=1)] - X[T]
+    rest0 = np.linalg.norm(e, axis=-1)
+    D = np.stack([X[T[:, 1]] - X[T[:, 0]], X[T[:, 2]] - X[T[:, 0]]], axis=-1)   # columns
+    area_ref = 0.5 * (D[:, 0, 0] * D[:, 1, 1] - D[:, 0, 1] * D[:, 1, 0])
+    if np.any(area_ref <= 0):
+        raise ValueError("mesh: triangles must be anticlockwise with positive area")
+    Dinv = np.linalg.inv(D)
+    hinges, htris, edges = _hinges(T)
+    h = float(thickness)
+
+    t0 = htris[:, 0]
+    # the hinge edge is local edge k0 of its first triangle
+    k0 = np.argmax((T[t0] == hinges[:, 0:1]) & (np.roll(T[t0], -1, axis=1) == hinges[:, 1:2]), axis=1)
+
+    def weights(L, ratio=None):
+        A = triangle_areas_from_lengths(L)
+        hA = h * area_ref / np.maximum(A, 1e-300)
+        if ratio is not None:
+            hA = np.where(np.isnan(ratio), hA, h * ratio)
+        elen = L[t0, k0]
+        hAe = 0.5 * (hA[htris[:, 0]] + hA[htris[:, 1]])
+        return HINGE_C * mu * hAe ** 3 * elen ** 2 / (A[htris[:, 0]] + A[htris[:, 1]])
+
+    mass = np.bincount(T.reshape(-1), weights=np.repeat(density * h * area_ref / 3.0, 3), minlength=n)
+    tri_ptr, tri_idx = _csr(T.reshape(-1), n)
+    hinge_ptr, hinge_idx = _csr(hinges.reshape(-1), n)
+    return Model(X=X, T=T, rest0=rest0, rest1=rest1, area_ref=area_ref, Dinv=Dinv,
+                 len2metric=metric_from_lengths_map(X, T), hinges=hinges,
+                 hinge_w0=weights(rest0), hinge_w1=weights(rest1, None if thickness_ratio is None else
+                                                           np.asarray(thickness_ratio, dtype=np.float64)),
+                 spring_c=SPRING_C * mu * h * area_ref, hinge_tris=htris.astype(np.int32),
+                 hinge_k0=k0.astype(np.int32), mass=mass,
+                 tri_ptr=tri_ptr, tri_idx=tri_idx, hinge_ptr=hinge_ptr, hinge_idx=hinge_idx,
+                 thickness=h, mu=mu, density=density, stretch=stretch, edges=edges)

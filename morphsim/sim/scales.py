@@ -1,0 +1,70 @@
+"""Scales of a model: force and energy units, the stable explicit step (Gershgorin bound over the terms),
+the slowest bending frequency, sliver aspect ratios.  Units: the scene's length, mu, density."""
+from __future__ import annotations
+import math
+import numpy as np
+from morphsim.sim.model import Model
+
+
+def _vertex_stiffness(model: Model, L: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Gershgorin row sums of the stiffness per vertex for rest lengths ``L`` and hinge weights ``w``: the
+    sum of the terms' ``stiffness_rows`` (``morphsim/terms``)."""
+    from morphsim.sim import terms
+    return sum(t.stiffness_rows(model, L, w) for t in terms.active(model))
+
+
+def state_dt(model: Model, x: np.ndarray, s: float) -> float:
+    """``2 / omega_max`` of the Gershgorin bound at the current positions: terms whose stiffness depends on
+    the state beyond their rest bound (the neo-Hookean membrane under compression) give their
+    ``state_stiffness_rows``, the others their rest ``stiffness_rows``; ``inf`` when no term depends on it."""
+    from morphsim.sim import terms
+    active = terms.active(model)
+    if not any(hasattr(t, "state_stiffness_rows") for t in active):
+        return math.inf
+    L, w = model.rest_lengths(s), model.hinge_weights(s)
+    row = sum(t.state_stiffness_rows(model, x, s) if hasattr(t, "state_stiffness_rows")
+              else t.stiffness_rows(model, L, w) for t in active)
+    return 2.0 / math.sqrt(float(np.max(row / model.mass)))
+
+
+def stable_dt(model: Model) -> float:
+    """Estimated critical time step ``2 / omega_max`` of the undamped explicit scheme (Gershgorin bound),
+    the smaller of the values at s = 0 and s = 1."""
+    best = math.inf
+    for s in (0.0, 1.0):
+        row = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s))
+        lam = float(np.max(row / model.mass))
+        best = min(best, 2.0 / math.sqrt(lam))
+    return best
+
+
+def scales(model: Model) -> dict:
+    """Force and energy scales used by the convergence test."""
+    edge = float(np.mean(model.rest0))
+    area = float(np.sum(model.area_ref))
+    f0 = model.mu * model.thickness * edge
+    e0 = model.mu * model.thickness * area
+    return {"edge": edge, "area": area, "force": f0, "energy": e0}
+
+
+def bending_omega(model: Model) -> float:
+    """Angular frequency of the slowest bending mode of a free plate of the domain's size (wavelength
+    sqrt(area)): ``omega = sqrt(D / (rho h)) k^2`` with ``D / (rho h) = mu h^2 / (3 rho)``."""
+    size = float(np.sqrt(np.sum(model.area_ref)))
+    c = math.sqrt(model.mu * model.thickness ** 2 / (3 * model.density))   # sqrt(D / (rho h))
+    return c * (2 * math.pi / size) ** 2
+
+
+def bending_period(model: Model) -> float:
+    """Period (model time units) of the slowest bending mode, ``2 pi / omega``."""
+    return 2 * math.pi / bending_omega(model)
+
+
+def sliver_aspects(model: Model) -> tuple:
+    """``(programmed, flat)``: the largest longest-edge / height ratio of the triangles at s = 1 and s = 0."""
+    from morphsim.sim.model import triangle_areas_from_lengths
+
+    def aspect(L):
+        return float(np.max(np.max(L, axis=1) ** 2 / (2.0 * np.maximum(triangle_areas_from_lengths(L), 1e-300))))
+
+    return aspect(model.rest_lengths(1.0)), aspect(model.rest_lengths(0.0))

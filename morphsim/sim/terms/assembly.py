@@ -1,0 +1,123 @@
+"""Sums of the energy terms over a model: total energy, gradient (n, 3) and the sparse Hessian.
+
+The Hessian's sparsity pattern is fixed by the mesh, so :class:`HessianPattern` computes once where each
+element entry lands in the CSR data array; assembling is then one ``bincount`` per call.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from morphsim.sim.terms import active
+
+__all__ = ["energy", "element_energies", "per_triangle_energies", "gradient", "HessianPattern"]
+
+
+def _name(term) -> str:
+    return term.__name__.rsplit(".", 1)[-1]
+
+
+def element_energies(model, x, s):
+    """``{term name: per-element energies}`` for the terms the model uses."""
+    return {_name(t): t.energy(model, x, s) for t in active(model)}
+
+
+def per_triangle_energies(model, x, s):
+    """``(stretch (m,), bend (m,))`` per triangle: the membrane terms' own per-triangle energies, and each
+    hinge's bending energy split half to each of its two triangles (``model.hinge_tris``)."""
+    stretch = np.zeros(model.n_triangles)
+    bend = np.zeros(model.n_triangles)
+    for name, e in element_energies(model, x, s).items():
+        if name == "hinge":
+            bend += np.bincount(model.hinge_tris.reshape(-1), weights=np.repeat(0.5 * e, 2),
+                                minlength=model.n_triangles)
+        else:
+            stretch += e
+    return stretch, bend
+
+
+def energy(model, x, s) -> float:
+    return float(sum(np.sum(e) for e in element_energies(model, x, s).values()))
+
+
+def gradient(model, x, s) -> np.ndarray:
+    """(n, 3) ``dE/dx`` (the force is its negative)."""
+    g = np.zeros((model.n_vertices, 3))
+    for t in active(model):
+        el = t.elements(model)
+        gr = t.gradient(model, x, s)
+        for d in range(3):
+            g[:, d] += np.bincount(el.reshape(-1), weights=gr[..., d].reshape(-1), minlength=model.n_vertices)
+    return g
+
+
+class HessianPattern:
+    """The CSR pattern of the assembled Hessian (3n x 3n, dof ``3 i + d``) of ``model``'s terms."""
+
+    def __init__(self, model):
+        self.model = model
+        self.terms = active(model)
+        n = model.n_vertices
+        n3 = 3 * n
+        # vertex pairs of every element entry block, then the unique blocks (9 dof entries each)
+        pairs = []
+        for t in self.terms:
+            el = t.elements(model).astype(np.int64)
+            pairs.append((el[:, :, None] * n + el[:, None, :]).reshape(-1))        # (k c c) in (a, b) order
+        key = np.concatenate(pairs)
+        ublocks, bslot = np.unique(key, return_inverse=True)
+        bi, bj = ublocks // n, ublocks % n
+        nb = len(ublocks)
+        # CSR over dofs: row 3 bi + d holds blocks of row bi, sorted by bj, three entries per block
+        counts = np.bincount(bi, minlength=n)                     # blocks per vertex row
+        bptr = np.concatenate([[0], np.cumsum(counts)])
+        pos_in_row = np.arange(nb) - bptr[bi]                     # block rank inside its row (bj sorted)
+        row_len = 3 * counts
+        self.indptr = np.concatenate([[0], np.cumsum(np.repeat(row_len, 3))]).astype(np.int32)
+        # slot of entry (block b, d, e): row 3 bi + d, column 3 bj + e
+        d = np.arange(3)[None, :, None]
+        e = np.arange(3)[None, None, :]
+        entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1)
+        self.indices = np.empty(9 * nb, np.int32)
+        self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
+        # element entries (k, c, 3, c, 3) -> slots
+        slots, off = [], 0
+        self.offsets = {}                                         # term name -> start of its entries in slot
+        for t in self.terms:
+            self.offsets[_name(t)] = sum(len(q) for q in slots)
+            el = t.elements(model)
+            k, c = el.shape
+            b = bslot[off:off + k * c * c].reshape(k, c, c)
+            off += k * c * c
+            sl = entry.reshape(nb, 3, 3)[b]                      # (k, c, c, 3, 3): (a, b, d, e)
+            slots.append(np.transpose(sl, (0, 1, 3, 2, 4)).reshape(-1))          # (a, d, b, e)
+        self.slot = np.concatenate(slots)
+        self.diag = self._diag(bi, bj, bptr)                      # slot of dof (3 i + d, 3 i + d)
+        self.n3 = n3
+        self._kernels = None
+
+    def _diag(self, bi, bj, bptr):
+        sel = np.nonzero(bi == bj)[0]                             # one diagonal block per vertex, rows in order
+        i = bi[sel]
+        dd = np.arange(3)
+        return (self.indptr[3 * i[:, None] + dd] + 3 * (sel - bptr[i])[:, None] + dd).reshape(-1)
+
+    def data(self, x, s, project=True, compiled=False) -> np.ndarray:
+        """CSR values of the summed element Hessians at ``x`` (projected per element when asked).
+        ``compiled``: the springs and hinge Hessians from the Warp kernels of :mod:`.compiled` (same
+        formulas; exact Hessians only), the other terms from NumPy."""
+        from morphsim.sim.terms import compiled as cmp
+        out = np.zeros(len(self.indices))
+        for t in self.terms:
+            if compiled and not project and cmp.available(_name(t)):
+                if self._kernels is None:
+                    self._kernels = cmp.HessianKernels(self.model, self.slot, self.offsets)
+                self._kernels.add(_name(t), x, s, out)
+            else:
+                a = self.offsets[_name(t)]
+                vals = t.hessian(self.model, x, s, project=project).reshape(-1)
+                out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+        return out
+
+    def matrix(self, data) -> sp.csr_matrix:
+        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n3, self.n3))

@@ -1,0 +1,200 @@
+"""Compiled (NVIDIA Warp, float64, CPU) element Hessians of the springs and the hinges, scattered straight
+into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
+
+The NumPy functions in ``springs.py`` and ``hinge.py`` are the definition and the test oracle (checked
+against finite differences in ``tests/test_terms.py``); these kernels are the same formulas, block by
+block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
+Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
+``tools/finish_benchmark.py`` / README).  ``tests/test_finish.py`` compares both assemblies entry by entry.
+
+* Springs (per triangle edge ``k``: ``T[k] -> T[k+1]``): ``K = c / L^2 u u^T + c (l / L - 1) / (L l)
+  (I - u u^T)`` placed as ``[[K, -K], [-K, K]]`` on the edge's corners.
+* Hinges: ``2 w (grad theta grad theta^T + theta Hess theta)``.  Pass 1 (one thread per hinge and
+  corner ``c``) writes the four 3 x 3 Jacobian blocks ``d g_i / d x_c`` of the angle gradient
+  (``hinge.angle_hessian``'s term-by-term derivation); pass 2 (one thread per block ``(i, c)``)
+  symmetrises them, adds the Gauss-Newton part and scatters.
+
+Warp's CPU backend runs a kernel on one thread, so the scatter's ``atomic_add`` is a plain, ordered add
+(deterministic).  The neo-Hookean membrane has no kernel here (its NumPy Hessian is used).
+"""
+# no ``from __future__ import annotations``: Warp evaluates the annotations
+from typing import Any
+
+import numpy as np
+
+__all__ = ["available", "HessianKernels"]
+
+_K = {}
+
+
+def available(term_name: str) -> bool:
+    return term_name in ("springs", "hinge")
+
+
+def _build():
+    if _K:
+        return _K
+    from kernels.quiet import init_warp
+
+    wp = init_warp()
+    module = "morphsim_terms_hessian_f64"
+    wp.set_module_options({"enable_backward": False}, module)
+    f64 = wp.float64
+    vec3 = wp.types.vector(3, f64)
+    mat33 = wp.types.matrix((3, 3), f64)
+    func = wp.func(module=module)
+    kernel = wp.kernel(module=module)
+
+    @func
+    def add_block(data: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), base: int, stride: int,
+                  B: mat33, sign: f64):
+        # entries (d, e) of a block sit at slot[base + d * stride + e]
+        for d in range(3):
+            for e in range(3):
+                wp.atomic_add(data, slot[base + d * stride + e], sign * B[d, e])
+
+    @kernel
+    def springs_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), L: wp.array2d(dtype=f64),
+                        spring_c: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
+                        data: wp.array(dtype=f64)):
+        t, k = wp.tid()
+        a = k
+        b = (k + 1) % 3
+        ev = x[T[t][b]] - x[T[t][a]]
+        l = wp.length(ev)
+        u = ev / l
+        Lk = L[t, k]
+        c = spring_c[t]
+        axial = c / (Lk * Lk)
+        trans = c * (l / Lk - f64(1.0)) / (Lk * l)
+        uu = wp.outer(u, u)
+        K = axial * uu + trans * (wp.identity(n=3, dtype=f64) - uu)
+        # element layout (t, corner a, d, corner b, e): 9 x 9, row stride 9
+        base = offset + t * 81
+        add_block(data, slot, base + (3 * a) * 9 + 3 * a, 9, K, f64(1.0))
+        add_block(data, slot, base + (3 * b) * 9 + 3 * b, 9, K, f64(1.0))
+        add_block(data, slot, base + (3 * a) * 9 + 3 * b, 9, K, f64(-1.0))
+        add_block(data, slot, base + (3 * b) * 9 + 3 * a, 9, K, f64(-1.0))
+
+    @func
+    def select4(c: int, v0: Any, v1: Any, v2: Any, v3: Any):
+        # the argument of corner c (one generic function for vectors and matrices)
+        r = v3
+        if c == 0:
+            r = v0
+        elif c == 1:
+            r = v1
+        elif c == 2:
+            r = v2
+        return r
+
+    @kernel
+    def hinge_jacobian(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
+                       jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta_out: wp.array(dtype=f64)):
+        # jac[h, i, c] = d g_i / d x_c (rows: components of g_i, columns: coordinates of x_c)
+        h, c = wp.tid()
+        q = hinges[h]
+        x0 = x[q[0]]
+        x1 = x[q[1]]
+        x2 = x[q[2]]
+        x3 = x[q[3]]
+        e = x1 - x0
+        le2 = wp.dot(e, e)
+        le = wp.sqrt(le2)
+        a = x2 - x0
+        b = x3 - x1
+        cc = x3 - x0
+        N1 = wp.cross(e, a)
+        N2 = wp.cross(x0 - x1, b)
+        n1sq = wp.dot(N1, N1)
+        n2sq = wp.dot(N2, N2)
+        g2 = -(le / n1sq) * N1
+        g3 = -(le / n2sq) * N2
+        a2 = wp.dot(a, e) / le2
+        a3 = wp.dot(cc, e) / le2
+        one = f64(1.0)
+        if c == 0:
+            theta_out[h] = wp.atan2(wp.dot(wp.cross(N1, N2), e) / le, wp.dot(N1, N2))
+            grad[h, 0] = -(one - a2) * g2 - (one - a3) * g3
+            grad[h, 1] = -a2 * g2 - a3 * g3
+            grad[h, 2] = g2
+            grad[h, 3] = g3
+        Se = wp.skew(e)
+        Sa = wp.skew(a)
+        Sb = wp.skew(b)
+        Z = mat33()
+        zv = vec3()
+        dN1 = select4(c, Sa - Se, -Sa, Se, Z)
+        dN2 = select4(c, -Sb, Sb + Se, Z, -Se)
+        ehat = e / le
+        dle = select4(c, -ehat, ehat, zv, zv)
+        I = wp.identity(n=3, dtype=f64)
+        P1 = (I - (f64(2.0) / n1sq) * wp.outer(N1, N1)) / n1sq
+        P2 = (I - (f64(2.0) / n2sq) * wp.outer(N2, N2)) / n2sq
+        u1 = N1 / n1sq
+        u2 = N2 / n2sq
+        dg2 = -wp.outer(u1, dle) - le * (P1 * dN1)
+        dg3 = -wp.outer(u2, dle) - le * (P2 * dN2)
+        inv = one / le2
+        da2 = select4(c, (-e - a) * inv + (f64(2.0) * a2 * inv) * e, a * inv - (f64(2.0) * a2 * inv) * e,
+                            e * inv, zv)
+        da3 = select4(c, (-e - cc) * inv + (f64(2.0) * a3 * inv) * e, cc * inv - (f64(2.0) * a3 * inv) * e,
+                            zv, e * inv)
+        jac[h, 0, c] = wp.outer(g2, da2) - (one - a2) * dg2 + wp.outer(g3, da3) - (one - a3) * dg3
+        jac[h, 1, c] = -wp.outer(g2, da2) - a2 * dg2 - wp.outer(g3, da3) - a3 * dg3
+        jac[h, 2, c] = dg2
+        jac[h, 3, c] = dg3
+
+    @kernel
+    def hinge_scatter(jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta: wp.array(dtype=f64),
+                      w: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
+                      data: wp.array(dtype=f64)):
+        h, i, c = wp.tid()
+        th = theta[h]
+        B = f64(2.0) * w[h] * (wp.outer(grad[h, i], grad[h, c])
+                               + (f64(0.5) * th) * (jac[h, i, c] + wp.transpose(jac[h, c, i])))
+        # element layout (h, corner i, d, corner c, e): 12 x 12, row stride 12
+        add_block(data, slot, offset + h * 144 + (3 * i) * 12 + 3 * c, 12, B, f64(1.0))
+
+    _K.update(wp=wp, vec3=vec3, mat33=mat33, springs=springs_hessian, jac=hinge_jacobian, scatter=hinge_scatter)
+    return _K
+
+
+class HessianKernels:
+    """Per-model Warp arrays and the compiled assembly of the springs and hinge Hessians (CPU, float64).
+
+    ``add(name, x, s, data)`` adds term ``name``'s summed element Hessians at ``x`` into the CSR values
+    ``data`` (NumPy, float64, modified in place); ``slots`` is the term's slice of the pattern's element
+    slot array (element entries in ``(k, a, d, b, e)`` order)."""
+
+    def __init__(self, model, slot: np.ndarray, offsets: dict):
+        K = _build()
+        wp = K["wp"]
+        self.K, self.wp, self.model, self.offsets = K, wp, model, offsets
+        self.dev = "cpu"
+        self.slot = wp.array(slot.astype(np.int32), dtype=wp.int32, device=self.dev)
+        self.T = wp.array(model.T.astype(np.int32), dtype=wp.vec3i, device=self.dev)
+        self.hinges = wp.array(model.hinges.astype(np.int32), dtype=wp.vec4i, device=self.dev)
+        nh = len(model.hinges)
+        self.jac = wp.zeros((nh, 4, 4), dtype=K["mat33"], device=self.dev)
+        self.grad = wp.zeros((nh, 4), dtype=K["vec3"], device=self.dev)
+        self.theta = wp.zeros(nh, dtype=wp.float64, device=self.dev)
+
+    def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray) -> None:
+        wp, K, m = self.wp, self.K, self.model
+        xa = wp.array(np.ascontiguousarray(x, dtype=np.float64), dtype=K["vec3"], device=self.dev)
+        out = wp.array(data, dtype=wp.float64, device=self.dev, copy=False)     # aliases data on the CPU
+        if name == "springs":
+            L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
+            c = wp.array(np.ascontiguousarray(m.spring_c, dtype=np.float64), dtype=wp.float64, device=self.dev)
+            wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.slot, self.offsets[name], out],
+                      device=self.dev)
+        elif name == "hinge":
+            nh = len(m.hinges)
+            w = wp.array(np.ascontiguousarray(m.hinge_weights(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
+            wp.launch(K["jac"], dim=(nh, 4), inputs=[xa, self.hinges, self.jac, self.grad, self.theta], device=self.dev)
+            wp.launch(K["scatter"], dim=(nh, 4, 4),
+                      inputs=[self.jac, self.grad, self.theta, w, self.slot, self.offsets[name], out], device=self.dev)
+        else:
+            raise ValueError(f"no compiled Hessian for term {name!r}")
+        wp.synchronize_device(self.dev)

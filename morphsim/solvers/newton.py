@@ -1,0 +1,316 @@
+"""The finish: a shifted (Levenberg-Marquardt / trust-region) Newton method on the discrete energy of
+``morphsim/sim/model.py``.
+
+Dynamic relaxation (``solver.py``) carries the sheet from flat to actuated and picks the branch; near
+equilibrium it creeps along the soft, nearly isometric modes (bending costs ~h^3, so an explicit scheme
+needs ~sqrt(condition number) steps).  This module finishes from there with second-order steps on the
+same energy (the terms of :mod:`morphsim.sim.terms`):
+
+* **Step.**  ``(H + lam M) d = -g`` with ``H`` the full (exact, unprojected) Hessian, the sum of the element
+  Hessians on a fixed CSR pattern, ``M`` the lumped masses per dof and ``lam`` a shift in units of the
+  slowest bending mode's ``omega_b^2``.  The shift removes the six rigid motions of the free sheet from the
+  null space without pinning vertices (``LAM_MIN``: the rigid-motion pivots stay above round-off) and grows
+  where the energy is non-convex: a shifted matrix that is not positive definite (its Cholesky factorisation
+  fails) is retried with ``LAM_UP`` times the shift.  Measured on spirals.yaml (from the state the dynamic
+  phase hands over): projected Newton (element Hessians clamped to PSD, the usual recipe) converged
+  linearly at ~0.97 per iteration through the non-convex creep; the shifted full Hessian converges.
+* **Linear solve.**  A direct sparse Cholesky factorisation of ``H + lam M`` (:class:`Factor`: CHOLMOD,
+  supernodal, from ``cvxopt``), its symbolic analysis (ordering, elimination tree) done once per mesh and
+  only the numeric factorisation repeated.  Measured on spirals.yaml (30,090 dofs, Intel Xeon, 2 cores):
+  numeric factorisation 0.13 s against 0.82 s for ``cholespy`` (simplicial, a new analysis each time),
+  which made the PCG solver this replaced spend most of its time in 1,954 preconditioner solves (46.7 s
+  against 21 s for the direct solve, same iterations).  Reusing the previous iteration's factor as a PCG
+  preconditioner instead of factorising every iteration did not pay either (spirals.yaml: at most 8 PCG
+  iterations before a new factor: 36 factorisations and 374 PCG iterations instead of 51 factorisations,
+  an estimated 12.8 s against 10.0 s; a PCG iteration costs a tenth of a factorisation).
+* **Acceptance.**  The ratio ``rho`` of the actual to the predicted (quadratic model) energy decrease:
+  a full step with ``rho > ACCEPT_RHO`` is taken and the shift follows Nielsen's rule with a floor
+  (``lam *= max(LAM_DEC, 1 - (2 rho - 1)^3)``).  A full step that fails is backtracked along its direction
+  (``BACKTRACK``: one energy evaluation each, against one factorisation for a new shift); a shorter step
+  that passes is taken and the shift grows as for ``rho = RHO_BACKTRACKED``.  Only when every length fails
+  is the step rejected and the shift doubled, then quadrupled...  Measured on spirals.yaml: 76 iterations,
+  25 rejected, with Nielsen's 1/3 floor and no backtracking; 44 iterations, none rejected, with both.
+  Near the minimum the decrease falls below the round-off of the energy sum (``ROUNDOFF`` relative);
+  there a step is taken when the gradient norm falls.
+* **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
+  stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional
+
+import numpy as np
+
+from kernels.quiet import quiet_fds
+from morphsim.sim.terms import assembly
+
+__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER",
+           "LAM_DEC", "LAM_DEC_LOCAL"]
+
+TOL = 1e-8              # residual target (max vertex force / (mu h edge))
+MAX_ITER = 200
+LAM0 = 1.0              # initial shift, units of the slowest bending mode's omega^2 (omega_b^2)
+LAM_UP = 4.0            # shift factor after a failed (not positive definite) factorisation
+LAM_DEC = 0.5           # largest decrease of the shift after a good step (Nielsen's rule uses 1/3)
+#: the same from a shape already near its minimum (a coarser mesh's equilibrium carried over,
+#: ``solver.finish_only``): the shift can go fast.  Measured from the carried coarse shapes: cone.yaml 6 -> 5
+#: iterations, spirals.yaml 9 -> 7 (0.25: 5 and 7), the same energies to 11 digits
+LAM_DEC_LOCAL = 0.1
+LAM_MIN = 1e-4          # units of omega_b^2: rigid-motion pivots stay above round-off (1e-8 made the full Hessian fail as "indefinite")
+LAM_MAX = 1e12          # give up above this shift
+ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
+BACKTRACK = (0.5, 0.25)         # step lengths tried along a failed full step
+RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a poor full step: lam *= 1.22)
+ROUNDOFF = 64 * np.finfo(float).eps
+#: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
+HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
+        "contraction")
+
+
+@dataclass
+class NewtonResult:
+    x: np.ndarray
+    iterations: int
+    converged: bool
+    reason: str                    # converged | max_iter | no_descent | interrupted
+    residual: float
+    energy: float
+    wall_s: float
+    history: List[dict] = field(default_factory=list)   # per iteration: residual, energy, rho, lam, alpha, step
+    solver: str = "cholmod"
+    message: str = ""
+    factorisations: int = 0        # numeric factorisations (failed ones included)
+    indefinite: int = 0            # factorisations that failed: the shifted Hessian was not positive definite
+    rejected: int = 0              # directions the energy accepted at no step length
+    backtracked: int = 0           # steps taken shorter than the full Newton step
+    timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
+
+
+class Factor:
+    """Sparse Cholesky factorisation (CHOLMOD, supernodal, via ``cvxopt``) of symmetric positive definite
+    matrices on one :class:`~morphsim.sim.terms.assembly.HessianPattern`: the symbolic analysis is done at the
+    first :meth:`factor` and reused by every later one.  ``factor(data)`` returns False when the matrix is
+    not positive definite."""
+
+    def __init__(self, pattern):
+        from cvxopt import matrix, spmatrix
+
+        self._matrix = matrix
+        n3 = pattern.n3
+        rows = pattern.indices.astype(np.int64)
+        cols = np.repeat(np.arange(n3), np.diff(pattern.indptr))
+        low = np.nonzero(rows >= cols)[0]           # the lower triangle (symmetric CSR = its own CSC)
+        # tag each entry with its position to learn cvxopt's storage order of the values
+        tags = spmatrix(matrix(low.astype(float) + 1.0), rows[low].tolist(), cols[low].tolist(), (n3, n3))
+        self._order = np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1
+        self._A = tags
+        self._F = None
+
+    def factor(self, data: np.ndarray) -> bool:
+        from cvxopt import cholmod
+
+        self._A.V = self._matrix(np.ascontiguousarray(data[self._order]))
+        opts = dict(cholmod.options)
+        cholmod.options["supernodal"] = 2          # CHOLMOD_SUPERNODAL
+        cholmod.options["print"] = 0
+        try:
+            if self._F is None:
+                self._F = cholmod.symbolic(self._A, uplo="L")
+            with quiet_fds():                      # CHOLMOD warns on stderr before raising for an indefinite matrix
+                cholmod.numeric(self._A, self._F)
+            return True
+        except ArithmeticError:
+            return False
+        finally:
+            cholmod.options.update(opts)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        from cvxopt import cholmod
+
+        B = self._matrix(np.array(b, dtype=float))
+        cholmod.solve(self._F, B)
+        return np.array(B, dtype=float).ravel()
+
+
+def force_residual(g: np.ndarray, force_scale: float) -> float:
+    """The residual of the solver and the finish: the largest vertex force ``|g_i|`` of an (n, 3) gradient or
+    force array, over ``force_scale`` (``mu h edge``, ``solver.scales(model)["force"]``)."""
+    return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / force_scale
+
+
+class NumpyEnergy:
+    """Energy and gradient from the NumPy terms (:mod:`morphsim.sim.terms.assembly`)."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def energy(self, x, s) -> float:
+        return assembly.energy(self.model, x, s)
+
+    def gradient(self, x, s) -> np.ndarray:
+        return assembly.gradient(self.model, x, s)
+
+    def parts(self, x, s):
+        """``(stretch, bend)`` energies."""
+        e = assembly.element_energies(self.model, x, s)
+        bend = float(np.sum(e.pop("hinge", 0.0)))
+        return float(sum(np.sum(v) for v in e.values())), bend
+
+
+class BackendEnergy:
+    """Energy and gradient from a kernel backend (``kernels/``: the run's own forces and energies, the
+    same discrete energy; use a float64 backend, the acceptance test compares energies to ~1e-14)."""
+
+    def __init__(self, backend):
+        self.backend = backend
+        self._x = None
+
+    def _at(self, x):
+        if x is not self._x:
+            self.backend.set_state(x, np.zeros_like(x))
+            self._x = x
+
+    def energy(self, x, s) -> float:
+        self._at(x)
+        return float(sum(self.backend.energies(s)))
+
+    def gradient(self, x, s) -> np.ndarray:
+        self._at(x)
+        return -self.backend.forces(s)
+
+    def parts(self, x, s):
+        """``(stretch, bend)`` energies."""
+        self._at(x)
+        return self.backend.energies(s)
+
+
+def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER, lam0: Optional[float] = None,
+           callback: Optional[Callable[[int, np.ndarray, float, float], None]] = None,
+           compiled: bool = True, energy=None, lam_dec: float = LAM_DEC) -> NewtonResult:
+    """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
+    springs and hinge Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
+    ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
+    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step."""
+    from morphsim.sim.scales import bending_omega as bending_omega, scales
+
+    t0 = time.perf_counter()
+    sc = scales(model)
+    pattern = assembly.HessianPattern(model)
+    F = Factor(pattern)
+    mdof = np.repeat(model.mass, 3)
+    w2 = bending_omega(model) ** 2                     # slowest bending mode, 1 / time^2
+    lam = LAM0 * w2 if lam0 is None else lam0
+    lam_min = LAM_MIN * w2
+    nu = 2.0
+    x = np.array(x0, dtype=np.float64)
+    T = {"hessian": 0.0, "factor": 0.0, "solve": 0.0, "energy": 0.0}
+    ev = NumpyEnergy(model) if energy is None else energy
+
+    def timed(key, fn, *a):
+        t = time.perf_counter()
+        out = fn(*a)
+        T[key] += time.perf_counter() - t
+        return out
+
+    E = timed("energy", ev.energy, x, s)
+    g = timed("energy", ev.gradient, x, s)
+    history: List[dict] = []
+    reason, message = "max_iter", ""
+    counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0}
+    H = Hm = None
+    it = 0
+
+    r = force_residual(g, sc["force"])
+    try:
+        while it < max_iter:
+            if r < tol:
+                reason = "converged"
+                break
+            it += 1
+            if H is None:
+                H = timed("hessian", pattern.data, x, s, False, compiled)
+                Hm = pattern.matrix(H)
+            ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
+            if not ok:
+                reason = "no_descent"
+                what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
+                        if not np.all(np.isfinite(H)) else
+                        f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
+                message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
+                break
+            d = timed("solve", F.solve, -g.reshape(-1))
+            step = _line_search(ev, x, s, E, g, d, Hm, timed)
+            if step is None:
+                counts["rejected"] += 1
+                lam *= nu
+                nu *= 2.0
+                if lam > LAM_MAX * w2:
+                    reason = "no_descent"
+                    message = (f"no energy decrease even with a shift of {lam / w2:.3g} omega_b^2 at iteration {it} "
+                               f"(residual {r:.3g}); the state is the best found; {HINT}")
+                    break
+                continue
+            alpha, rho, xt, Et, gt = step
+            dE = Et - E
+            x, E = xt, Et
+            g = timed("energy", ev.gradient, x, s) if gt is None else gt
+            r = force_residual(g, sc["force"])
+            H = None
+            if alpha < 1.0:
+                counts["backtracked"] += 1
+                q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
+            else:
+                q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
+            lam = max(lam_min, lam * max(lam_dec, q))
+            nu = 2.0
+            history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
+                            "lam": lam / w2, "alpha": alpha,
+                            "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1))))})
+            if callback is not None:
+                callback(it, x, r, E)
+    except KeyboardInterrupt:
+        reason = "interrupted"
+        message = f"interrupted at Newton iteration {it}"
+    if reason == "max_iter":
+        message = f"Newton stopped after {max_iter} iterations at residual {r:.3g} (target {tol:g})"
+    return NewtonResult(x=x, iterations=it, converged=reason == "converged", reason=reason, residual=r, energy=E,
+                        wall_s=time.perf_counter() - t0, history=history, message=message, timings=T, **counts)
+
+
+def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray, lam: float, w2: float,
+                    counts: dict, timed) -> tuple:
+    """Factorise ``H + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
+    definite (up to ``LAM_MAX omega_b^2``).  Returns ``(ok, lam)``."""
+    while lam <= LAM_MAX * w2:
+        A = H.copy()
+        A[diag] += lam * mdof
+        counts["factorisations"] += 1
+        if timed("factor", F.factor, A):
+            return True, lam
+        counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
+        lam *= LAM_UP
+    return False, lam
+
+
+def _line_search(ev, x, s, E, g, d, Hm, timed) -> Optional[tuple]:
+    """The full step ``d`` and its backtracked lengths (``BACKTRACK``) judged by ``rho``, the actual over the
+    quadratic model's predicted decrease; near the minimum (a change below ``ROUNDOFF``) by the gradient
+    norm.  Returns ``(alpha, rho, x_new, E_new, g_new or None)`` of the first accepted length, or None."""
+    gv = g.reshape(-1)
+    gd, dHd = float(gv @ d), float(d @ (Hm @ d))
+    for alpha in (1.0,) + BACKTRACK:
+        pred = -(alpha * gd + 0.5 * alpha * alpha * dHd)
+        xt = x + alpha * d.reshape(-1, 3)
+        Et = timed("energy", ev.energy, xt, s)
+        rho = (E - Et) / pred if pred > 0 else -math.inf
+        gt = None
+        accepted = math.isfinite(Et) and rho > ACCEPT_RHO
+        if not accepted and alpha == 1.0 and math.isfinite(Et) and abs(Et - E) <= ROUNDOFF * max(abs(E), 1e-300):
+            gt = timed("energy", ev.gradient, xt, s)   # decrease below round-off: judge by the gradient
+            accepted = np.linalg.norm(gt) < np.linalg.norm(g)
+        if accepted:
+            return alpha, rho, xt, Et, gt
+    return None
