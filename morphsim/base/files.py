@@ -1,4 +1,5 @@
-"""Files every layer writes or reads: JSON written atomically (NumPy values and non-finite floats cleaned), YAML read."""
+"""Files every layer writes or reads: JSON written atomically (NumPy values and non-finite floats cleaned), and
+the one YAML reader (its errors in the ``path = value: allowed`` format)."""
 from __future__ import annotations
 import json
 import math
@@ -31,3 +32,19 @@ def write_json(path: str, obj, indent: int = 1, default=None):
         json.dump(obj, fh, indent=indent, default=default)
         fh.write("\n")
     os.replace(tmp, path)
+
+
+def read_yaml(path: str, what: str, error=ValueError):
+    """The content of the YAML file ``path``; ``what`` names it in messages (``"scene file"``, ``"sweep"``,
+    ``"design file"``) and ``error`` is the :class:`~morphsim.base.errors.MorphsimError` kind raised when the
+    file is missing or not YAML (``what = 'path': file not found`` / ``not valid YAML (...)``)."""
+    import yaml
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise error(f"{what} = {path!r}: file not found")
+    with open(path, "r", encoding="utf-8") as fh:
+        try:
+            return yaml.safe_load(fh)
+        except yaml.YAMLError as exc:
+            raise error(f"{what} = {path!r}: not valid YAML ({exc})") from None

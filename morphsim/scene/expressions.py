@@ -69,7 +69,7 @@ def _check_on_square(code, path: str, expr: str, what: str, with_r: bool = False
         fail(path, expr, f"must give a finite {what} at every point of the domain")
 
 
-def _xyr_code(expr, path):
+def xyr_code(expr, path):
     """Compile a swelling expression in ``x``, ``y`` and ``r``; SceneError when it uses other names or does
     not evaluate to finite values on [-1, 1]^2."""
     code = _compile_expression(expr, path, ("x", "y", "r"), "1 + 0.3 * r**2")
@@ -81,7 +81,7 @@ def swelling_function(expr: str, path: str, center=(0.0, 0.0)):
     """A gel's swelling expression as a function of reference points ``(N, 2) -> (N,)`` (the in-plane
     linear stretch; ``r`` is the distance from ``center``).  It raises SceneError naming ``path`` where a
     value is not finite and positive (called on the sheet's points when the metric is built)."""
-    code = _xyr_code(expr, path)
+    code = xyr_code(expr, path)
     cx, cy = (float(v) for v in center)
 
     def lam(points, _code=code):

@@ -17,8 +17,9 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 from morphsim.base.errors import SceneError
+from morphsim.base.files import read_yaml
 from morphsim.scene.build import make_domain
-from morphsim.scene.expressions import _xyr_code, alpha_function, xy_function
+from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
 from morphsim.scene.expressions import EXPR_NAMES
 from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mapping, as_number, as_point
 
@@ -265,7 +266,7 @@ def _parse_material(raw, path: str = "material", sheet: Optional[MaterialSpec] =
     if kind == "gel":
         swelling = m["swelling"]
         if isinstance(swelling, str):
-            _xyr_code(swelling, f"{path}.swelling")
+            xyr_code(swelling, f"{path}.swelling")
         elif isinstance(swelling, dict):              # designed: the swelling that makes a target surface
             from morphsim.scene.designed import scene_swelling
 
@@ -599,7 +600,6 @@ def _set_path(raw: dict, key: str, value) -> None:
 def load_scene(source) -> Scene:
     """Read and validate a scene: a YAML file's path, or an already parsed mapping (the file's content as
     a dict)."""
-    import yaml
 
     if isinstance(source, dict):
         return parse_scene(source)
@@ -607,13 +607,7 @@ def load_scene(source) -> Scene:
     if not isinstance(path, (str, os.PathLike)):
         raise SceneError(f"scene = {path!r}: expected a scene file's path or a mapping of its content")
     path = os.fspath(path)
-    if not os.path.isfile(path):
-        raise SceneError(f"scene file {path!r}: not found")
-    with open(path, "r", encoding="utf-8") as fh:
-        try:
-            raw = yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
-            raise SceneError(f"scene file {path!r}: not valid YAML ({exc})") from None
+    raw = read_yaml(path, "scene file", SceneError)
     return parse_scene(raw, path)
 
 

@@ -38,6 +38,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 from morphsim.base.errors import SweepError
+from morphsim.base.files import read_yaml
 
 __all__ = ["SweepError", "SweepSpec", "Point", "load_sweep", "parse_sweep", "SWEEP_DEFAULTS", "DEFAULT_COLLECT",
            "run_name", "scene_key_error"]
@@ -208,18 +209,6 @@ def _digest(params) -> str:
 # ----------------------------------------------------------------------------------------------
 # the parser
 # ----------------------------------------------------------------------------------------------
-def _read_yaml(path: str, what: str):
-    import yaml
-
-    if not os.path.isfile(path):
-        raise SweepError(f"{what} = {path!r}: file not found")
-    with open(path, "r", encoding="utf-8") as fh:
-        try:
-            return yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
-            raise SweepError(f"{what} = {path!r}: not valid YAML ({exc})") from None
-
-
 def _load_base(v, where: str, folder: str):
     """``(scene, label)`` of a ``base`` value: a scene file (relative to ``folder``) or an inline mapping."""
     from morphsim.base.errors import SceneError
@@ -434,4 +423,4 @@ def load_sweep(path: str) -> SweepSpec:
     if not isinstance(path, (str, os.PathLike)):
         raise SweepError(f"sweep = {path!r}: expected a sweep file's path")
     path = os.fspath(path)
-    return parse_sweep(_read_yaml(path, "sweep file"), path)
+    return parse_sweep(read_yaml(path, "sweep file", SweepError), path)
