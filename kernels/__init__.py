@@ -20,4 +20,18 @@ nothing from ``morphsim`` (the backend registry, :mod:`morphsim.sim.backends`, p
 
 Forces are gathered: each element writes its per-corner contributions to its own buffer, then one
 pass per vertex sums its corners through the model's CSR maps (no float atomics).
+
+Energy terms: the physics of each term is its own module per framework, ``kernels/warp/<name>.py`` and
+``kernels/taichi/<name>.py`` (``name``: ``model.stretch`` for the membrane term, ``hinge`` for bending), the
+twins of ``morphsim/sim/terms/<name>.py`` (the NumPy definition).  The backends find them by name and keep
+the step, the gather and the statistics once; an unknown ``model.stretch`` raises ``ValueError`` naming the
+allowed ones.  Both per-framework interfaces declare ``NAME`` and ``ELEMENT`` (``"triangle"``: corners
+``model.T``, buffer index ``3 t + k``; ``"hinge"``: ``model.hinges``, ``4 e + j``) and compute, per
+element, its corner forces ``-dE_e/dx`` into the corner buffer and its energy:
+
+* Warp (``kernels/warp/__init__.py``): ``arrays(model) -> [(array, kind)]`` and ``build(t) -> (forces
+  kernel, energy kernel)``, the kernels taking ``(x, elements, *arrays, s, out)``, defined by
+  :func:`kernels.warp_backend.build_kernels` into the precision's one Warp module and recorded once.
+* Taichi (``kernels/taichi/__init__.py``): a ``ti.data_oriented`` ``Term(model, fp, np_fp, x, elements,
+  out)`` with ``@ti.func corners(e, s, want_energy)``, inlined into the backend's loops.
 """

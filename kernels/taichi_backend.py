@@ -1,15 +1,17 @@
 """Taichi backend of the shell forces and the damped step (interface: ``kernels/__init__.py``).
 
 The energy is the one of ``morphsim/sim/model.py``; ``morphsim/sim/reference.py`` is its NumPy twin and the
-test oracle (its docstring has the hinge-angle sign and the gradient formulas used here).
+test oracle (its docstring has the hinge-angle sign and the gradient formulas used here).  The term
+physics is in ``kernels/taichi/`` (one module per term, loaded by name; interface in
+``kernels/taichi/__init__.py``); this module holds the drift, the gather, the kick and the statistics.
 
 One ``step`` (drift-kick: ``x <- x + dt v``, ``f <- f(x, s)``, ``v <- (v + dt f / m) / (1 + gamma dt)``)
 is one kernel launch with four parallel loops (Taichi runs them in order):
 
 0. per vertex: the drift ``x <- x + dt v``;
-1. per triangle: the three stretch corner forces into ``tri_f[3 t + k]`` (springs *or* neo-Hookean,
-   chosen with ``ti.static`` at construction, so only the model's mode is compiled);
-2. per hinge: the four bending corner forces ``-2 w(s) theta dtheta/dx`` into ``hinge_f[4 e + j]``;
+1. per triangle: the three stretch corner forces into ``tri_f[3 t + k]`` (the model's stretch term,
+   ``kernels/taichi/<model.stretch>.py``, so only that term is compiled);
+2. per hinge (``kernels/taichi/hinge.py``): the four bending corner forces ``-2 w(s) theta dtheta/dx`` into ``hinge_f[4 e + j]``;
 3. per block of ``block_dim`` vertices: gather the corners through the CSR maps (no float atomics),
    the damped kick ``v <- (v + dt f / m) / (1 + gamma dt)`` and
    the block's partial ``[kinetic, power, fnorm2, vnorm2, max |f_i|^2]`` (float64 in both precisions);
@@ -35,42 +37,16 @@ import os
 import numpy as np
 import taichi as ti
 
-__all__ = ["TaichiBackend"]
+from kernels import taichi as _terms
+from kernels.taichi.hinge import fast_atan2  # noqa: F401  (re-exported: tests check it against arctan2)
+
+__all__ = ["TaichiBackend", "fast_atan2"]
 
 _PRECISIONS = {"f64": (ti.f64, np.float64), "f32": (ti.f32, np.float32)}
 _GENERATION = [0]          # bumped at every ti.init: older backends are invalid
 
 vec2 = ti.types.vector(2, ti.f64)
-
-
-# Cephes' atan (relative error < 2.3e-16, checked against numpy.arctan2 in the tests), branch-free:
-# ~15 % faster than libm's atan2 called from Taichi's CPU code, and the same code on every device
-_ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
-           -1.228866684490136173410e2, -6.485021904942025371773e1)
-_ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
-           4.853903996359136964868e2, 1.945506571482613964425e2)
-_PI = 3.14159265358979323846
-
-
-@ti.func
-def fast_atan2(y, x):
-    """atan2(y, x) in (-pi, pi]: reduce to t = min/max in [0, 1] (and t -> (t - 1) / (t + 1) above 0.66,
-    adding pi/4), a rational minimax approximation there, then the octant fix-ups."""
-    a, b = ti.abs(y), ti.abs(x)
-    swap = a > b
-    lo, hi = ti.min(a, b), ti.max(a, b)
-    big = lo > 0.66 * hi
-    num = ti.select(big, lo - hi, lo)
-    den = ti.select(big, lo + hi, hi)
-    t = num / ti.select(den == 0.0, 1.0, den)
-    z = t * t
-    p = (((_ATAN_P[0] * z + _ATAN_P[1]) * z + _ATAN_P[2]) * z + _ATAN_P[3]) * z + _ATAN_P[4]
-    q = ((((z + _ATAN_Q[0]) * z + _ATAN_Q[1]) * z + _ATAN_Q[2]) * z + _ATAN_Q[3]) * z + _ATAN_Q[4]
-    r = t + t * z * p / q
-    r = ti.select(big, r + 0.25 * _PI, r)
-    r = ti.select(swap, 0.5 * _PI - r, r)
-    r = ti.select(x < 0.0, _PI - r, r)
-    return ti.select(y < 0.0, -r, r)
+BEND = "hinge"          # the bending term (kernels/taichi/hinge.py), used by every model
 
 
 @ti.data_oriented
@@ -93,7 +69,7 @@ class TaichiBackend:
         _GENERATION[0] += 1
         self._generation = _GENERATION[0]
 
-        self.neo = model.stretch == "neo_hookean"
+        stretch_module = _terms.load(model.stretch, "triangle")       # ValueError for an unknown name
         self.block_dim = int(block_dim)
         n, m, H = model.n_vertices, model.n_triangles, len(model.hinges)
         self.n, self.m, self.H = n, m, max(H, 1)
@@ -120,139 +96,33 @@ class TaichiBackend:
         self.hinges = vfield(4, self.H, ti.i32)
         self.tri_ptr, self.tri_idx = field(n + 1, ti.i32), field(3 * m, ti.i32)
         self.hinge_ptr, self.hinge_idx = field(n + 1, ti.i32), field(4 * self.H, ti.i32)
-        # material
-        self.rest0, self.rest1 = vfield(3, m), vfield(3, m)
-        self.hinge_w0, self.hinge_w1 = field(self.H), field(self.H)
 
         self.T.from_numpy(np.ascontiguousarray(model.T, dtype=np.int32))
-        self.rest0.from_numpy(model.rest0.astype(F))
-        self.rest1.from_numpy(model.rest1.astype(F))
         self.mass.from_numpy(model.mass.astype(F))
         self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
         self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
         hp = model.hinge_ptr.astype(np.int32)
         self.hinge_ptr.from_numpy(hp)
         hinges = np.zeros((self.H, 4), np.int32)
-        w0 = np.zeros(self.H, F)
-        w1 = np.zeros(self.H, F)
         hidx = np.zeros(4 * self.H, np.int32)
         if H:
             hinges[:] = model.hinges
-            w0[:], w1[:] = model.hinge_w0, model.hinge_w1
             hidx[:] = model.hinge_idx
         self.hinges.from_numpy(hinges)
-        self.hinge_w0.from_numpy(w0)
-        self.hinge_w1.from_numpy(w1)
         self.hinge_idx.from_numpy(hidx)
         self.n_hinges = H
-        if self.neo:
-            self.Dinv = ti.Matrix.field(2, 2, fp, shape=m)
-            self.l2m = ti.Matrix.field(3, 3, fp, shape=m)
-            self.nh_k = field(m)                     # mu h area_ref
-            self.Dinv.from_numpy(model.Dinv.astype(F))
-            self.l2m.from_numpy(model.len2metric.astype(F))
-            self.nh_k.from_numpy((model.mu * model.thickness * model.area_ref).astype(F))
-        else:
-            self.spring_c = field(m)
-            self.spring_c.from_numpy(model.spring_c.astype(F))
+        # the terms' own fields and element physics (kernels/taichi/<name>.py)
+        self.stretch = stretch_module.Term(model, fp, F, self.x, self.T, self.tri_f)
+        self.bend = _terms.load(BEND, "hinge").Term(model, fp, F, self.x, self.hinges, self.hinge_f)
 
     # ------------------------------------------------------------------------------ element physics
     @ti.func
-    def _rest(self, t, s):
-        # L(s) = (1 - s) rest0 + s rest1
-        return (1.0 - s) * self.rest0[t] + s * self.rest1[t]
-
-    @ti.func
-    def _springs_corners(self, t, s, want_energy: ti.template()):
-        # E = sum_k c / 2 (l_k / L_k - 1)^2, edge k from T[t, k] to T[t, k+1]
-        L = self._rest(t, s)
-        c = self.spring_c[t]
-        i = self.T[t]
-        xa, xb, xc = self.x[i[0]], self.x[i[1]], self.x[i[2]]
-        e0, e1, e2 = xb - xa, xc - xb, xa - xc
-        l0, l1, l2 = e0.norm(), e1.norm(), e2.norm()
-        r0, r1, r2 = l0 / L[0] - 1.0, l1 / L[1] - 1.0, l2 / L[2] - 1.0
-        energy = 0.0
-        if ti.static(want_energy):
-            energy = 0.5 * c * (r0 * r0 + r1 * r1 + r2 * r2)
-        else:
-            # fe_k = dE/dl_k e_k / l_k is the gradient at the edge's end: corner k gets fe_k - fe_{k-1}
-            g0 = (c * r0 / (L[0] * l0)) * e0
-            g1 = (c * r1 / (L[1] * l1)) * e1
-            g2 = (c * r2 / (L[2] * l2)) * e2
-            self.tri_f[3 * t + 0] = g0 - g2
-            self.tri_f[3 * t + 1] = g1 - g0
-            self.tri_f[3 * t + 2] = g2 - g1
-        return energy
-
-    @ti.func
-    def _neo_corners(self, t, s, want_energy: ti.template()):
-        # E = mu h A / 2 (tr(g abar^-1) + det(abar) / det(g) - 3), g = F^T F, F = [x1-x0, x2-x0] Dinv
-        L = self._rest(t, s)
-        a = self.l2m[t] @ (L * L)                  # (abar11, abar12, abar22)
-        deta = a[0] * a[2] - a[1] * a[1]
-        B = ti.Matrix([[a[2], -a[1]], [-a[1], a[0]]]) / deta          # abar^-1
-        i = self.T[t]
-        x0 = self.x[i[0]]
-        d1, d2 = self.x[i[1]] - x0, self.x[i[2]] - x0
-        Dinv = self.Dinv[t]
-        Fm = ti.Matrix.cols([d1, d2]) @ Dinv                            # 3 x 2
-        g = Fm.transpose() @ Fm
-        detg = g[0, 0] * g[1, 1] - g[0, 1] * g[1, 0]
-        k = self.nh_k[t]
-        energy = 0.0
-        if ti.static(want_energy):
-            tr = B[0, 0] * g[0, 0] + 2.0 * B[0, 1] * g[0, 1] + B[1, 1] * g[1, 1]
-            energy = 0.5 * k * (tr + deta / detg - 3.0)
-        else:
-            ginv = ti.Matrix([[g[1, 1], -g[0, 1]], [-g[1, 0], g[0, 0]]]) / detg
-            S = B - (deta / detg) * ginv                                 # dPsi/dg
-            G = (k * (Fm @ S)) @ Dinv.transpose()                        # dE/d[x1-x0, x2-x0]
-            g1 = ti.Vector([G[0, 0], G[1, 0], G[2, 0]])
-            g2 = ti.Vector([G[0, 1], G[1, 1], G[2, 1]])
-            self.tri_f[3 * t + 0] = g1 + g2
-            self.tri_f[3 * t + 1] = -g1
-            self.tri_f[3 * t + 2] = -g2
-        return energy
-
-    @ti.func
     def _tri(self, t, s, want_energy: ti.template()):
-        energy = 0.0
-        if ti.static(self.neo):
-            energy = self._neo_corners(t, s, want_energy)
-        else:
-            energy = self._springs_corners(t, s, want_energy)
-        return energy
+        return self.stretch.corners(t, s, want_energy)
 
     @ti.func
     def _hinge(self, e, s, want_energy: ti.template()):
-        # E_b = w(s) theta^2, theta = atan2((N1 x N2) . e / |e|, N1 . N2)
-        h = self.hinges[e]
-        x0, x1, x2, x3 = self.x[h[0]], self.x[h[1]], self.x[h[2]], self.x[h[3]]
-        ed = x1 - x0
-        le2 = ed.dot(ed)
-        le = ti.sqrt(le2)
-        N1 = ed.cross(x2 - x0)
-        N2 = (x0 - x1).cross(x3 - x1)
-        theta = fast_atan2(N1.cross(N2).dot(ed), N1.dot(N2) * le)
-        w = (1.0 - s) * self.hinge_w0[e] + s * self.hinge_w1[e]
-        energy = 0.0
-        if ti.static(want_energy):
-            energy = w * theta * theta
-        else:
-            # force = c dtheta/dx (gradient formulas: morphsim/sim/reference.py)
-            c = -2.0 * w * theta
-            f2 = (-c * le / N1.dot(N1)) * N1
-            f3 = (-c * le / N2.dot(N2)) * N2
-            inv_le2 = 1.0 / le2
-            a2 = (x2 - x0).dot(ed) * inv_le2
-            a3 = (x3 - x0).dot(ed) * inv_le2
-            f1 = -a2 * f2 - a3 * f3
-            self.hinge_f[4 * e + 0] = -(f1 + f2 + f3)        # = -(1 - a2) f2 - (1 - a3) f3
-            self.hinge_f[4 * e + 1] = f1
-            self.hinge_f[4 * e + 2] = f2
-            self.hinge_f[4 * e + 3] = f3
-        return energy
+        return self.bend.corners(e, s, want_energy)
 
     @ti.func
     def _corner_pass(self, s):

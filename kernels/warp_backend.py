@@ -3,9 +3,10 @@
 The energy is the one of ``morphsim/sim/model.py``; ``morphsim/sim/reference.py`` is its NumPy twin and the
 test oracle.  One step is four launches and one 5-float copy:
 
-1. ``tri_forces_springs`` *or* ``tri_forces_nh`` (only the model's stretch mode): one thread per
+1. the forces kernel of the model's stretch term (``kernels/warp/<model.stretch>.py``): one thread per
    triangle writes its three corner forces to ``tri_f[3 t + k]``;
-2. ``hinge_forces``: one thread per hinge writes its four corner forces to ``hinge_f[4 e + j]``;
+2. the hinge term's (``kernels/warp/hinge.py``): one thread per hinge writes its four corner forces to
+   ``hinge_f[4 e + j]``;
 3. ``step_update``: one thread per vertex gathers its corners through the model's CSR maps (no float
    atomics on forces), does ``v <- (v + dt f / m) / (1 + gamma dt)``, ``x <- x + dt v`` and adds its
    share of ``[kinetic, power, fnorm2, vnorm2, fmax]`` to a small float64 array (atomic add / max);
@@ -17,7 +18,11 @@ Launches are recorded once (``wp.launch(..., record_cmd=True)``) and replayed wi
 parameters updated, which cuts the Python launch overhead (~65 us -> ~20 us per launch), what
 dominates a step on a GPU for meshes of this size.
 
-Precision: :func:`build_kernels` is a factory that defines every ``wp.func`` / ``wp.kernel`` for one
+The term physics is in ``kernels/warp/`` (one module per term, discovered by name: interface in
+``kernels/warp/__init__.py``); this module holds the drift, the gather, the kick and the statistics.
+
+Precision: :func:`build_kernels` is a factory that defines every ``wp.func`` / ``wp.kernel`` (its own and
+every term module's, through their ``build``) for one
 scalar type (``wp.float64`` or ``wp.float32``) as closures over that type and its vector / matrix types,
 in its own Warp module (``morphsim_warp_f64`` / ``morphsim_warp_f32``, backward pass disabled), so each
 precision is one compile unit and the physics is written once.  Literals are written ``scalar(0.5)``
@@ -30,13 +35,30 @@ ignored.  The same kernels run on ``device="cuda"`` / ``"cuda:0"``.
 Throughput and kernel-load times: ``python tools/benchmark.py``.
 """
 # no ``from __future__ import annotations``: Warp evaluates the closure-typed annotations
+import importlib
+import pkgutil
+from types import SimpleNamespace
+
 import numpy as np
 import warp as wp
 
-__all__ = ["WarpBackend", "build_kernels"]
+__all__ = ["WarpBackend", "build_kernels", "term_modules"]
 
 _PRECISIONS = {"f64": (wp.float64, np.float64), "f32": (wp.float32, np.float32)}
 _KERNELS: dict = {}
+BEND = "hinge"          # the bending term's kernels (kernels/warp/hinge.py), used by every model
+
+
+def term_modules() -> dict:
+    """``{name: module}`` of the term kernels in ``kernels/warp/`` (interface: ``kernels/warp/__init__.py``)."""
+    import kernels.warp as pkg
+
+    mods = {}
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
+        if not info.name.startswith("_"):
+            mod = importlib.import_module(f"{pkg.__name__}.{info.name}")
+            mods[mod.NAME] = mod
+    return mods
 
 
 class _Kernels:
@@ -69,142 +91,15 @@ def build_kernels(precision: str = "f64") -> _Kernels:
         return (scalar(1.0) - s) * a + s * b
 
     @func
-    def spring_energy(xa: vec3, xb: vec3, L: scalar, c: scalar) -> scalar:
-        # E = c / 2 (l / L - 1)^2
-        r = wp.length(xb - xa) / L - scalar(1.0)
-        return scalar(0.5) * c * r * r
-
-    @func
-    def spring_grad_b(xa: vec3, xb: vec3, L: scalar, c: scalar) -> vec3:
-        # dE/dxb = c (l / L - 1) / L * (xb - xa) / l   (= -dE/dxa)
-        d = xb - xa
-        l = wp.length(d)
-        return (c * (l / L - scalar(1.0)) / (L * l)) * d
-
-    @func
     def abar_of(l2m: mat33, L: vec3) -> mat22:
         # (abar11, abar12, abar22) = len2metric @ L(s)^2
         a = l2m * wp.cw_mul(L, L)
         return mat22(a[0], a[1], a[1], a[2])
 
-    @func
-    def nh_energy(x0: vec3, x1: vec3, x2: vec3, Dinv: mat22, abar: mat22, k: scalar) -> scalar:
-        # E = mu h A / 2 (tr(g abar^-1) + det(abar) / det(g) - 3),  g = F^T F,  F = [x1 - x0, x2 - x0] Dinv
-        F = wp.matrix_from_cols(x1 - x0, x2 - x0) * Dinv
-        g = wp.transpose(F) * F
-        return scalar(0.5) * k * (wp.trace(g * wp.inverse(abar))
-                                  + wp.determinant(abar) / wp.determinant(g) - scalar(3.0))
-
-    @func
-    def nh_grad_ds(x0: vec3, x1: vec3, x2: vec3, Dinv: mat22, abar: mat22, k: scalar):
-        # dE/dF = mu h A F S with S = abar^-1 - det(abar)/det(g) g^-1;  dE/dDs = dE/dF Dinv^T  (3 x 2)
-        F = wp.matrix_from_cols(x1 - x0, x2 - x0) * Dinv
-        g = wp.transpose(F) * F
-        S = wp.inverse(abar) - (wp.determinant(abar) / wp.determinant(g)) * wp.inverse(g)
-        G = k * (F * S) * wp.transpose(Dinv)
-        return vec3(G[0, 0], G[1, 0], G[2, 0]), vec3(G[0, 1], G[1, 1], G[2, 1])
-
-    @func
-    def hinge_theta(x0: vec3, x1: vec3, x2: vec3, x3: vec3) -> scalar:
-        # theta = atan2((n1 x n2) . e_hat, n1 . n2), n1 of (v0, v1, v2), n2 of (v1, v0, v3)
-        e = x1 - x0
-        n1 = wp.cross(e, x2 - x0)
-        n2 = wp.cross(x0 - x1, x3 - x1)
-        return wp.atan2(wp.dot(wp.cross(n1, n2), e) / wp.length(e), wp.dot(n1, n2))
-
-    # ------------------------------------------------------------------ per-element kernels
-    @kernel
-    def tri_forces_springs(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
-                           rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
-                           spring_c: wp.array(dtype=scalar), s: scalar, tri_f: wp.array(dtype=vec3)):
-        t = wp.tid()
-        tri = T[t]
-        L = lerp3(rest0[t], rest1[t], s)
-        c = spring_c[t]
-        x0 = x[tri[0]]
-        x1 = x[tri[1]]
-        x2 = x[tri[2]]
-        # edge k: T[k] -> T[k+1]; force = -grad
-        g0 = spring_grad_b(x0, x1, L[0], c)
-        g1 = spring_grad_b(x1, x2, L[1], c)
-        g2 = spring_grad_b(x2, x0, L[2], c)
-        tri_f[3 * t + 0] = g0 - g2
-        tri_f[3 * t + 1] = g1 - g0
-        tri_f[3 * t + 2] = g2 - g1
-
-    @kernel
-    def tri_forces_nh(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
-                      rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
-                      Dinv: wp.array(dtype=mat22), l2m: wp.array(dtype=mat33),
-                      nh_c: wp.array(dtype=scalar), s: scalar, tri_f: wp.array(dtype=vec3)):
-        t = wp.tid()
-        tri = T[t]
-        abar = abar_of(l2m[t], lerp3(rest0[t], rest1[t], s))
-        g1, g2 = nh_grad_ds(x[tri[0]], x[tri[1]], x[tri[2]], Dinv[t], abar, nh_c[t])
-        tri_f[3 * t + 0] = g1 + g2
-        tri_f[3 * t + 1] = -g1
-        tri_f[3 * t + 2] = -g2
-
-    @kernel
-    def hinge_forces(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
-                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
-                     hinge_f: wp.array(dtype=vec3)):
-        # E = w theta^2, force_j = -2 w theta dtheta/dx_j (gradient as in morphsim/sim/reference.py)
-        e = wp.tid()
-        h = hinges[e]
-        x0 = x[h[0]]
-        x1 = x[h[1]]
-        x2 = x[h[2]]
-        x3 = x[h[3]]
-        ev = x1 - x0
-        le2 = wp.dot(ev, ev)
-        le = wp.sqrt(le2)
-        n1 = wp.cross(ev, x2 - x0)
-        n2 = wp.cross(x0 - x1, x3 - x1)
-        theta = wp.atan2(wp.dot(wp.cross(n1, n2), ev) / le, wp.dot(n1, n2))
-        d2 = -(le / wp.dot(n1, n1)) * n1
-        d3 = -(le / wp.dot(n2, n2)) * n2
-        a2 = wp.dot(x2 - x0, ev) / le2
-        a3 = wp.dot(x3 - x0, ev) / le2
-        d0 = -(scalar(1.0) - a2) * d2 - (scalar(1.0) - a3) * d3
-        d1 = -a2 * d2 - a3 * d3
-        c = scalar(-2.0) * ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta
-        hinge_f[4 * e + 0] = c * d0
-        hinge_f[4 * e + 1] = c * d1
-        hinge_f[4 * e + 2] = c * d2
-        hinge_f[4 * e + 3] = c * d3
-
-    # ------------------------------------------------------------------ energies (per element)
-    @kernel
-    def tri_energy_springs(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
-                           rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
-                           spring_c: wp.array(dtype=scalar), s: scalar, out: wp.array(dtype=scalar)):
-        t = wp.tid()
-        tri = T[t]
-        L = lerp3(rest0[t], rest1[t], s)
-        c = spring_c[t]
-        out[t] = (spring_energy(x[tri[0]], x[tri[1]], L[0], c) + spring_energy(x[tri[1]], x[tri[2]], L[1], c)
-                  + spring_energy(x[tri[2]], x[tri[0]], L[2], c))
-
-    @kernel
-    def tri_energy_nh(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i),
-                      rest0: wp.array(dtype=vec3), rest1: wp.array(dtype=vec3),
-                      Dinv: wp.array(dtype=mat22), l2m: wp.array(dtype=mat33),
-                      nh_c: wp.array(dtype=scalar), s: scalar, out: wp.array(dtype=scalar)):
-        t = wp.tid()
-        tri = T[t]
-        abar = abar_of(l2m[t], lerp3(rest0[t], rest1[t], s))
-        out[t] = nh_energy(x[tri[0]], x[tri[1]], x[tri[2]], Dinv[t], abar, nh_c[t])
-
-    @kernel
-    def hinge_energy(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
-                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
-                     out: wp.array(dtype=scalar)):
-        # E_b = w(s) theta^2
-        e = wp.tid()
-        h = hinges[e]
-        theta = hinge_theta(x[h[0]], x[h[1]], x[h[2]], x[h[3]])
-        out[e] = ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta * theta
+    # ------------------------------------------------------------------ the terms' kernels
+    types = SimpleNamespace(scalar=scalar, vec3=vec3, mat22=mat22, mat33=mat33, func=func, kernel=kernel,
+                            lerp3=lerp3, abar_of=abar_of)
+    terms = {name: (mod, mod.build(types)) for name, mod in term_modules().items()}
 
     # ------------------------------------------------------------------ per-vertex gather and update
     @func
@@ -281,8 +176,8 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     K = _Kernels()
     K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
     K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
-    for k in (tri_forces_springs, tri_forces_nh, hinge_forces, tri_energy_springs, tri_energy_nh,
-              hinge_energy, gather_forces, drift, step_update, stats_finalize, mix):
+    K.terms = terms                   # name -> (term kernel module, (forces kernel, energy kernel))
+    for k in (gather_forces, drift, step_update, stats_finalize, mix):
         setattr(K, k.func.__name__, k)
     _KERNELS[precision] = K
     return K
@@ -294,10 +189,11 @@ class WarpBackend:
     name = "warp"
 
     def __init__(self, model, device: str = "cpu", precision: str = "f64", threads=None):
-        if model.stretch not in ("springs", "neo_hookean"):
-            raise ValueError(f"stretch = {model.stretch!r}: allowed 'springs' or 'neo_hookean'")
         self.model = model
         self.K = K = build_kernels(precision)
+        allowed = tuple(n for n, (mod, _) in K.terms.items() if mod.ELEMENT == "triangle")
+        if model.stretch not in allowed:
+            raise ValueError(f"stretch = {model.stretch!r}: allowed {', '.join(allowed)}")
         self.precision = precision
         dev = wp.get_device(device)                 # "cpu", "cuda", "cuda:0", ...
         self._dev = dev
@@ -313,19 +209,14 @@ class WarpBackend:
             return wp.array(np.ascontiguousarray(a, dtype=np.int32), dtype=wp.int32, device=dev)
 
         self.T = wp.array(np.ascontiguousarray(model.T, dtype=np.int32), dtype=wp.vec3i, device=dev)
-        self.rest0 = arr(model.rest0, K.vec3)
-        self.rest1 = arr(model.rest1, K.vec3)
-        self.springs = model.stretch == "springs"
-        if self.springs:
-            self.spring_c = arr(model.spring_c, K.scalar)
-        else:
-            self.Dinv = arr(model.Dinv, K.mat22)
-            self.l2m = arr(model.len2metric, K.mat33)
-            self.nh_c = arr(model.mu * model.thickness * model.area_ref, K.scalar)
         hinges = np.asarray(model.hinges, dtype=np.int32).reshape(-1, 4)
         self.hinges = wp.array(hinges, dtype=wp.vec4i, device=dev)
-        self.w0 = arr(model.hinge_w0, K.scalar)
-        self.w1 = arr(model.hinge_w1, K.scalar)
+        kinds = {"scalar": K.scalar, "vec3": K.vec3, "mat22": K.mat22, "mat33": K.mat33}
+        # the stretch term named by the model and the bending term: kernels and their arrays
+        self.stretch_kernels = K.terms[model.stretch][1]
+        self.stretch_arrays = [arr(a, kinds[k]) for a, k in K.terms[model.stretch][0].arrays(model)]
+        self.bend_kernels = K.terms[BEND][1]
+        self.bend_arrays = [arr(a, kinds[k]) for a, k in K.terms[BEND][0].arrays(model)]
         self.mass = arr(model.mass, K.scalar)
         self.tri_ptr, self.tri_idx = i32(model.tri_ptr), i32(model.tri_idx)
         self.hinge_ptr, self.hinge_idx = i32(model.hinge_ptr), i32(model.hinge_idx)
@@ -363,20 +254,17 @@ class WarpBackend:
         def record(kernel, dim, inputs):
             return wp.launch(kernel, dim, inputs=inputs, device=dev, record_cmd=True)
 
-        if self.springs:
-            tri_args = [self.x, self.T, self.rest0, self.rest1, self.spring_c, 0.0]
-            tri_f, tri_e = K.tri_forces_springs, K.tri_energy_springs
-        else:
-            tri_args = [self.x, self.T, self.rest0, self.rest1, self.Dinv, self.l2m, self.nh_c, 0.0]
-            tri_f, tri_e = K.tri_forces_nh, K.tri_energy_nh
-        hinge_args = [self.x, self.hinges, self.w0, self.w1, 0.0]
+        tri_args = [self.x, self.T] + self.stretch_arrays + [0.0]
+        tri_f, tri_e = self.stretch_kernels
+        hinge_args = [self.x, self.hinges] + self.bend_arrays + [0.0]
+        hinge_f, hinge_e = self.bend_kernels
         gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f]
         # corner-force launches, parameter "s"
         self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
         self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]
         if self.nh:
-            self._corner_cmds.append(record(K.hinge_forces, self.nh, hinge_args + [self.hinge_f]))
-            self._energy_cmds.append(record(K.hinge_energy, self.nh, hinge_args + [self.hinge_e]))
+            self._corner_cmds.append(record(hinge_f, self.nh, hinge_args + [self.hinge_f]))
+            self._energy_cmds.append(record(hinge_e, self.nh, hinge_args + [self.hinge_e]))
         self._gather_cmd = record(K.gather_forces, self.n, gather_args + [self.f_eval])
         self._update_cmd = record(K.step_update, self.n,
                                   gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])

@@ -18,6 +18,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 from morphsim.base.errors import SceneError
 from morphsim.base.files import read_yaml
+from morphsim.base.term_names import names_of_role
 from morphsim.scene.build import make_domain
 from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
 from morphsim.scene.expressions import EXPR_NAMES
@@ -535,7 +536,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
 
     model = _section(raw, "model")
     as_choice(model["metric"], "model.metric", ("edge", "centroid"))
-    as_choice(model["stretch"], "model.stretch", ("springs", "neo_hookean"))
+    as_choice(model["stretch"], "model.stretch", names_of_role("stretch"))
     as_number(model["gauss_points"], "model.gauss_points", lo=1, hi=10, integer=True)
 
     solver = _section(raw, "solver")

@@ -39,6 +39,8 @@ from typing import Optional
 
 import numpy as np
 
+from morphsim.base.term_names import names_of_role
+
 __all__ = ["Model", "build_model", "SPRING_C", "HINGE_C", "triangle_areas_from_lengths",
            "metric_from_lengths_map"]
 
@@ -141,8 +143,9 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
     X = np.ascontiguousarray(X, dtype=np.float64)
     T = np.ascontiguousarray(T, dtype=np.int32)
     rest1 = np.ascontiguousarray(rest1, dtype=np.float64)
-    if stretch not in ("springs", "neo_hookean"):
-        raise ValueError(f"stretch = {stretch!r}: allowed 'springs' or 'neo_hookean'")
+    allowed = names_of_role("stretch")                   # the term files of morphsim/sim/terms
+    if stretch not in allowed:
+        raise ValueError(f"stretch = {stretch!r}: allowed {', '.join(allowed)}")
     n, m = len(X), len(T)
     e = X[np.roll(T, -1, axis=1)] - X[T]
     rest0 = np.linalg.norm(e, axis=-1)

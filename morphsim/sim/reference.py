@@ -1,8 +1,9 @@
 """NumPy reference of the shell energy of ``morphsim/sim/model.py``, its analytic forces and the step.
 
 Readable and vectorised, no speed tricks: every backend is tested against these functions.  The energy
-terms themselves (energy, gradient, Hessian) live one per module in ``morphsim/terms``; this module
-composes them into the backends' interface (forces, step, mix).
+terms themselves (energy, gradient, Hessian) live one per module in ``morphsim/sim/terms``, composed once
+in :mod:`morphsim.sim.terms.assembly`; this module exposes that composition through the backends'
+interface (forces, energies, step, mix).
 
 Positions ``x`` are ``(n, 3)`` float64 arrays, ``s`` the actuation in [0, 1].
 
@@ -33,9 +34,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from morphsim.sim import terms
+from morphsim.sim.terms import assembly
 from morphsim.sim.terms import hinge as _hinge
-from morphsim.sim.terms import neo_hookean as _neo
-from morphsim.sim.terms import springs as _springs
 
 __all__ = ["hinge_angle", "hinge_angle_gradient", "stretch_energy", "bend_energy", "energy",
            "element_energies", "bend_energy_per_triangle", "hinge_triangles", "stretch_forces",
@@ -77,21 +78,24 @@ def hinge_triangles(model) -> np.ndarray:
     return np.stack([owner(h[:, 0], h[:, 1]), owner(h[:, 1], h[:, 0])], axis=1)
 
 
-# --------------------------------------------------------------------------------------- stretch
-def _stretch_term(model):
-    return _springs if model.stretch == "springs" else _neo
+# ------------------------------------------------------------------------- energies and forces
+# One composition of the terms: morphsim.sim.terms.assembly (also the Newton finish's and the outputs').
+def _x(x):
+    return np.asarray(x, dtype=np.float64)
 
 
-def _stretch_per_triangle(model, x, s):
-    return _stretch_term(model).energy(model, np.asarray(x, dtype=np.float64), s)
+def _role_energies(model, x, s, role):
+    """Per-element energies of the model's terms of ``role``, concatenated."""
+    parts = [e for name, e in assembly.element_energies(model, _x(x), s).items() if terms.term(name).ROLE == role]
+    return np.concatenate(parts) if parts else np.zeros(0)
 
 
 def stretch_energy(model, x, s) -> float:
-    return float(np.sum(_stretch_per_triangle(model, x, s)))
+    return float(np.sum(_role_energies(model, x, s, "stretch")))
 
 
 def bend_energy(model, x, s) -> float:
-    return float(np.sum(model.hinge_weights(s) * hinge_angle(x, model.hinges) ** 2))
+    return float(np.sum(_role_energies(model, x, s, "bend")))
 
 
 def energy(model, x, s) -> float:
@@ -100,47 +104,27 @@ def energy(model, x, s) -> float:
 
 def element_energies(model, x, s):
     """``(stretch per triangle (m,), bend per hinge (H,))``."""
-    return (_stretch_per_triangle(model, x, s),
-            model.hinge_weights(s) * hinge_angle(x, model.hinges) ** 2)
+    return _role_energies(model, x, s, "stretch"), _role_energies(model, x, s, "bend")
 
 
 def bend_energy_per_triangle(model, x, s) -> np.ndarray:
     """(m,) each hinge's bending energy split half to each of its two triangles."""
-    eb = model.hinge_weights(s) * hinge_angle(x, model.hinges) ** 2
+    eb = _role_energies(model, x, s, "bend")
     ht = hinge_triangles(model)
     return np.bincount(ht.reshape(-1), weights=np.repeat(0.5 * eb, 2), minlength=model.n_triangles)
 
 
-# ---------------------------------------------------------------------------------------- forces
-def _scatter(n, idx, corner_forces):
-    """Sum per-corner forces (k, c, 3) onto vertices idx (k, c)."""
-    f = np.zeros((n, 3))
-    for d in range(3):
-        f[:, d] = np.bincount(idx.reshape(-1), weights=corner_forces[..., d].reshape(-1), minlength=n)
-    return f
-
-
-def stretch_corner_forces(model, x, s) -> np.ndarray:
-    """(m, 3, 3) stretch force on corner k of triangle t (corner order of ``T``)."""
-    return -_stretch_term(model).gradient(model, np.asarray(x, dtype=np.float64), s)
-
-
-def bend_corner_forces(model, x, s) -> np.ndarray:
-    """(H, 4, 3) bending force on the corners of each hinge: ``-2 w theta dtheta/dx``."""
-    return -_hinge.gradient(model, np.asarray(x, dtype=np.float64), s)
-
-
 def stretch_forces(model, x, s) -> np.ndarray:
-    return _scatter(model.n_vertices, model.T, stretch_corner_forces(model, x, s))
+    return -assembly.gradient(model, _x(x), s, role="stretch")
 
 
 def bend_forces(model, x, s) -> np.ndarray:
-    return _scatter(model.n_vertices, model.hinges, bend_corner_forces(model, x, s))
+    return -assembly.gradient(model, _x(x), s, role="bend")
 
 
 def forces(model, x, s) -> np.ndarray:
     """(n, 3) total force ``-dE/dx``."""
-    return stretch_forces(model, x, s) + bend_forces(model, x, s)
+    return -assembly.gradient(model, _x(x), s)
 
 
 # ------------------------------------------------------------------------------------------ step

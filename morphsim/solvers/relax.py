@@ -41,6 +41,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from morphsim.sim import terms
 from morphsim.sim.model import Model
 from morphsim.sim.scales import bending_omega, bending_period, scales, sliver_aspects, stable_dt, state_dt
 
@@ -292,7 +293,7 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
         ramp = max(1, int(math.ceil(ramp * abs(s_to - s_from))))
     max_steps, tol_f, tol_k = int(settings["max_steps"]), settings["tol_force"], settings["tol_kinetic"]
     settle = AUTO_SETTLE if settings.get("finish_after", "auto") == "auto" else int(settings["finish_after"])
-    state_checks = model.stretch == "neo_hookean"      # its stiffness grows under compression (state_dt)
+    state_checks = any(hasattr(t, "state_stiffness_rows") for t in terms.active(model))   # stiffness grows with the state (state_dt)
     x = np.asarray(x0, dtype=np.float64)
     early = _ramp_too_long(backend, model, settings, x, ramp, damp.dt_max, dt_stable)
     if early is not None:

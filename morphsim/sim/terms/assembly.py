@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from morphsim.sim.terms import active
+from morphsim.sim.terms import REGISTRY, active
 
 __all__ = ["energy", "element_energies", "per_triangle_energies", "gradient", "HessianPattern"]
 
@@ -28,7 +28,7 @@ def per_triangle_energies(model, x, s):
     stretch = np.zeros(model.n_triangles)
     bend = np.zeros(model.n_triangles)
     for name, e in element_energies(model, x, s).items():
-        if name == "hinge":
+        if REGISTRY[name].ROLE == "bend":
             bend += np.bincount(model.hinge_tris.reshape(-1), weights=np.repeat(0.5 * e, 2),
                                 minlength=model.n_triangles)
         else:
@@ -40,10 +40,13 @@ def energy(model, x, s) -> float:
     return float(sum(np.sum(e) for e in element_energies(model, x, s).values()))
 
 
-def gradient(model, x, s) -> np.ndarray:
-    """(n, 3) ``dE/dx`` (the force is its negative)."""
+def gradient(model, x, s, role=None) -> np.ndarray:
+    """(n, 3) ``dE/dx`` (the force is its negative) of the model's terms (of ``role``, "stretch" or
+    "bend", when given)."""
     g = np.zeros((model.n_vertices, 3))
     for t in active(model):
+        if role is not None and t.ROLE != role:
+            continue
         el = t.elements(model)
         gr = t.gradient(model, x, s)
         for d in range(3):

@@ -22,13 +22,18 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["available", "HessianKernels"]
+__all__ = ["COMPILED", "available", "HessianKernels"]
 
 _K = {}
 
 
+#: the terms with a compiled Hessian here (the others assemble their NumPy Hessian)
+COMPILED = ("springs", "hinge")
+
+
 def available(term_name: str) -> bool:
-    return term_name in ("springs", "hinge")
+    """Whether term ``term_name`` has a compiled Hessian in this module."""
+    return term_name in COMPILED
 
 
 def _build():

@@ -21,6 +21,9 @@ import numpy as np
 
 from morphsim.sim.terms._util import dot, project_psd, skew
 
+NAME = "hinge"
+ROLE = "bend"
+
 __all__ = ["applies", "elements", "angle", "angle_gradient", "angle_hessian", "energy", "gradient",
            "hessian", "stiffness_rows"]
 

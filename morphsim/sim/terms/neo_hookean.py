@@ -20,6 +20,9 @@ area ratio ``J``), so a bound at the rest state does not hold under strong contr
 """
 import numpy as np
 
+NAME = "neo_hookean"
+ROLE = "stretch"
+
 __all__ = ["applies", "elements", "energy", "gradient", "hessian", "stiffness_rows", "state_stiffness_rows",
            "abar"]
 

@@ -16,6 +16,9 @@ Per edge, with ``u = e / l`` the unit edge vector (``e = x_{k+1} - x_k``):
 """
 import numpy as np
 
+NAME = "springs"
+ROLE = "stretch"
+
 __all__ = ["applies", "elements", "energy", "gradient", "hessian", "stiffness_rows"]
 
 
