@@ -1,24 +1,34 @@
 """Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``;
-``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table, :mod:`morphsim.validation.check_scenes`);
-``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified by simulation, :mod:`morphsim.design.command`).
+``morphsim validate FILE``; ``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table,
+:mod:`morphsim.validation.check_scenes`); ``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified
+by simulation, :mod:`morphsim.design.command`); ``morphsim sweep SWEEP.yaml`` / ``morphsim sweep report DIR``
+(:mod:`morphsim.sweep.engine`); ``morphsim examples`` (the shipped example scenes, :mod:`morphsim.io.examples`).
+A FILE that does not exist may name a shipped example (``morphsim scene spirals``).
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
-interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.
+interrupt) or reached an equilibrium whose strain exceeds the bar (0.003), 2 bad input.  Bad input is handled
+in one place, :func:`main`: any :class:`~morphsim.base.errors.MorphsimError` of any subcommand (and a file
+that cannot be read or written) is ``morphsim: error: <message>`` on stderr and exit status 2, no traceback.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
-__all__ = ["main"]
+__all__ = ["build_parser", "main"]
+
+#: whether the progress display left the cursor in the middle of a line (an error message starts a new one)
+_LINE_OPEN = [False]
 
 
-def _parser():
+def build_parser() -> argparse.ArgumentParser:
+    """The ``morphsim`` argument parser with every subcommand (imports no solver, no Dask)."""
     p = argparse.ArgumentParser(prog="morphsim", description="Simulate stitched patterns of shape change in active sheets.")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("scene", help="run a YAML scene: flat sheet -> actuated surface")
-    s.add_argument("file", help="scene file (YAML), e.g. scenes/spirals.yaml")
+    s.add_argument("file", help="scene file (YAML), e.g. scenes/spirals.yaml, or a shipped example's name (spirals)")
     s.add_argument("--out", help="output folder (default: output.dir, or out/<scene name>)")
     s.add_argument("--backend", choices=("taichi", "warp"), help="kernel backend (default: solver.backend)")
     s.add_argument("--device", choices=("cpu", "cuda"), help="device (default: solver.device)")
@@ -33,7 +43,8 @@ def _parser():
     s.add_argument("--no-record", action="store_true", help="do not write the Rerun recording")
     s.add_argument("--quiet", action="store_true", help="no progress display")
     v = sub.add_parser("validate", help="check a scene file without running it")
-    v.add_argument("file")
+    v.add_argument("file", help="scene file (YAML) or a shipped example's name")
+    sub.add_parser("examples", help="list the shipped example scenes (run one: morphsim scene NAME)")
     from morphsim.validation.check_scenes import add_arguments
 
     add_arguments(sub.add_parser("check-scenes", help="run scenes and compare them with the exact references and "
@@ -58,41 +69,64 @@ def _progress_line(fr, p95):
             f"strain p95 {p95:8.2e}  dt {fr.dt:8.2e}")
 
 
-def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
-    if args.command == "check-scenes":
-        from morphsim.validation.check_scenes import run
+def _examples(args) -> int:
+    from morphsim.io.examples import EXAMPLES_DIR, examples
 
-        return run(args)
-    if args.command == "sweep":
-        from morphsim.sweep.engine import main as sweep_main
+    found = examples()
+    width = max(len(e.name) for e in found)
+    for e in found:
+        print(f"{e.name:<{width}}  {e.summary}")
+    print(f"\n{len(found)} examples in {EXAMPLES_DIR}; run one with morphsim scene NAME "
+          "(design/NAME: morphsim design, sweeps/NAME: morphsim sweep), outputs in ./out/<name>")
+    return 0
 
-        return sweep_main(args)
-    if args.command == "design":
-        from morphsim.design.command import main as design_main
 
-        return design_main(args)
+def _check_scenes(args) -> int:
+    from morphsim.validation.check_scenes import run
+
+    return run(args)
+
+
+def _sweep(args) -> int:
+    from morphsim.sweep.engine import main as sweep_main
+
+    return sweep_main(args)
+
+
+def _design(args) -> int:
+    from morphsim.design.command import main as design_main
+
+    return design_main(args)
+
+
+def _load(args):
+    """The scene of ``morphsim scene`` / ``validate`` with the command line's solver overrides."""
     from morphsim.base.errors import SceneError
+    from morphsim.io.examples import resolve
     from morphsim.scene.parse import load_scene
 
-    try:
-        scene = load_scene(args.file)
-        if args.command == "validate":
-            print(f"{args.file}: valid scene {scene.name!r}")
-            return 0
-        over = {k: getattr(args, k) for k in ("backend", "device", "precision", "threads", "finish") if getattr(args, k) is not None}
-        if args.steps is not None:
-            if args.steps < 1:
-                raise SceneError(f"--steps = {args.steps}: must be >= 1")
-            over["max_steps"] = args.steps
-        if args.start is not None:
-            over["ramp_steps"] = 0          # the start is an actuated shape: no ramp from flat
-        scene = scene.with_overrides(solver=over)
-    except SceneError as exc:
-        print(f"morphsim: error: {exc}", file=sys.stderr)
-        return 2
+    args.file = resolve(args.file, "scene file", SceneError)
+    scene = load_scene(args.file)
+    if args.command == "validate":
+        return scene
+    over = {k: getattr(args, k) for k in ("backend", "device", "precision", "threads", "finish") if getattr(args, k) is not None}
+    if args.steps is not None:
+        if args.steps < 1:
+            raise SceneError(f"--steps = {args.steps}: must be >= 1")
+        over["max_steps"] = args.steps
+    if args.start is not None:
+        over["ramp_steps"] = 0          # the start is an actuated shape: no ramp from flat
+    return scene.with_overrides(solver=over)
 
-    from morphsim.base.errors import StartError
+
+def _validate(args) -> int:
+    scene = _load(args)
+    print(f"{args.file}: valid scene {scene.name!r}")
+    return 0
+
+
+def _scene(args) -> int:
+    scene = _load(args)
     from morphsim.pipeline.run import run_scene
 
     quiet = args.quiet or not sys.stderr.isatty()
@@ -107,31 +141,35 @@ def main(argv=None) -> int:
             print(_progress_line(fr, p95).strip(), file=sys.stderr, flush=True)
         else:
             print(_progress_line(fr, p95), end="", file=sys.stderr, flush=True)
+            _LINE_OPEN[0] = True
 
     def log(msg):
-        print(f"morphsim: {msg}", file=sys.stderr, flush=True)
+        print(("\n" if _LINE_OPEN[0] else "") + f"morphsim: {msg}", file=sys.stderr, flush=True)
+        _LINE_OPEN[0] = False
 
     log(f"scene {scene.name!r} from {args.file}")
-    try:
-        asm = x0 = None
-        if args.start is not None:
-            from morphsim.pipeline.assemble import assemble
-            from morphsim.io.restart import interpolate_shape, read_start
+    asm = x0 = None
+    if args.start is not None:
+        from morphsim.pipeline.assemble import assemble
+        from morphsim.io.restart import interpolate_shape, read_start
 
-            start = read_start(args.start)
-            asm = assemble(scene)
-            size = float(asm.model.area_ref.sum()) ** 0.5
-            x0, outside = interpolate_shape(start, asm.model.X, size)
-            log(f"start: {args.start} ({len(start.X)} vertices) interpolated onto {len(x0)} vertices "
-                f"({outside} outside its triangles extrapolated from the nearest ones); relaxed at full actuation")
-        res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log,
-                        asm=asm, x0=x0)
-    except (StartError, SceneError) as exc:
-        print(f"\nmorphsim: error: {exc}", file=sys.stderr)
-        return 2
-    if not quiet:
+        start = read_start(args.start)
+        asm = assemble(scene)
+        size = float(asm.model.area_ref.sum()) ** 0.5
+        x0, outside = interpolate_shape(start, asm.model.X, size)
+        log(f"start: {args.start} ({len(start.X)} vertices) interpolated onto {len(x0)} vertices "
+            f"({outside} outside its triangles extrapolated from the nearest ones); relaxed at full actuation")
+    res = run_scene(scene, out_dir=args.out, record=False if args.no_record else None, progress=progress, log=log,
+                    asm=asm, x0=x0)
+    if _LINE_OPEN[0]:
         print(file=sys.stderr)
+        _LINE_OPEN[0] = False
+    _print_summary(res.summary, res.out_dir, scene, args.no_record)
     s = res.summary
+    return 0 if s["converged"] and s.get("strain_ok", True) else 1
+
+
+def _print_summary(s, out_dir, scene, no_record):
     st = s["strain"]
     print(f"{s['scene']}: {'converged' if s['converged'] else 'NOT converged (' + s['reason'] + ')'} after "
           f"{s['steps']} steps, {s['wall_s']:.1f} s wall ({s['backend']}, {s['device']}, {s['precision']}); "
@@ -150,12 +188,36 @@ def main(argv=None) -> int:
     print(f"  residual {s['residual']:.3e}; energy stretch {s['stretch_energy']:.4e}, bend {s['bend_energy']:.4e}")
     print(f"  strain outside blunted zones: rms {st['outside']['rms']:.2e}, p95 {st['outside']['p95']:.2e}, "
           f"max {st['outside']['max']:.2e}  (all triangles: rms {st['all']['rms']:.2e}, max {st['all']['max']:.2e})")
-    print(f"  outputs in {res.out_dir}/: " + ", ".join(
-        f for f, on in (("recording.rrd", s.get("recorded", True) and not args.no_record and scene.output['record']),
+    print(f"  outputs in {out_dir}/: " + ", ".join(
+        f for f, on in (("recording.rrd", s.get("recorded", True) and not no_record and scene.output['record']),
                         ("final.vtu", scene.output["vtu"]), ("summary.json", True)) if on))
     if s["message"]:
         print(f"  {s['message']}")
-    return 0 if s["converged"] and s.get("strain_ok", True) else 1
+
+
+_COMMANDS = {"scene": _scene, "validate": _validate, "examples": _examples, "check-scenes": _check_scenes,
+             "sweep": _sweep, "design": _design}
+
+
+def _os_message(exc: OSError) -> str:
+    if exc.filename is not None:
+        return f"{exc.filename!r}: {exc.strerror or exc}"
+    return str(exc)
+
+
+def main(argv=None) -> int:
+    """Run one subcommand; its bad input (any ``MorphsimError``, a file it cannot read or write) is one line
+    ``morphsim: error: <message>`` on stderr and exit status 2."""
+    from morphsim.base.errors import MorphsimError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return _COMMANDS[args.command](args)
+    except (MorphsimError, OSError) as exc:
+        msg = _os_message(exc) if isinstance(exc, OSError) else str(exc)
+        print(("\n" if _LINE_OPEN[0] else "") + f"morphsim: error: {msg}", file=sys.stderr, flush=True)
+        _LINE_OPEN[0] = False
+        return 2
 
 
 if __name__ == "__main__":

@@ -314,7 +314,7 @@ def test_thread_pool_without_dask(tmp_path, monkeypatch):
 
 
 def test_cli_help_does_not_import_dask():
-    code = ("import sys; from morphsim.cli import _parser; _parser(); "
+    code = ("import sys; from morphsim.cli import build_parser; build_parser(); "
             "print(any(m.split('.')[0] in ('dask', 'distributed') for m in sys.modules))")
     p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert p.stdout.strip() == "False", p.stderr

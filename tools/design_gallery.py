@@ -22,7 +22,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from morphsim.design.command import _jsonable, run_design  # noqa: E402
+from morphsim.design.command import report_json, run_design  # noqa: E402
 from morphsim.base.machine import cpu_name  # noqa: E402
 
 
@@ -89,7 +89,7 @@ def main(argv=None) -> int:
         with open(os.path.join(ROOT, "docs", "design_results.md"), "w") as fh:
             fh.write("\n".join(lines))
         with open(os.path.join(ROOT, "docs", "design_results.json"), "w") as fh:
-            json.dump({"cpu": cpu_name(), "runs": _jsonable(results)}, fh, indent=1)
+            json.dump({"cpu": cpu_name(), "runs": report_json(results)}, fh, indent=1)
     print("\n".join(lines))
     return 0
 

@@ -30,14 +30,13 @@ Exit status: 0 ran and converged, 1 did not converge, 2 bad input (the message n
 """
 from __future__ import annotations
 
-import json
 import os
 import sys
 from typing import Optional
 
 import numpy as np
 
-__all__ = ["DESIGN_KEYS", "load_design", "run_design", "add_arguments", "main"]
+__all__ = ["DESIGN_KEYS", "load_design", "run_design", "report_json", "add_arguments", "main"]
 
 DESIGN_KEYS = ("design", "name", "description", "material", "target", "disc", "mesh", "solver", "spacing",
                "cones_only", "center")
@@ -47,18 +46,6 @@ def _error(msg):
     from morphsim.base.errors import SceneError
 
     return SceneError(msg)
-
-
-def _read_yaml(path):
-    import yaml
-
-    if not os.path.isfile(path):
-        raise _error(f"design file {path!r}: not found")
-    with open(path, encoding="utf-8") as fh:
-        try:
-            return yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
-            raise _error(f"design file {path!r}: not valid YAML ({exc})") from None
 
 
 def _surface_scene(raw: dict) -> dict:
@@ -120,15 +107,18 @@ def _crease_design(raw: dict):
 def load_design(path: str):
     """``(kind, scene mapping, crease design or None, raw)`` of a design file or a scene with designed patterns.
     Raises :class:`~morphsim.SceneError` naming the key."""
-    raw = _read_yaml(path)
+    from morphsim.base.errors import SceneError
+    from morphsim.base.files import read_yaml
+
+    raw = read_yaml(path, "design file", SceneError)
     if not isinstance(raw, dict):
-        raise _error(f"design file {path!r}: expected a mapping (design: surface | crease, ...)")
+        raise _error(f"design file = {path!r}: expected a mapping (design: surface | crease, ...)")
     if "patterns" in raw:                                  # a scene file
         pats = [p for p in (raw["patterns"] or {}).values() if isinstance(p, dict)]
         mats = [raw.get("material")] + [p.get("material") for p in pats]
         if "designed" not in [p.get("kind") for p in pats] and not any(
                 isinstance(m, dict) and isinstance(m.get("swelling"), dict) for m in mats):
-            raise _error(f"{path}: a scene without kind: designed patterns or a designed gel swelling; allowed: a "
+            raise _error(f"design file = {path!r}: a scene without kind: designed patterns or a designed gel swelling; allowed: a "
                          "design file (design: surface | crease) or a scene with a designed pattern")
         return "surface", raw, None, raw
     for k in raw:
@@ -225,19 +215,27 @@ def run_design(path: str, out_dir: Optional[str] = None, edge: Optional[float] =
         report["crease"] = rep
         if picture:
             report["picture"] = crease_picture(res, crease_d, rep, os.path.join(out_dir, "design.png"), name)
-    with open(os.path.join(out_dir, "design.json"), "w") as fh:
-        json.dump(_jsonable(report), fh, indent=1)
+    from morphsim.base.files import write_json
+
+    write_json(os.path.join(out_dir, "design.json"), report_json(report))
     return report
 
 
-def _jsonable(o):
-    if isinstance(o, dict):
-        return {k: _jsonable(v) for k, v in o.items() if not str(k).startswith("_")}
-    if isinstance(o, (list, tuple)):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    return o
+def report_json(report):
+    """A design report as JSON values: the keys starting with ``_`` (the aligned surfaces, the measured
+    profile: objects for the pictures) left out, NumPy values as Python ones, non-finite floats as None."""
+    from morphsim.base.files import json_clean
+
+    def strip(o):
+        if isinstance(o, dict):
+            return {k: strip(v) for k, v in o.items() if not str(k).startswith("_")}
+        if isinstance(o, (list, tuple)):
+            return [strip(v) for v in o]
+        if isinstance(o, np.ndarray):
+            return o.tolist()
+        return o
+
+    return json_clean(strip(report))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -368,13 +366,13 @@ def _print_report(r):
 
 
 def main(args) -> int:
+    """``morphsim design`` for parsed :func:`add_arguments` options (bad input raises ``SceneError``: the
+    command line reports it, exit status 2)."""
     from morphsim.base.errors import SceneError
+    from morphsim.io.examples import resolve
 
-    try:
-        r = run_design(args.file, out_dir=args.out, edge=args.edge, picture=not args.no_picture,
-                       log=lambda m: print(f"morphsim: {m}", file=sys.stderr, flush=True))
-    except SceneError as exc:
-        print(f"morphsim: error: {exc}", file=sys.stderr)
-        return 2
+    path = resolve(args.file, "design file", SceneError)
+    r = run_design(path, out_dir=args.out, edge=args.edge, picture=not args.no_picture,
+                   log=lambda m: print(f"morphsim: {m}", file=sys.stderr, flush=True))
     _print_report(r)
     return 0 if r["converged"] else 1

@@ -551,8 +551,11 @@ def add_arguments(ap):
 
 
 def main(args) -> int:
-    """``morphsim sweep`` for parsed :func:`add_arguments` options."""
+    """``morphsim sweep`` for parsed :func:`add_arguments` options.  Bad input raises
+    :class:`~morphsim.base.errors.SweepError` (the command line: ``morphsim: error: ...``, exit status 2);
+    0 every run ok, 1 some failed, 130 interrupted."""
     from morphsim.base.errors import SweepError
+    from morphsim.io.examples import resolve
     from morphsim.sweep.spec import load_sweep
 
     def log(msg):
@@ -561,28 +564,17 @@ def main(args) -> int:
     if args.args[0] == "report" and len(args.args) == 2:
         from morphsim.sweep.report import report
 
-        try:
-            md = report(args.args[1], log=log)
-        except SweepError as exc:
-            print(f"morphsim: error: {exc}", file=sys.stderr)
-            return 2
-        print(md)
+        print(report(args.args[1], log=log))
         return 0
     if len(args.args) != 1:
-        print(f"morphsim: error: sweep {' '.join(args.args)!r}: expected one sweep file, or report DIR",
-              file=sys.stderr)
-        return 2
-    try:
-        if args.workers is not None and args.workers < 1:
-            raise SweepError(f"--workers = {args.workers}: must be >= 1")
-        spec = load_sweep(args.args[0])
-        out = args.out or os.path.join("out", "sweeps", spec.name)
-        if args.scheduler and args.workers:
-            log("--workers is for the local cluster; the scheduler's workers run the sweep")
-        res = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume, log=log)
-    except (SweepError, OSError) as exc:
-        print(f"morphsim: error: {exc}", file=sys.stderr)
-        return 2
+        raise SweepError(f"sweep {' '.join(args.args)!r}: expected one sweep file, or report DIR")
+    if args.workers is not None and args.workers < 1:
+        raise SweepError(f"--workers = {args.workers}: must be >= 1")
+    spec = load_sweep(resolve(args.args[0], "sweep file", SweepError))
+    out = args.out or os.path.join("out", "sweeps", spec.name)
+    if args.scheduler and args.workers:
+        log("--workers is for the local cluster; the scheduler's workers run the sweep")
+    res = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume, log=log)
     if res.interrupted:
         return 130
     return 0 if res.ok else 1

@@ -55,10 +55,10 @@ def load_runner(spec: str):
 
 
 def _write_json(path: str, obj):
-    from morphsim.validation.check_scenes import _jsonable
+    from morphsim.validation.check_scenes import record_json
     from morphsim.base.files import write_json
 
-    write_json(path, _jsonable(obj))
+    write_json(path, record_json(obj))
 
 
 def run(run_dir: str) -> int:
@@ -91,10 +91,10 @@ def run(run_dir: str) -> int:
         write_summary(os.path.join(run_dir, "summary.json"), summary)
     figures = summary_figures(collect, summary)
     if needs_analysis(collect) and not isinstance(got, dict):
-        from morphsim.validation.check_scenes import _jsonable, analyse
+        from morphsim.validation.check_scenes import analyse, record_json
 
         try:
-            rec = _jsonable(analyse(got.assembly, got.x, summary, crease=needs_crease(collect)))
+            rec = record_json(analyse(got.assembly, got.x, summary, crease=needs_crease(collect)))
         except ValueError as exc:           # a state that cannot be evaluated (crumpled): no figures
             log(f"analysis failed: {exc}")
             rec = None

@@ -36,15 +36,19 @@ FIG9 = ("flat_spirals_twinning", "spirals_pm125_twinning", "spirals_identical_co
 # scenes
 # ----------------------------------------------------------------------------------------------
 def default_scenes_dir() -> str:
-    """``./scenes`` when it exists, else the ``scenes/`` folder of the checkout morphsim runs from."""
+    """``./scenes`` when it exists, else the shipped examples (:data:`morphsim.io.examples.EXAMPLES_DIR`: the
+    checkout's ``scenes/``, or the installed copy)."""
+    from morphsim.io.examples import EXAMPLES_DIR
+
     here = os.path.join(os.getcwd(), "scenes")
-    return here if os.path.isdir(here) else os.path.join(os.path.dirname(os.path.dirname(__file__)), "scenes")
+    return here if os.path.isdir(here) else EXAMPLES_DIR
 
 
 def scene_paths(names=None, scenes_dir: Optional[str] = None) -> List[str]:
-    """Paths of the scene files: every ``*.yaml`` of ``scenes_dir``, or those named (a file, or a name in
-    ``scenes_dir`` with or without ``.yaml``).  An unknown name raises ``SceneError``."""
+    """Paths of the scene files: every ``*.yaml`` of ``scenes_dir``, or those named (a file, a name in
+    ``scenes_dir`` with or without ``.yaml``, or a shipped example's name).  An unknown name raises ``SceneError``."""
     from morphsim.base.errors import SceneError
+    from morphsim.io.examples import example_path
 
     scenes_dir = scenes_dir or default_scenes_dir()
     if not names:
@@ -55,8 +59,10 @@ def scene_paths(names=None, scenes_dir: Optional[str] = None) -> List[str]:
     for i, n in enumerate(names):
         p = n if os.path.isfile(n) else os.path.join(scenes_dir, n if n.endswith(".yaml") else n + ".yaml")
         if not os.path.isfile(p):
-            raise SceneError(f"scenes[{i}] = {n!r}: no such scene (looked for {p}); allowed: a scene file or a "
-                             f"name in {scenes_dir}")
+            p = example_path(n) or p
+        if not os.path.isfile(p):
+            raise SceneError(f"scenes[{i}] = {n!r}: no such scene (looked for {p}); allowed: a scene file, a "
+                             f"name in {scenes_dir} or a shipped example (morphsim examples)")
         out.append(p)
     return out
 
@@ -65,12 +71,13 @@ def load(path: str, edge: Optional[float] = None, backend: Optional[str] = None,
          out_dir: Optional[str] = None):
     """Load a scene file, optionally with another ``mesh.edge``, backend, solver settings and output folder
     (the thickness and everything else unchanged; a sheet from ``mesh.file`` keeps the file's mesh)."""
-    import yaml
-
+    from morphsim.base.errors import SceneError
+    from morphsim.base.files import read_yaml
     from morphsim.scene.parse import parse_scene
 
-    with open(path, "r", encoding="utf-8") as fh:
-        raw = yaml.safe_load(fh)
+    raw = read_yaml(path, "scene file", SceneError)
+    if not isinstance(raw, dict) or not isinstance(raw.get("mesh"), dict):
+        return parse_scene(raw, path)               # the scene's own message for what is missing
     if edge is not None and "file" not in raw["mesh"]:
         raw["mesh"]["edge"] = float(edge)
     sv = dict(raw.get("solver") or {})
@@ -153,14 +160,15 @@ def read_result(scene, out_dir: str):
 
 
 def run_one(path: str, edge=None, backend=None, record=False, reuse=False, log=print, solver=None,
-            out_root: str = "out"):
+            out_root: str = "out", scene=None):
     """Run (or with ``reuse`` read back) one scene and analyse it: ``(record dict, asm, x)``.  Outputs go to
     the scene's ``output.dir`` (default ``out/<name>``), with an ``edge`` override to
     ``<out_root>/coarse-<edge>/<name>`` (so that a coarse look does not overwrite the shipped outputs);
-    relative folders are taken from the parent of ``out_root``."""
+    relative folders are taken from the parent of ``out_root``.  ``scene``: ``path`` already loaded with
+    these settings."""
     from morphsim.pipeline.run import run_scene
 
-    scene = load(path, edge=edge, backend=backend, solver=solver)
+    scene = scene if scene is not None else load(path, edge=edge, backend=backend, solver=solver)
     base = os.path.dirname(os.path.abspath(out_root))
     out_dir = scene.output["dir"] if edge is None else os.path.join(out_root, f"coarse-{edge:g}", scene.name)
     out_dir = out_dir if os.path.isabs(out_dir) else os.path.join(base, out_dir)
@@ -202,20 +210,24 @@ def machine() -> str:
 
 
 
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items() if k not in ("dense_l", "dense_f")}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(float(obj)) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
+def record_json(obj):
+    """A record of :func:`analyse` (or a list of them) as JSON values: the dense crease profiles (``dense_l``,
+    ``dense_f``) left out, arrays as lists, NumPy values as Python ones, non-finite floats as None."""
+    from morphsim.base.files import json_clean
+
+    def strip(o):
+        if isinstance(o, dict):
+            return {k: strip(v) for k, v in o.items() if k not in ("dense_l", "dense_f")}
+        if isinstance(o, (list, tuple)):
+            return [strip(v) for v in o]
+        if isinstance(o, np.ndarray):
+            return strip(o.tolist())
+        return o
+
+    return json_clean(strip(obj))
+
+
+_jsonable = record_json        # the old private name (tests/test_validation.py); use record_json
 
 
 def exact_rms(r) -> Optional[float]:
@@ -236,11 +248,19 @@ def branch_text(res) -> str:
                      for b in res.get("branches", []))
 
 
+def _cell(text: str) -> str:
+    """``text`` on one line of a Markdown table cell."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
 def table_rows(results: List[dict]) -> List[str]:
     """The Markdown summary table, one row per record."""
     rows = ["| scene | conv. | steps | wall s | tris | strain rms | p95 | max | exact shape RMS | cone angle err (deg) "
             "| crease L2 rel | branch |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
+        if r.get("failed"):
+            rows.append(f"| {r['scene']} | FAILED | – | – | – | – | – | – | – | – | – | {_cell(r['error'])} |")
+            continue
         so = r["strain_outside"]
         shape_s = fmt(exact_rms(r))
         if "two_cone" in r:
@@ -274,6 +294,8 @@ def _crease_line(c) -> str:
 def scene_section(r: dict) -> List[str]:
     """The Markdown section of one record: its header, exact references, creases and branches."""
     text = [f"## {r['scene']}", "", f"`{r.get('file', '')}` — {r.get('header', '')}", ""]
+    if r.get("failed"):
+        return text + [f"* FAILED: {_cell(r['error'])}", ""]
     if "cone" in r:
         c = r["cone"]
         text.append(f"* cone half-angle {c['half_angle_deg']:.2f} deg (exact {c['exact_deg']:.2f}; rings from r = "
@@ -315,17 +337,20 @@ DEFINITIONS = (
 
 def write_reports(results: List[dict], md_path: str, json_path: str, note: str = "", command: str = ""):
     """``json_path``: the records (dense profiles left out); ``md_path``: the table and a section per scene."""
+    from morphsim.base.files import write_json
+
     for p in (md_path, json_path):
         os.makedirs(os.path.dirname(os.path.abspath(p)), exist_ok=True)
-    with open(json_path, "w", encoding="utf-8") as fh:
-        json.dump(_jsonable(results), fh, indent=1)
+    write_json(json_path, record_json(results))
     text = ["# Scene validation", "",
             f"Generated by `{command or 'morphsim check-scenes'}`" + (f" ({note})" if note else "") + ".  "
             + DEFINITIONS, "", *table_rows(results), ""]
     for r in results:
         text += scene_section(r)
-    with open(md_path, "w", encoding="utf-8") as fh:
+    tmp = f"{md_path}.{os.getpid()}.tmp"
+    with open(tmp, "w", encoding="utf-8") as fh:
         fh.write("\n".join(text))
+    os.replace(tmp, md_path)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -364,43 +389,65 @@ def _all_scenes(scenes_dir):
         return []
 
 
-def run(args, out_root: str = "out", command: str = "") -> int:
-    """Run the table for parsed :func:`add_arguments` options.  Exit status 0 when every scene run now
-    converged, 1 otherwise, 2 for bad input (the message on stderr)."""
-    import sys
+def failed_record(path: str, scene_name: str, exc: BaseException, base: str) -> dict:
+    """The table's record of a scene whose run or analysis failed: the error instead of the numbers."""
+    return {"scene": scene_name, "file": os.path.relpath(path, base), "header": scene_header(path),
+            "converged": False, "failed": True, "error": f"{type(exc).__name__}: {exc}"}
 
+
+def run(args, out_root: str = "out", command: str = "") -> int:
+    """Run the table for parsed :func:`add_arguments` options.  Every scene is loaded first: bad input (an
+    unknown name, a scene file with an error, ``--edge <= 0``) raises :class:`~morphsim.base.errors.SceneError`
+    before anything runs (the command line: exit status 2).  The report folder is made first and the table
+    (Markdown and JSON) written after each scene, so an interrupt or a failure keeps the rows so far; a scene
+    whose run fails is a failed row and the others still run.  Exit status 0 when every scene run now
+    converged, 1 otherwise."""
     from morphsim.base.errors import SceneError
 
     rep = args.report_dir or (os.path.join(out_root, "check-scenes") if args.edge is None
                               else os.path.join(out_root, f"coarse-{args.edge:g}"))
     md = args.md or os.path.join(rep, "validation.md")
     js = args.json or os.path.join(rep, "validation.json")
-    try:
-        if args.edge is not None and not args.edge > 0:
-            raise SceneError(f"--edge = {args.edge!r}: allowed: a length > 0")
-        paths = scene_paths(args.scenes, args.scenes_dir)
-    except SceneError as exc:
-        print(f"morphsim: error: {exc}", file=sys.stderr)
-        return 2
+    if args.edge is not None and not args.edge > 0:
+        raise SceneError(f"--edge = {args.edge!r}: allowed: a length > 0")
+    paths = scene_paths(args.scenes, args.scenes_dir)
+    solver = None if args.threads is None else {"threads": args.threads}
+    scenes = [load(p, edge=args.edge, backend=args.backend, solver=solver) for p in paths]
+    for p in (md, js):
+        os.makedirs(os.path.dirname(os.path.abspath(p)), exist_ok=True)
     old = _previous(js, args.scenes)
+    order = {os.path.splitext(os.path.basename(p))[0]: i for i, p in enumerate(_all_scenes(args.scenes_dir))}
+    note = (f"mesh.edge overridden to {args.edge}" if args.edge else "shipped resolution") + f"; {machine()}" + (
+        f"; {args.note}" if args.note else "")
     results = []
-    for p in paths:
+
+    def table():
+        done = {r["scene"] for r in results}
+        merged = sorted(results + [r for n, r in old.items() if n not in done],
+                        key=lambda r: order.get(r["scene"], 1e9))
+        write_reports(merged, md, js, note, command)
+        return merged
+
+    for p, scene in zip(paths, scenes):
         t = time.perf_counter()
-        res, asm, x = run_one(p, edge=args.edge, backend=args.backend, record=args.record, reuse=args.reuse,
-                              solver=None if args.threads is None else {"threads": args.threads}, out_root=out_root)
-        if res["scene"] in FIG9 and res.get("crease"):
-            png = os.path.join(os.path.dirname(os.path.abspath(md)), f"crease_{res['scene']}.png")
-            res["png"] = os.path.basename(fig9_plot(res, asm, x, png))
+        try:
+            res, asm, x = run_one(p, edge=args.edge, backend=args.backend, record=args.record, reuse=args.reuse,
+                                  solver=solver, out_root=out_root, scene=scene)
+            if res["scene"] in FIG9 and res.get("crease"):
+                png = os.path.join(os.path.dirname(os.path.abspath(md)), f"crease_{res['scene']}.png")
+                res["png"] = os.path.basename(fig9_plot(res, asm, x, png))
+        except Exception as exc:                 # one scene's failure: a row, and the others still run
+            res = failed_record(p, scene.name, exc, os.path.dirname(os.path.abspath(out_root)))
+            results.append(res)
+            print(f"[{scene.name}] FAILED: {res['error']} ({time.perf_counter() - t:.0f} s)", flush=True)
+            table()
+            continue
         results.append(res)
         print(f"[{res['scene']}] converged={res.get('converged')} steps={res.get('steps')} "
               f"strain p95={res['strain_outside']['p95']:.2e} shape={fmt(exact_rms(res))} "
               f"crease={[crease_text(c) for c in res.get('crease', [])]} ({time.perf_counter() - t:.0f} s)", flush=True)
-    done = {r["scene"] for r in results}
-    order = {os.path.splitext(os.path.basename(p))[0]: i for i, p in enumerate(_all_scenes(args.scenes_dir))}
-    merged = sorted(results + [r for n, r in old.items() if n not in done], key=lambda r: order.get(r["scene"], 1e9))
-    note = (f"mesh.edge overridden to {args.edge}" if args.edge else "shipped resolution") + f"; {machine()}" + (
-        f"; {args.note}" if args.note else "")
-    write_reports(merged, md, js, note, command)
+        table()
+    merged = table()
     print("\n".join(table_rows(merged)))
     print(f"wrote {md} and {js}")
     return 0 if all(r.get("converged") for r in results) else 1
