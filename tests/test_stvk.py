@@ -44,14 +44,12 @@ def test_hessian_matches_gradient_differences(model, s):
 def test_projected_hessian_is_psd_and_exact_where_convex(model):
     """The projection clamps the 6 x 6 Hessian in ``F``: PSD corner matrices everywhere, and the exact ones
     where that 6 x 6 matrix is already PSD (the 9 x 9 corner matrix is singular: translations)."""
-    from morphsim.sim.terms.neo_hookean import _F
-
     x = random_config(model)
     H = stvk.hessian(model, x, 0.7)
     P = stvk.hessian(model, x, 0.7, project=True)
     scale = np.abs(H).max(axis=(1, 2))
     assert np.all(np.linalg.eigvalsh(P).min(axis=1) >= -1e-12 * scale)   # eigh round-off of the clamped matrix
-    lam_F = np.linalg.eigvalsh(stvk.hessian_F(model, _F(model, x), 0.7)).min(axis=1)
+    lam_F = np.linalg.eigvalsh(stvk.hessian_F(model, stvk.deformation_gradient(model, x), 0.7)).min(axis=1)
     convex = lam_F >= 0
     assert 0 < np.sum(convex) < len(convex)                             # measured: 79 of 154 convex
     assert np.all(np.linalg.eigvalsh(H[~convex]).min(axis=1) < 0)

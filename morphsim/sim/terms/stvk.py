@@ -37,13 +37,13 @@ here are small.
 import numpy as np
 
 from morphsim.sim.terms._util import gershgorin_rows, project_psd
-from morphsim.sim.terms.neo_hookean import _F, _RestState, _inv2, _to_corners, abar
+from morphsim.sim.terms.neo_hookean import abar
 
 NAME = "stvk"
 ROLE = "stretch"
 
-__all__ = ["applies", "elements", "energy", "gradient", "hessian", "hessian_F", "stiffness_rows",
-           "state_stiffness_rows"]
+__all__ = ["applies", "elements", "deformation_gradient", "energy", "gradient", "hessian", "hessian_F",
+           "stiffness_rows", "state_stiffness_rows"]
 
 
 def applies(model) -> bool:
@@ -52,6 +52,43 @@ def applies(model) -> bool:
 
 def elements(model):
     return model.T
+
+
+def deformation_gradient(model, x):
+    """``F`` (m, 3, 2): ``[x1 - x0, x2 - x0] Dinv[t]`` per triangle."""
+    T = model.T
+    Ds = np.stack([x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]], axis=-1)   # (m, 3, 2)
+    return Ds @ model.Dinv
+
+
+_F = deformation_gradient
+
+
+def _inv2(M):
+    d = M[:, 0, 0] * M[:, 1, 1] - M[:, 0, 1] * M[:, 1, 0]
+    inv = np.stack([np.stack([M[:, 1, 1], -M[:, 0, 1]], -1), np.stack([-M[:, 1, 0], M[:, 0, 0]], -1)], -2)
+    return inv / d[:, None, None], d
+
+
+def _to_corners(model, HF):
+    """(m, 9, 9) corner Hessians from the (m, 6, 6) ones in ``vec(F)``: ``dF[:, p] / dx_a = C[p, a] I``."""
+    D = model.Dinv
+    C = np.stack([np.stack([-(D[:, 0, p] + D[:, 1, p]), D[:, 0, p], D[:, 1, p]], -1) for p in range(2)], 1)
+    m = len(HF)
+    return np.einsum("mpa,mqb,mpiqj->maibj", C, C, HF.reshape(m, 2, 3, 2, 3)).reshape(m, 9, 9)
+
+
+class _RestState:
+    """A view of ``model`` whose rest lengths are ``L`` at every ``s`` (for ``stiffness_rows``)."""
+
+    def __init__(self, model, L):
+        self._m, self._L = model, L
+
+    def rest_lengths(self, s):
+        return self._L
+
+    def __getattr__(self, name):
+        return getattr(self._m, name)
 
 
 def _k(model):
