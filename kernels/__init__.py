@@ -35,3 +35,11 @@ element, its corner forces ``-dE_e/dx`` into the corner buffer and its energy:
 * Taichi (``kernels/taichi/__init__.py``): a ``ti.data_oriented`` ``Term(model, fp, np_fp, x, elements,
   out)`` with ``@ti.func corners(e, s, want_energy)``, inlined into the backend's loops.
 """
+
+#: the backend registry: name -> (module, class).  The one list of backend names: the scene's
+#: ``solver.backend``, the command line's ``--backend`` and every message read it; the loader is
+#: :func:`morphsim.sim.backends.load_backend` (it imports only the chosen framework).
+BACKENDS = {
+    "taichi": ("kernels.taichi_backend", "TaichiBackend"),
+    "warp": ("kernels.warp_backend", "WarpBackend"),
+}

@@ -19,13 +19,14 @@ import numpy as np
 from morphsim.base.errors import SceneError
 from morphsim.base.files import read_yaml
 from morphsim.base.term_names import names_of_role
-from morphsim.scene.build import make_domain
+from kernels import BACKENDS as BACKEND_REGISTRY
+from morphsim.scene.build import DOMAIN_BUILDERS, MATERIAL_BUILDERS, PATTERN_BUILDERS, make_domain
 from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
 from morphsim.scene.expressions import EXPR_NAMES
 from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mapping, as_number, as_point
 
 __all__ = ["SceneError", "Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS",
-           "FAMILIES"]
+           "FAMILIES", "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS"]
 
 
 
@@ -59,14 +60,21 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
     "output": {"dir": None, "every": 100, "record": True, "vtu": True},
 }
 
-PATTERN_KINDS = ("circle", "radial", "log_spiral", "axisymmetric", "designed", "uniform", "field", "data", "isotropic",
-                 "passive")
+#: the allowed names, each read from its registry: pattern, material and domain kinds from their builders
+#: (:mod:`morphsim.scene.build`), backends from ``kernels/__init__.py``, stretch terms from the term files
+PATTERN_KINDS = tuple(PATTERN_BUILDERS)
 GRID_EXTENSIONS = (".npy", ".csv")
-MATERIAL_KINDS = ("lce", "gel", "passive")
+MATERIAL_KINDS = tuple(MATERIAL_BUILDERS)
 _SHEET_KEYS = ("thickness", "mu", "density")
 _MATERIAL_KEYS = {"lce": ("lambda_par", "lambda_perp"), "gel": ("swelling",), "passive": ()}
 FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
-DOMAINS = ("disc", "rectangle", "ellipse", "polygon")
+DOMAINS = tuple(DOMAIN_BUILDERS)
+BACKENDS = tuple(BACKEND_REGISTRY)
+DEVICES = ("cpu", "cuda")
+PRECISIONS = ("f64", "f32")
+DAMPINGS = ("fire", "viscous", "kinetic")
+FINISHES = ("newton", "dynamic")
+METRICS = ("edge", "centroid")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
              "regions", "actuation", "solver", "output")
@@ -204,10 +212,10 @@ def _auto_or_count(v, path):
 
 
 def _check_solver(s, path):
-    as_choice(s["backend"], f"{path}.backend", ("taichi", "warp"))
-    as_choice(s["device"], f"{path}.device", ("cpu", "cuda"))
-    as_choice(s["precision"], f"{path}.precision", ("f64", "f32"))
-    as_choice(s["damping"], f"{path}.damping", ("fire", "viscous", "kinetic"))
+    as_choice(s["backend"], f"{path}.backend", BACKENDS)
+    as_choice(s["device"], f"{path}.device", DEVICES)
+    as_choice(s["precision"], f"{path}.precision", PRECISIONS)
+    as_choice(s["damping"], f"{path}.damping", DAMPINGS)
     as_number(s["threads"], f"{path}.threads", lo=1, integer=True, allow_none=True)
     _auto_or_count(s["ramp_steps"], f"{path}.ramp_steps")
     as_number(s["max_steps"], f"{path}.max_steps", lo=1, integer=True)
@@ -217,7 +225,7 @@ def _check_solver(s, path):
     as_number(s["viscous"], f"{path}.viscous", lo=0, allow_none=True)
     as_number(s["initial_amplitude"], f"{path}.initial_amplitude", lo=0)
     as_number(s["initial_width"], f"{path}.initial_width", lo=0, lo_open=True)
-    as_choice(s["finish"], f"{path}.finish", ("newton", "dynamic"))
+    as_choice(s["finish"], f"{path}.finish", FINISHES)
     _auto_or_count(s["finish_after"], f"{path}.finish_after")
     as_number(s["finish_tol"], f"{path}.finish_tol", lo=0, lo_open=True)
     as_number(s["finish_max_iter"], f"{path}.finish_max_iter", lo=0, integer=True)
@@ -535,7 +543,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         check_scene_designs(patterns, domain, dom)
 
     model = _section(raw, "model")
-    as_choice(model["metric"], "model.metric", ("edge", "centroid"))
+    as_choice(model["metric"], "model.metric", METRICS)
     as_choice(model["stretch"], "model.stretch", names_of_role("stretch"))
     as_number(model["gauss_points"], "model.gauss_points", lo=1, hi=10, integer=True)
 

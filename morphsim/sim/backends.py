@@ -1,22 +1,18 @@
 """The backend registry: the one list of kernel backends (``solver.backend``, ``--backend``) and the loader
 that imports only the chosen framework.  A backend class is built as ``Backend(model, device, precision,
-threads)`` over a :class:`~morphsim.sim.model.Model` (its arrays are read by attribute; the interface is in
-``kernels/__init__.py``)."""
+threads)`` over a :class:`~morphsim.sim.model.Model` (its arrays are read by attribute; the interface and the
+registry of names are in ``kernels/__init__.py``)."""
 from __future__ import annotations
 
 from importlib import import_module
 
+from kernels import BACKENDS as _REGISTRY
 from morphsim.base.errors import SceneError
 
 __all__ = ["BACKENDS", "load_backend"]
 
-#: name -> (module, class): the kernels of each backend (``kernels/`` is a leaf library)
-_REGISTRY = {
-    "warp": ("kernels.warp_backend", "WarpBackend"),
-    "taichi": ("kernels.taichi_backend", "TaichiBackend"),
-}
-#: the allowed backend names, in the order the command line and the messages list them
-BACKENDS = tuple(sorted(_REGISTRY))
+#: the allowed backend names, from the registry in ``kernels/__init__.py``
+BACKENDS = tuple(_REGISTRY)
 
 
 def load_backend(name: str):
