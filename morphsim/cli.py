@@ -1,4 +1,4 @@
-"""Command line: ``morphsim scene FILE [--out DIR] [--backend taichi|warp] [--steps N] [--start RESULT.vtu] [--no-record]``;
+"""Command line: ``morphsim scene FILE [--out DIR] [--backend NAME] [--steps N] [--start RESULT.vtu] [--no-record]``;
 ``morphsim validate FILE``; ``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table,
 :mod:`morphsim.validation.check_scenes`); ``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified
 by simulation, :mod:`morphsim.design.command`); ``morphsim sweep SWEEP.yaml`` / ``morphsim sweep report DIR``
@@ -13,7 +13,6 @@ that cannot be read or written) is ``morphsim: error: <message>`` on stderr and 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 
@@ -24,17 +23,20 @@ _LINE_OPEN = [False]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``morphsim`` argument parser with every subcommand (imports no solver, no Dask)."""
+    """The ``morphsim`` argument parser with every subcommand (imports no solver, no Dask); its choices are
+    the scene schema's allowed names (:mod:`morphsim.scene.parse`, read from their registries)."""
+    from morphsim.scene.parse import BACKENDS, DEVICES, FINISHES, PRECISIONS
+
     p = argparse.ArgumentParser(prog="morphsim", description="Simulate stitched patterns of shape change in active sheets.")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("scene", help="run a YAML scene: flat sheet -> actuated surface")
     s.add_argument("file", help="scene file (YAML), e.g. scenes/spirals.yaml, or a shipped example's name (spirals)")
     s.add_argument("--out", help="output folder (default: output.dir, or out/<scene name>)")
-    s.add_argument("--backend", choices=("taichi", "warp"), help="kernel backend (default: solver.backend)")
-    s.add_argument("--device", choices=("cpu", "cuda"), help="device (default: solver.device)")
-    s.add_argument("--precision", choices=("f64", "f32"), help="floating point precision (default: solver.precision)")
+    s.add_argument("--backend", choices=BACKENDS, help="kernel backend (default: solver.backend)")
+    s.add_argument("--device", choices=DEVICES, help="device (default: solver.device)")
+    s.add_argument("--precision", choices=PRECISIONS, help="floating point precision (default: solver.precision)")
     s.add_argument("--threads", type=int, help="CPU threads (Taichi; default: all)")
-    s.add_argument("--finish", choices=("newton", "dynamic"),
+    s.add_argument("--finish", choices=FINISHES,
                    help="solver.finish: the second-order finish after the ramp (default) or dynamic relaxation only")
     s.add_argument("--steps", type=int, help="step limit (default: solver.max_steps)")
     s.add_argument("--start", metavar="RESULT.vtu",

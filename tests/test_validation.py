@@ -223,7 +223,7 @@ def test_analyse_record_is_json(scenes):
     asm = scenes["circle_hyperbolic"]
     iso = next(v for v in two_cone_candidates(asm).values() if not isinstance(v, str))
     res = check_scenes.analyse(asm, iso.map(asm.model.X))
-    text = json.dumps(check_scenes._jsonable(res))
+    text = json.dumps(check_scenes.record_json(res))
     assert "two_cone" in res and "crease" in res and len(text) > 1000
     assert check_scenes.table_rows([res])[2].startswith("| circle_hyperbolic |")
 

@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from morphsim.validation import check_scenes as vs
+from morphsim.scene.parse import BACKENDS
 from morphsim.viz.crease import crease_plot
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -230,7 +231,7 @@ def main(argv=None) -> int:
     ap.add_argument("scenes", nargs="*", help="scene names or files (default: all of scenes/)")
     ap.add_argument("--reuse", action="store_true", help="read out/<name>/final.vtu + summary.json when present")
     ap.add_argument("--edge", type=float, default=None, help="coarser mesh.edge (pictures into out/coarse-EDGE/gallery)")
-    ap.add_argument("--backend", choices=("taichi", "warp"), default=None)
+    ap.add_argument("--backend", choices=BACKENDS, default=None)
     ap.add_argument("--out", default=None, help="gallery folder (default docs/gallery)")
     args = ap.parse_args(argv)
     out = args.out or (os.path.join(DOCS_DIR, "gallery") if args.edge is None

@@ -152,5 +152,5 @@ def summary_figures(collect: List[str], summary: Optional[dict]) -> Dict[str, An
 
 def analysis_figures(collect: List[str], record: Optional[dict]) -> Dict[str, Any]:
     """The collected analysis figures from a :func:`morphsim.validation.check_scenes.analyse` record (JSON-ready:
-    :func:`morphsim.validation.check_scenes._jsonable` applied by the caller)."""
+    :func:`morphsim.validation.check_scenes.record_json` applied by the caller)."""
     return {name: (_ANALYSIS[name][1](record) if record is not None else None) for name in collect if name in _ANALYSIS}

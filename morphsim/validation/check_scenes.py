@@ -227,7 +227,6 @@ def record_json(obj):
     return json_clean(strip(obj))
 
 
-_jsonable = record_json        # the old private name (tests/test_validation.py); use record_json
 
 
 def exact_rms(r) -> Optional[float]:
@@ -358,11 +357,13 @@ def write_reports(results: List[dict], md_path: str, json_path: str, note: str =
 # ----------------------------------------------------------------------------------------------
 def add_arguments(ap: argparse.ArgumentParser):
     """The options of ``morphsim check-scenes`` (and ``tools/validate_scenes.py``)."""
+    from morphsim.scene.parse import BACKENDS
+
     ap.add_argument("scenes", nargs="*", metavar="NAMES", help="scene names or files (default: every scene file)")
     ap.add_argument("--edge", type=float, default=None, help="another mesh.edge (e.g. 0.05 for a quick, coarse look)")
     ap.add_argument("--scenes-dir", default=None,
                     help="folder of the scene files (default: ./scenes, else the shipped examples)")
-    ap.add_argument("--backend", choices=("taichi", "warp"), default=None)
+    ap.add_argument("--backend", choices=BACKENDS, default=None)
     ap.add_argument("--reuse", action="store_true", help="analyse out/<name>/final.vtu when it matches the mesh")
     ap.add_argument("--record", action="store_true", help="also write the Rerun recording")
     ap.add_argument("--threads", type=int, default=None, help="solver.threads")
