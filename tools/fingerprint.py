@@ -19,6 +19,7 @@ import os
 import subprocess
 import sys
 import time
+from typing import Optional
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -27,13 +28,21 @@ import hashlib, json, sys, tempfile
 import numpy as np
 import morphsim
 scene = morphsim.load_scene(sys.argv[1]).with_overrides(output={"vtu": False, "record": False})
-with tempfile.TemporaryDirectory() as out:
-    res = morphsim.run_scene(scene, out_dir=out, record=False)
-mesh = res.assembly.mesh
+if sys.argv[2] == "mesh":
+    from morphsim.pipeline.assemble import assemble
+    mesh = assemble(scene).mesh
+else:
+    with tempfile.TemporaryDirectory() as out:
+        res = morphsim.run_scene(scene, out_dir=out, record=False)
+    mesh = res.assembly.mesh
 h = hashlib.sha256()
 for a, dt in ((mesh.V, np.float64), (mesh.T, np.int64), (mesh.region, np.int64),
               (mesh.interface_edges, np.int64), (mesh.curve_id, np.int64)):
     h.update(np.ascontiguousarray(np.asarray(a, dtype=dt)).tobytes())
+if sys.argv[2] == "mesh":
+    print("FINGERPRINT " + json.dumps({"mesh": h.hexdigest()[:16], "vertices": int(len(mesh.V)),
+                                       "triangles": int(len(mesh.T))}))
+    sys.exit(0)
 s = res.summary
 ph = s.get("phases") or {}
 print("FINGERPRINT " + json.dumps({
@@ -45,9 +54,12 @@ print("FINGERPRINT " + json.dumps({
 """
 
 
-def fingerprint(path: str) -> dict:
+def fingerprint(path: str, mesh_only: bool = False, env: Optional[dict] = None) -> dict:
+    """The fingerprint of the scene file ``path`` (relative to the repository), from a fresh process with the
+    environment ``env`` (default: this one's); ``mesh_only``: assemble only (trace and mesh), no run."""
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, "-c", _CHILD, path], cwd=ROOT, capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-c", _CHILD, path, "mesh" if mesh_only else "run"], cwd=ROOT,
+                       capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t
     for line in p.stdout.splitlines():
         if line.startswith("FINGERPRINT "):
@@ -65,6 +77,12 @@ def compare(a_path: str, b_path: str) -> int:
         if x is None or y is None or "error" in x or "error" in y:
             print(f"| {name} | missing or failed in one | | | | | | no |")
             bad += 1
+            continue
+        if "energy" not in x or "energy" not in y:          # mesh-only fingerprints
+            same = x["mesh"] == y["mesh"]
+            bad += not same
+            print(f"| {name} | {x['mesh']} / {y['mesh']} | {x['triangles']} / {y['triangles']} | | | | | "
+                  f"{'yes' if same else 'NO'} |")
             continue
         rel = abs(x["energy"] - y["energy"]) / max(abs(x["energy"]), 1e-300)
         same = (x["mesh"] == y["mesh"] and x["steps"] == y["steps"] and x["newton"] == y["newton"]
@@ -84,6 +102,7 @@ def main(argv=None) -> int:
     ap.add_argument("--scenes", nargs="*", help="scene names (default: every scenes/*.yaml)")
     ap.add_argument("--out", default="fingerprint.json")
     ap.add_argument("--compare", nargs=2, metavar=("A.json", "B.json"))
+    ap.add_argument("--mesh-only", action="store_true", help="trace and mesh only (the mesh hash), no run")
     args = ap.parse_args(argv)
     if args.compare:
         return compare(*args.compare)
@@ -92,7 +111,7 @@ def main(argv=None) -> int:
     env = {k: os.environ.get(k) for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}
     result = {"env": env, "scenes": {}}
     for name in names:
-        fp = fingerprint(os.path.join("scenes", name + ".yaml"))
+        fp = fingerprint(os.path.join("scenes", name + ".yaml"), args.mesh_only)
         result["scenes"][name] = fp
         print(name, json.dumps(fp), flush=True)
         with open(args.out, "w") as fh:

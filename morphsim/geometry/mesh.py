@@ -43,6 +43,14 @@ SNAP = 1e-3                  # snap / merge tolerance, as a fraction of the targ
 CORNER_TURN = math.radians(15.0)   # curve vertices turning more than this stay fixed when resampling
 BOUNDARY_CLEAR = 0.35        # boundary vertices closer than this x edge to an inserted point are removed
 MAX_MIN_ANGLE = 34.0         # Triangle may not terminate for larger minimum angles
+#: curves and extra points are rounded to a grid of spacing ``2^(floor(log2 edge) - GRID_BITS)`` (a power of two,
+#: so the rounding is exact) before anything else, so that inputs equal to within far less than the grid give
+#: the identical mesh: traced interfaces differ in their last bits from one BLAS kernel to another (5e-14
+#: measured on twisting_cone between OPENBLAS_CORETYPE Haswell and SkylakeX, through SciPy's RK steps), and every
+#: snap, merge and resampling count downstream is a threshold.  14 bits: a grid of 1/16384 to 1/8192 of the
+#: edge (1.2e-6 at edge 0.02), 16x below SNAP and 40x below the chord error of a unit-curvature curve sampled
+#: at that edge; a difference of 1e-13 then moves a value across a grid line with probability ~1e-7.
+GRID_BITS = 14
 
 
 @dataclass
@@ -723,6 +731,9 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
     max_area = _check_max_area(max_area, edge)
     pts = _points(points, "points")
     seed_arr = _check_seeds(seeds, domain)
+    q = on_grid_spacing(edge)
+    curves = [_on_grid(c, q) for c in _as_curve_list(curves)]
+    pts = _on_grid(pts, q)
     verts, segs, marks, pieces, piece_curve, piece_closed, point_vertex = _build_pslg(domain, edge, curves, pts)
     if seed_arr is not None:
         _check_seeds_off_curves(seed_arr, pieces, piece_closed, piece_curve, SNAP * edge)
@@ -750,6 +761,31 @@ def conforming_mesh(domain, edge, curves=(), seeds=None, min_angle=30.0, max_are
                 piece_curve=piece_curve, piece_closed=piece_closed, point_vertex=point_vertex,
                 seeds=np.zeros((0, 2)) if seed_arr is None else seed_arr, edge=edge, min_angle=min_angle,
                 max_area=max_area)
+
+
+def on_grid_spacing(edge: float) -> float:
+    """The grid the mesher rounds its curves and points to (see :data:`GRID_BITS`), a power of two."""
+    return 2.0 ** (math.floor(math.log2(edge)) - GRID_BITS)
+
+
+def _as_curve_list(curves) -> list:
+    if curves is None:
+        return []
+    if isinstance(curves, np.ndarray) and curves.ndim == 2:
+        return [curves]
+    return list(curves)
+
+
+def _on_grid(p, q: float):
+    """``p`` rounded to multiples of ``q`` (exact for a power of two); left as it is when it is not an array
+    of finite numbers (the checks downstream name the problem)."""
+    try:
+        a = np.asarray(p, dtype=np.float64)
+    except (TypeError, ValueError):
+        return p
+    if a.size == 0 or not np.all(np.isfinite(a)):
+        return p
+    return np.round(a / q) * q
 
 
 def _check_max_area(max_area, edge: float) -> float:

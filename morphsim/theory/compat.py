@@ -46,10 +46,20 @@ def compatible_directions(a1, a2, rtol: float = 1e-10) -> np.ndarray:
     return compatibility(a1, a2, rtol).directions
 
 
+#: a line within this angle (radians) of the y axis counts as vertical in :func:`canonical_line`: its sign is
+#: then that of its y component, so that round-off in the last bits of a vertical direction (1e-17 either
+#: side of zero) cannot flip the orientation of a traced interface (it did: twisting_cone's circle was traced
+#: clockwise after a one-ulp change of alpha, anticlockwise before)
+VERTICAL_TOL = 1e-9
+
+
 def canonical_line(t):
-    """``t`` or ``-t`` (one line), whichever has a positive first component (or is ``(0, +y)``); no
-    normalisation."""
-    return -t if (t[0] < 0 or (t[0] == 0 and t[1] < 0)) else t
+    """``t`` or ``-t`` (one line), whichever has a positive first component, or, for a line within
+    :data:`VERTICAL_TOL` of the y axis, a positive second component; no normalisation."""
+    x, y = float(t[0]), float(t[1])
+    if abs(x) <= VERTICAL_TOL * abs(y):
+        return -t if y < 0 else t
+    return -t if x < 0 else t
 
 
 def _unit_line(t):
