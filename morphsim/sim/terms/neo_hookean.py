@@ -20,6 +20,9 @@ area ratio ``J``), so a bound at the rest state does not hold under strong contr
 """
 import numpy as np
 
+from morphsim.sim.terms import _membrane
+from morphsim.sim.terms._membrane import abar, deformation_gradient as _F, inv2 as _inv2
+
 NAME = "neo_hookean"
 ROLE = "stretch"
 
@@ -35,23 +38,10 @@ def elements(model):
     return model.T
 
 
-def abar(model, s):
-    """``(a11, a12, a22)`` per triangle, the programmed metric of the rest lengths at actuation ``s``."""
-    L = model.rest_lengths(s)
-    a = np.einsum("tij,tj->ti", model.len2metric, L * L)
-    return a[:, 0], a[:, 1], a[:, 2]
 
 
-def _F(model, x):
-    T = model.T
-    Ds = np.stack([x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]], axis=-1)   # (m, 3, 2)
-    return Ds @ model.Dinv
 
 
-def _inv2(M):
-    d = M[:, 0, 0] * M[:, 1, 1] - M[:, 0, 1] * M[:, 1, 0]
-    inv = np.stack([np.stack([M[:, 1, 1], -M[:, 0, 1]], -1), np.stack([-M[:, 1, 0], M[:, 0, 0]], -1)], -2)
-    return inv / d[:, None, None], d
 
 
 def _parts(model, F, s):
@@ -84,10 +74,6 @@ def gradient(model, x, s):
     return np.stack([-(g1 + g2), g1, g2], axis=1)
 
 
-def _corner_map(model):
-    """``C`` (m, 2, 3): ``dF[:, p] / dx_corner = C[p, corner] I``."""
-    D = model.Dinv
-    return np.stack([np.stack([-(D[:, 0, p] + D[:, 1, p]), D[:, 0, p], D[:, 1, p]], -1) for p in range(2)], 1)
 
 
 def hessian_F(model, F, s):
@@ -108,49 +94,15 @@ def hessian_F(model, F, s):
     return _k(model)[:, None, None] * 0.5 * (HF + np.swapaxes(HF, 1, 2))
 
 
-def _to_corners(model, HF):
-    C = _corner_map(model)
-    m = len(HF)
-    H5 = HF.reshape(m, 2, 3, 2, 3)
-    return np.einsum("mpa,mqb,mpiqj->maibj", C, C, H5).reshape(m, 9, 9)
-
-
 def hessian(model, x, s, project=False):
-    HF = hessian_F(model, _F(model, x), s)
-    if project:
-        from morphsim.sim.terms._util import project_psd
-        HF = project_psd(HF)
-    return _to_corners(model, HF)
+    return _membrane.corner_hessian(hessian_F, model, x, s, project)
 
 
 def stiffness_rows(model, L, w):
     """Gershgorin rows of the Hessian at the rest state of ``L`` (``g = abar``)."""
-    from morphsim.sim.terms._util import gershgorin_rows
-    a = np.einsum("tij,tj->ti", model.len2metric, L * L)
-    # F = [R; 0] with R^T R = abar (R upper triangular): a state of the rest metric
-    r11 = np.sqrt(a[:, 0])
-    r12 = a[:, 1] / r11
-    r22 = np.sqrt(np.maximum(a[:, 2] - r12 ** 2, 1e-300))
-    F = np.zeros((len(L), 3, 2))
-    F[:, 0, 0], F[:, 0, 1], F[:, 1, 1] = r11, r12, r22
-    s_rest = _RestState(model, L)
-    return gershgorin_rows(model.n_vertices, model.T, _to_corners(model, hessian_F(s_rest, F, 1.0)))
+    return _membrane.rest_stiffness_rows(hessian_F, model, L)
 
 
 def state_stiffness_rows(model, x, s):
     """Gershgorin rows of the Hessian at the current positions ``x``."""
-    from morphsim.sim.terms._util import gershgorin_rows
-    return gershgorin_rows(model.n_vertices, model.T, hessian(model, x, s))
-
-
-class _RestState:
-    """A view of ``model`` whose rest lengths are ``L`` at every ``s`` (for ``stiffness_rows``)."""
-
-    def __init__(self, model, L):
-        self._m, self._L = model, L
-
-    def rest_lengths(self, s):
-        return self._L
-
-    def __getattr__(self, name):
-        return getattr(self._m, name)
+    return _membrane.state_stiffness_rows(hessian_F, model, x, s)

@@ -36,8 +36,10 @@ here are small.
 """
 import numpy as np
 
-from morphsim.sim.terms._util import gershgorin_rows, project_psd
-from morphsim.sim.terms.neo_hookean import abar
+from morphsim.sim.terms import _membrane
+from morphsim.sim.terms._membrane import abar, deformation_gradient, inv2 as _inv2
+
+_F = deformation_gradient
 
 NAME = "stvk"
 ROLE = "stretch"
@@ -54,41 +56,14 @@ def elements(model):
     return model.T
 
 
-def deformation_gradient(model, x):
-    """``F`` (m, 3, 2): ``[x1 - x0, x2 - x0] Dinv[t]`` per triangle."""
-    T = model.T
-    Ds = np.stack([x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]], axis=-1)   # (m, 3, 2)
-    return Ds @ model.Dinv
 
 
-_F = deformation_gradient
 
 
-def _inv2(M):
-    d = M[:, 0, 0] * M[:, 1, 1] - M[:, 0, 1] * M[:, 1, 0]
-    inv = np.stack([np.stack([M[:, 1, 1], -M[:, 0, 1]], -1), np.stack([-M[:, 1, 0], M[:, 0, 0]], -1)], -2)
-    return inv / d[:, None, None], d
 
 
-def _to_corners(model, HF):
-    """(m, 9, 9) corner Hessians from the (m, 6, 6) ones in ``vec(F)``: ``dF[:, p] / dx_a = C[p, a] I``."""
-    D = model.Dinv
-    C = np.stack([np.stack([-(D[:, 0, p] + D[:, 1, p]), D[:, 0, p], D[:, 1, p]], -1) for p in range(2)], 1)
-    m = len(HF)
-    return np.einsum("mpa,mqb,mpiqj->maibj", C, C, HF.reshape(m, 2, 3, 2, 3)).reshape(m, 9, 9)
 
 
-class _RestState:
-    """A view of ``model`` whose rest lengths are ``L`` at every ``s`` (for ``stiffness_rows``)."""
-
-    def __init__(self, model, L):
-        self._m, self._L = model, L
-
-    def rest_lengths(self, s):
-        return self._L
-
-    def __getattr__(self, name):
-        return getattr(self._m, name)
 
 
 def _k(model):
@@ -144,25 +119,14 @@ def hessian_F(model, F, s):
 
 
 def hessian(model, x, s, project=False):
-    HF = hessian_F(model, _F(model, x), s)
-    if project:
-        HF = project_psd(HF)
-    return _to_corners(model, HF)
+    return _membrane.corner_hessian(hessian_F, model, x, s, project)
 
 
 def stiffness_rows(model, L, w):
     """Gershgorin rows of the Hessian at the rest state of ``L`` (``g = abar``)."""
-    a = np.einsum("tij,tj->ti", model.len2metric, L * L)
-    # F = [R; 0] with R^T R = abar (R upper triangular): a state of the rest metric
-    r11 = np.sqrt(a[:, 0])
-    r12 = a[:, 1] / r11
-    r22 = np.sqrt(np.maximum(a[:, 2] - r12 ** 2, 1e-300))
-    F = np.zeros((len(L), 3, 2))
-    F[:, 0, 0], F[:, 0, 1], F[:, 1, 1] = r11, r12, r22
-    rest = _RestState(model, L)
-    return gershgorin_rows(model.n_vertices, model.T, _to_corners(model, hessian_F(rest, F, 1.0)))
+    return _membrane.rest_stiffness_rows(hessian_F, model, L)
 
 
 def state_stiffness_rows(model, x, s):
     """Gershgorin rows of the Hessian at the current positions ``x``."""
-    return gershgorin_rows(model.n_vertices, model.T, hessian(model, x, s))
+    return _membrane.state_stiffness_rows(hessian_F, model, x, s)
