@@ -40,7 +40,7 @@ import taichi as ti
 from kernels import taichi as _terms
 from kernels.taichi.hinge import fast_atan2  # noqa: F401  (re-exported: tests check it against arctan2)
 
-__all__ = ["TaichiBackend", "fast_atan2"]
+__all__ = ["TaichiBackend"]
 
 _PRECISIONS = {"f64": (ti.f64, np.float64), "f32": (ti.f32, np.float32)}
 _GENERATION = [0]          # bumped at every ti.init: older backends are invalid

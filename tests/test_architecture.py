@@ -131,3 +131,26 @@ def test_no_function_over_100_lines_outside_kernel_definitions():
 def test_every_layer_says_what_it_holds_and_may_import(package):
     doc = ast.get_docstring(ast.parse((ROOT / "morphsim" / package / "__init__.py").read_text(encoding="utf-8")))
     assert doc and "May import" in doc and len(doc) > 120, f"morphsim/{package}/__init__.py: {doc!r}"
+
+
+def test_every_public_list_names_what_its_module_defines():
+    """``__all__`` of each module lists only names the module itself defines (not names it imports from
+    another module: those have one home, and the facades re-export them lazily)."""
+    wrong = []
+    for path in _sources(*PACKAGES):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        defined = set()
+        public = None
+        for node in tree.body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                defined.add(node.name)
+            elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                names = {t.id for t in targets if isinstance(t, ast.Name)}
+                if "__all__" in names and isinstance(node.value, (ast.List, ast.Tuple)):
+                    public = [ast.literal_eval(e) for e in node.value.elts]
+                defined |= names
+        for name in public or ():
+            if name not in defined:
+                wrong.append(f"{path.relative_to(ROOT)}: {name}")
+    assert not wrong, "\n".join(wrong)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 from morphsim.base.checks import check_array
 
-__all__ = ["closest_on_polyline", "check_array"]
+__all__ = ["closest_on_polyline"]
 
 
 

@@ -39,7 +39,7 @@ from morphsim.theory.patterns import LCE, Pattern
 from morphsim.base.checks import as_points
 from morphsim.base.errors import DataError
 
-__all__ = ["DataError", "CellData", "CellPattern", "read_cell_data", "read_mesh", "grid_angle", "CELL_NAMES"]
+__all__ = ["CellData", "CellPattern", "read_cell_data", "read_mesh", "grid_angle", "CELL_NAMES"]
 
 CELL_NAMES = ("director_angle", "lambda_par", "lambda_perp", "a11", "a12", "a22", "metric")
 PLANAR_TOL = 1e-9          # |z| / size below which a point lies in the reference plane

@@ -8,7 +8,7 @@ from typing import Dict
 import numpy as np
 from morphsim.base.files import json_clean, write_json
 
-__all__ = ["write_vtu", "write_json", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
+__all__ = ["write_vtu", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
            "STRAIN_BAR"]
 
 #: the strain bar of the evidence (strain p95 outside the blunted zones): an equilibrium above it is not the

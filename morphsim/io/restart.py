@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from morphsim.base.errors import StartError
 
-__all__ = ["Start", "read_start", "interpolate_shape", "StartError"]
+__all__ = ["Start", "read_start", "interpolate_shape"]
 
 
 

@@ -1,22 +1,10 @@
-"""Inverse design (issue 13): from a target surface of revolution to the axisymmetric LCE pattern (or gel
-swelling field) that makes it, from a target crease curvature to the twinned pair of log-spiral patterns,
-and the comparison of a simulated sheet with the target.
+"""A scene's designed patterns (``kind: designed``) and designed gel swellings, resolved through the theory's
+direct inverse maps (:mod:`morphsim.theory.targets`, :mod:`morphsim.theory.revolution`): the target's spelling
+checked at parse time (:func:`scene_target`, :func:`scene_swelling`), the target's reachable radius checked
+against the scene's domain (:func:`check_scene_designs`, :func:`domain_extent`), and the pattern or gel built
+(:func:`scene_pattern`, :func:`scene_gel_design`, :func:`pattern_design`).  Errors are :class:`SceneError`
+naming the scene key.  Nothing here simulates; verifying a design by simulation is :mod:`morphsim.design`.
 
-Public API
-----------
-* :func:`revolution` ``(profile, material, radius=None, center=(0, 0), handedness=1)`` -> an
-  :class:`~morphsim.theory.revolution.LCEDesign` (``.pattern`` an :class:`~morphsim.Axisymmetric`,
-  ``.reachable_radius``, ``.predicted()`` the forward map's surface, ``.target_map(points)``) for an
-  :class:`~morphsim.LCE`, or a :class:`~morphsim.theory.revolution.GelDesign` for a :class:`~morphsim.Gel` (its
-  ``lam``, a number, is the stretch at the centre).  ``profile``: a named target as in a scene file
-  (``{"sphere": {"radius": 1.5}}``, ``{"paraboloid": {"curvature": 1.0}}``, ``{"gaussian": {"height": 0.3,
-  "width": 0.4}}``, ``{"cone": {"half_angle": 1.0}}``, ``{"catenoid": {"neck": 0.5}}``, ``{"points": [[rho,
-  f], ...]}``), an ``(N, 2)`` array of ``(rho, f)`` samples, or a :class:`~morphsim.theory.revolution.Profile`.
-* :func:`crease` (in :mod:`morphsim.theory.crease_design`): the twinned log-spiral pair for a target total crease
-  curvature or a target profile along the interface.
-* :func:`surface_distance`: a simulated sheet against the target surface, after rigid alignment.
-
-The maths (forward and inverse maps, reachability) is :mod:`morphsim.theory.revolution`; its derivation is there.
 Lengths in the scene's unit, angles in radians.
 """
 from __future__ import annotations
@@ -29,8 +17,8 @@ from morphsim.base.errors import DesignError
 from morphsim.theory.targets import TARGET_KINDS, parse_target, revolution
 from morphsim.theory.targets import target_number
 
-__all__ = ["DesignError", "parse_target", "revolution", "crease", "surface_distance", "SurfaceDistance",
-           "TARGET_KINDS", "domain_extent", "scene_swelling", "scene_gel_design", "pattern_design"]
+__all__ = ["domain_extent", "scene_target", "scene_design", "scene_pattern", "scene_swelling", "scene_gel_design",
+           "pattern_design", "check_scene_designs"]
 
 
 

@@ -25,8 +25,8 @@ from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
 from morphsim.scene.expressions import EXPR_NAMES
 from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mapping, as_number, as_point
 
-__all__ = ["SceneError", "Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS",
-           "FAMILIES", "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS"]
+__all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS", "FAMILIES",
+           "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS"]
 
 
 

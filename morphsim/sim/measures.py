@@ -26,11 +26,9 @@ from morphsim.base.checks import check_positive
 from morphsim.base.checks import check_array as _array
 from morphsim.geometry.polyline import as_polyline as as_polyline, closest_on_polyline
 
-__all__ = [
-    "triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary", "rigid_align",
-    "interior_vertices", "vertex_angle_deficits", "length_angle_deficits", "closest_on_polyline",
-    "profile_along_curve", "crease_curvature_profile",
-]
+__all__ = ["triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary",
+           "interior_vertices", "vertex_angle_deficits", "length_angle_deficits", "profile_along_curve",
+           "crease_curvature_profile"]
 
 
 # ----------------------------------------------------------------------------------------------

@@ -45,8 +45,8 @@ from morphsim.sim import terms
 from morphsim.sim.model import Model
 from morphsim.sim.scales import bending_omega, bending_period, scales, sliver_aspects, stable_dt, state_dt
 
-__all__ = ["stable_dt", "max_dt", "finish_only", "SolveResult", "Frame", "solve", "scales", "stalled", "max_steps_message",
-           "bending_period", "auto_ramp_steps"]
+__all__ = ["max_dt", "finish_only", "SolveResult", "Frame", "solve", "stalled", "max_steps_message",
+           "auto_ramp_steps"]
 
 # FIRE parameters (Bitzek et al. 2006)
 FIRE_NMIN = 5

@@ -47,8 +47,7 @@ from typing import Callable, Iterable, List, Optional
 from morphsim.sweep.table import flat_row, write_table
 from morphsim.sweep.table import ROW_TAIL
 
-__all__ = ["run_sweep", "execute", "is_complete", "write_table", "read_table", "SweepResult", "add_arguments",
-           "main", "STATUS", "ROW_TAIL"]
+__all__ = ["run_sweep", "execute", "is_complete", "SweepResult", "add_arguments", "main", "STATUS"]
 
 #: row statuses
 STATUS = ("ok", "not_converged", "failed")

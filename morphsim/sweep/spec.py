@@ -40,8 +40,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 from morphsim.base.errors import SweepError
 from morphsim.base.files import read_yaml
 
-__all__ = ["SweepError", "SweepSpec", "Point", "load_sweep", "parse_sweep", "SWEEP_DEFAULTS", "DEFAULT_COLLECT",
-           "run_name", "scene_key_error"]
+__all__ = ["SweepSpec", "Point", "load_sweep", "parse_sweep", "SWEEP_DEFAULTS", "DEFAULT_COLLECT", "run_name",
+           "scene_key_error"]
 
 #: what every run of a sweep gets unless the sweep's ``set`` / ``vary`` says otherwise: no Rerun recording
 #: (it costs time and disk per run); one CPU thread per run (``solver.threads``; each worker slot is one core)

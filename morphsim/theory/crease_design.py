@@ -31,7 +31,7 @@ from morphsim.theory.patterns import LCE, LogSpiral
 from morphsim.base.checks import check_positive
 from morphsim.base.errors import CreaseDesignError
 
-__all__ = ["CreaseDesign", "crease", "crease_profile_of", "crease_total", "measured_total", "MeasuredTotal"]
+__all__ = ["CreaseDesign", "crease", "crease_profile_of", "crease_total"]
 
 _SAMPLES = 401
 _GRID = 91

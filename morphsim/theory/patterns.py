@@ -21,10 +21,8 @@ from typing import Callable, Optional, Sequence, Union
 import numpy as np
 from morphsim.base.checks import as_points, check_positive
 
-__all__ = [
-    "LCE", "Gel", "PassiveMaterial", "Uniform", "Circle", "Radial", "LogSpiral", "Axisymmetric",
-    "Passive", "Isotropic", "Field", "metric", "spontaneous_deformation", "as_points", "check_positive",
-]
+__all__ = ["LCE", "Gel", "PassiveMaterial", "Uniform", "Circle", "Radial", "LogSpiral", "Axisymmetric",
+           "Passive", "Isotropic", "Field", "metric", "spontaneous_deformation"]
 
 
 

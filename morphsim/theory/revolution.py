@@ -69,8 +69,7 @@ from morphsim.base.checks import as_points, check_positive
 from morphsim.base.errors import ProfileError
 
 __all__ = ["Profile", "profile_from_points", "sphere", "paraboloid", "gaussian", "cone_profile", "catenoid",
-           "Surface", "forward_lce", "forward_gel", "LCEDesign", "GelDesign", "design_lce", "design_gel",
-           "ProfileError"]
+           "Surface", "forward_lce", "forward_gel", "LCEDesign", "GelDesign", "design_lce", "design_gel"]
 
 _RTOL, _ATOL = 1e-12, 1e-14
 _NODES = 3001                 # tabulation nodes of the inverse (quintic spline: interpolation error ~1e-13)

@@ -25,8 +25,8 @@ import numpy as np
 from morphsim.viz.crease import fig9_plot
 from morphsim.viz.crease import crease_text, fmt
 
-__all__ = ["FIG9", "scene_paths", "load", "analyse", "run_one", "write_reports", "crease_plot", "fig9_plot",
-           "machine", "add_arguments", "run", "main"]
+__all__ = ["FIG9", "scene_paths", "load", "analyse", "run_one", "write_reports", "machine", "add_arguments",
+           "run", "main"]
 
 #: scenes whose crease curvature the paper computes (fig. 9): a PNG each next to the report
 FIG9 = ("flat_spirals_twinning", "spirals_pm125_twinning", "spirals_identical_continuous")
@@ -324,7 +324,7 @@ DEFINITIONS = (
     "triangles outside the blunted zones (10 thicknesses from centres and interfaces).  Exact shape RMS: "
     "distance to the exact isometry after the best rigid alignment (mirror tried), vertices outside the blunted "
     "zones, in units of the disc radius; two-cone scenes: the closest of every centre assignment and up choice; "
-    "designed scenes (`kind: designed`, a designed gel swelling): to the target surface (`morphsim.scene.designed."
+    "designed scenes (`kind: designed`, a designed gel swelling): to the target surface (`morphsim.validation.targets."
     "surface_distance`), with the largest distance to the target surface.  "
     "Cone angle: rings from r = max(0.2, 12 h).  Crease L2 rel (`morphsim.validation.crease.crease_profile`): angle "
     "deficits within a strip of max(10 h, 3 edge) of the interface, binned in bins of max(0.1, 3 edge), against "

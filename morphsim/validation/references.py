@@ -31,11 +31,9 @@ from typing import Dict, List, Optional
 import numpy as np
 from morphsim.validation.sheet import junctions, outside_vertices, vertex_regions
 
-__all__ = ["outside_vertices", "vertex_regions", "junctions", "Branch", "centre_branches", "fit_cone_half_angle",
-           "shape_rms", "cone_r_min", "ConeCheck", "cone_check", "TwistedConeCheck", "twisted_cone_check",
-           "TwoConeCheck", "two_cone_candidates", "two_cone_check", "CreaseProfile", "crease_strip",
-           "crease_bin_length", "crease_profile", "crease_profiles", "interface_sides", "rim_plane", "crease_error",
-           "BLUNT_FACTOR", "ZERO_GC"]
+__all__ = ["Branch", "centre_branches", "fit_cone_half_angle", "shape_rms", "cone_r_min", "ConeCheck",
+           "cone_check", "TwistedConeCheck", "twisted_cone_check", "TwoConeCheck", "two_cone_candidates",
+           "two_cone_check", "rim_plane"]
 
 #: cone fit: the rings start at max(CONE_R_MIN, CONE_R_MIN_H * thickness)
 CONE_R_MIN = 0.2

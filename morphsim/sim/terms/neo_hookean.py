@@ -26,8 +26,7 @@ from morphsim.sim.terms._membrane import abar, deformation_gradient as _F, inv2 
 NAME = "neo_hookean"
 ROLE = "stretch"
 
-__all__ = ["applies", "elements", "energy", "gradient", "hessian", "stiffness_rows", "state_stiffness_rows",
-           "abar"]
+__all__ = ["applies", "elements", "energy", "gradient", "hessian", "stiffness_rows", "state_stiffness_rows"]
 
 
 def applies(model) -> bool:

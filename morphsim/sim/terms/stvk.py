@@ -44,8 +44,8 @@ _F = deformation_gradient
 NAME = "stvk"
 ROLE = "stretch"
 
-__all__ = ["applies", "elements", "deformation_gradient", "energy", "gradient", "hessian", "hessian_F",
-           "stiffness_rows", "state_stiffness_rows"]
+__all__ = ["applies", "elements", "energy", "gradient", "hessian", "hessian_F", "stiffness_rows",
+           "state_stiffness_rows"]
 
 
 def applies(model) -> bool:
