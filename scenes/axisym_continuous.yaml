@@ -25,5 +25,7 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.12224771143574091]}
 regions: {A: [0.0, -0.2], B: [0.0, 0.6]}
-solver: {precision: f64, ramp_steps: 2000}
+# NO COARSE RAMP: from the coarse mesh's equilibrium (edge 0.05) the sheet settles in another minimum, 8 %
+# higher in energy (6.72e-7 against 6.215e-7 from the ramp on this mesh, AMD EPYC), as axisym_twinning does
+solver: {precision: f64, ramp_steps: 2000, coarse: off}
 output: {every: 200, record: true}

@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.pipeline.assemble import assemble, assembly_warnings, straight_into_centres
+from morphsim.base.errors import SceneError
+from morphsim.pipeline.assemble import (SPRINGS_MIN_RATIO, assemble, assembly_warnings, choose_stretch, programmed_ratio,
+                                        straight_into_centres)
 from morphsim.scene.parse import load_scene, parse_scene
 from morphsim.solvers.relax import auto_ramp_steps, max_steps_message, stalled
 from morphsim.sim.scales import bending_period, stable_dt
@@ -69,6 +71,27 @@ def test_strong_contraction_with_springs_warns():
     assert len(asm.warnings) == 1 and "neo_hookean" in asm.warnings[0]
     assert assembly_warnings(_coarse_cone(0.3, "neo_hookean"), asm.model) == []
     assert assemble(_coarse_cone(0.9, "springs")).warnings == []
+
+
+def test_stretch_auto_takes_neo_hookean_under_strong_contraction_and_says_so():
+    """``model.stretch: auto`` (the default): springs where the programmed edges keep SPRINGS_MIN_RATIO of
+    their length, neo-Hookean below; the ratio is the programmed metric's (lambda_par for a circle
+    pattern: its edges along the director shrink to lambda_par); an explicit choice is honoured."""
+    raw = yaml.safe_load(open(os.path.join("scenes", "cone.yaml")))
+    assert "model" not in raw and parse_scene(raw).model["stretch"] == "auto"
+    strong, mild = assemble(_coarse_cone(0.4, "auto")), assemble(_coarse_cone(0.9, "auto"))
+    assert strong.model.stretch == "neo_hookean" and strong.scene.model["stretch"] == "neo_hookean"
+    assert mild.model.stretch == "springs" and mild.scene.model["stretch"] == "springs"
+    # the mesh's edges are at all angles to the circles: the smallest ratio is close to lambda_par
+    assert 0.4 <= programmed_ratio(strong.mesh, strong.programmed.rest1) < 0.41
+    assert "neo_hookean" in strong.stretch_note and "0.40" in strong.stretch_note
+    assert strong.warnings == []                       # nothing to advise: auto took the advice
+    assert assemble(_coarse_cone(0.4, "springs")).model.stretch == "springs"
+    assert assemble(_coarse_cone(0.4, "springs")).stretch_note is None
+    assert choose_stretch("auto", SPRINGS_MIN_RATIO)[0] == "springs"
+    assert choose_stretch("auto", np.nextafter(SPRINGS_MIN_RATIO, 0))[0] == "neo_hookean"
+    with pytest.raises(SceneError, match="model.stretch = 'neo-hookean'.*auto"):
+        parse_scene(dict(raw, model={"stretch": "neo-hookean"}))
 
 
 def _history(res):

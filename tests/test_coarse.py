@@ -88,6 +88,27 @@ def test_a_coarse_level_that_stops_short_falls_back_and_says_so(tmp_path):
     assert res.x.shape == (s["vertices"], 3)
 
 
+def test_a_strained_coarse_equilibrium_ramps_again_and_the_lower_energy_one_is_carried(runs, tmp_path, monkeypatch):
+    """COARSE_RETRY_P95 set to 0 forces the second coarse ramp on the small spirals scene: the log says so,
+    the summary records both energies and which was kept (the lower), the run reaches the residual
+    target and the same minimum as the run without the retry (the module's ``runs``)."""
+    import morphsim.pipeline.coarse as coarse
+
+    monkeypatch.setattr(coarse, "COARSE_RETRY_P95", 0.0)
+    lines = []
+    res = run_scene(small_spirals(coarse=0.16), out_dir=str(tmp_path), log=lines.append)
+    s = res.summary
+    retry = s["phases"]["dynamic"]["retry"]
+    assert any("ramps again over" in ln for ln in lines) and any("coarse equilibria: energy" in ln for ln in lines)
+    assert retry["ramp_steps"][1] == int(coarse.COARSE_RETRY_RAMP * retry["ramp_steps"][0])
+    e1, e2 = retry["energies"]
+    assert retry["kept"] == ("second" if e2 < e1 else "first")
+    assert s["converged"] and s["residual"] < 1e-8
+    e_ref = runs[0].summary["stretch_energy"] + runs[0].summary["bend_energy"]
+    # measured: 0 (both coarse equilibria agree to 1e-15 here and the first is kept); 1e-12 as above
+    assert abs(s["stretch_energy"] + s["bend_energy"] - e_ref) <= 1e-12 * e_ref
+
+
 def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     sc = small_spirals()
     sc = replace(sc, material=replace(sc.material, thickness=0.03))    # thick: no cap from the thickness here

@@ -52,5 +52,6 @@ def test_unknown_stretch_is_an_error_everywhere():
 def test_unknown_stretch_in_a_scene():
     import morphsim
 
-    with pytest.raises(SceneError, match="model.stretch = 'rubber': allowed: " + ", ".join(terms.STRETCH)):
+    # auto (chosen from the programmed contraction), then every stretch term the registry found
+    with pytest.raises(SceneError, match="model.stretch = 'rubber': allowed: auto, " + ", ".join(terms.STRETCH)):
         morphsim.load_scene("scenes/cone.yaml").with_overrides({"model.stretch": "rubber"})

@@ -22,18 +22,34 @@ def cpu_name() -> str:
         return platform.processor() or platform.machine()
 
 
-def scene_job(scene_path: str, out_dir: str, args: Sequence[str] = (), cwd: Optional[str] = None) -> dict:
+def scene_job(scene_path: str, out_dir: str, args: Sequence[str] = (), cwd: Optional[str] = None,
+              timeout: Optional[float] = None) -> dict:
     """Run ``morphsim scene SCENE --out OUT --quiet ARGS`` in a fresh process; returns ``wall_s`` (the whole
     process: interpreter start, imports, meshing, kernel load, solve, outputs), ``rc``, the tail of
-    ``stderr`` and the run's ``summary`` (``{}`` when it wrote none)."""
+    ``stderr``, the run's ``summary`` (``{}`` when it wrote none) and ``timed_out``: the process was
+    stopped (SIGINT, so that it writes what it reached, then killed) after ``timeout`` seconds."""
+    import signal
+
     os.makedirs(out_dir, exist_ok=True)
     cmd = [sys.executable, "-m", "morphsim", "scene", scene_path, "--out", out_dir, "--quiet", *args]
     t = time.perf_counter()
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    timed_out = False
+    try:
+        _, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        timed_out = True
+        p.send_signal(signal.SIGINT)
+        try:
+            _, err = p.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            _, err = p.communicate()
     wall = time.perf_counter() - t
     try:
         with open(os.path.join(out_dir, "summary.json"), encoding="utf-8") as fh:
             summary = json.load(fh)
     except (OSError, ValueError):
         summary = {}
-    return {"wall_s": wall, "rc": p.returncode, "stderr": p.stderr[-2000:], "summary": summary}
+    return {"wall_s": wall, "rc": p.returncode, "stderr": (err or "")[-2000:], "summary": summary,
+            "timed_out": timed_out}

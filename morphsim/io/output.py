@@ -95,7 +95,8 @@ def run_summary(scene, asm, backend, result, ev: dict, stretch_energy: float, be
         "dt_stable": r.dt_stable if r else None, "ramp_steps": r.ramp_steps if r else None,
         "fire_rescue": r.rescue if r else None, "simulated_time": r.time if r else None,
         "strain": ev["summary"], "thickness": model.thickness, "edge": scene.edge,
-        "metric": scene.model["metric"], "stretch": scene.model["stretch"], "damping": scene.solver["damping"],
+        "metric": scene.model["metric"], "stretch": scene.model["stretch"],
+        "stretch_choice": asm.stretch_note, "damping": scene.solver["damping"],
         "interface_mismatch": {"max": asm.programmed.interface.max, "rms": asm.programmed.interface.rms},
         "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
         "timings": asm.timings, "warnings": list(asm.warnings),
@@ -113,8 +114,9 @@ def judge_strain(summary: dict, scene) -> None:
     summary["strain_ok"] = bool(ok)
     if summary["converged"] and not ok:
         h = scene.material.thickness
+        membrane = ("" if scene.model["stretch"] == "neo_hookean"       # the advice only where it is not taken
+                    else "use model.stretch: neo_hookean for strong contraction, ")
         note = (f"equilibrium reached, but the strain p95 outside the blunted zones is {p95:.3g} > {STRAIN_BAR:g}: "
                 f"the sheet did not take its programmed metric (crumpled or frustrated); refine mesh.edge (now "
-                f"{scene.edge:g}; thickness {h:g}), use model.stretch: neo_hookean for strong contraction, or "
-                f"lengthen solver.ramp_steps")
+                f"{scene.edge:g}; thickness {h:g}), {membrane}or lengthen solver.ramp_steps")
         summary["message"] = f"{summary['message']} {note}".strip()

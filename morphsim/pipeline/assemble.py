@@ -5,7 +5,7 @@ tracing (SciPy's ODE integrator) is only imported when the scene has interfaces.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional
 
 import numpy as np
@@ -15,7 +15,7 @@ from morphsim.base.errors import SceneError
 from morphsim.scene.build import make_domain, make_material, make_pattern
 
 __all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
-           "initial_shape"]
+           "initial_shape", "choose_stretch", "programmed_ratio", "SPRINGS_MIN_RATIO"]
 
 
 @dataclass
@@ -33,6 +33,7 @@ class Assembly:
     timings: Dict[str, float] = field(default_factory=dict)
     warnings: List[str] = field(default_factory=list)   # set-up advice (logged and in summary.json)
     materials: Dict[str, object] = field(default_factory=dict)   # pattern name -> its region's material
+    stretch_note: Optional[str] = None    # what model.stretch: auto chose and why (None: the scene named it)
 
     def material_of(self, name: str):
         """The material of pattern ``name``'s region (its own, or the sheet's)."""
@@ -248,14 +249,17 @@ def assemble(scene: Scene) -> Assembly:
     programmed = programmed_lengths(mesh, region_metric,
                                     mode=_metric_mode(scene),
                                     n_gauss=scene.model["gauss_points"])
+    stretch, stretch_note = choose_stretch(scene.model["stretch"], programmed_ratio(mesh, programmed.rest1))
+    if stretch != scene.model["stretch"]:      # the scene as run: a coarse level and the outputs see the choice
+        scene = replace(scene, model=dict(scene.model, stretch=stretch))
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
-                        density=scene.material.density, stretch=scene.model["stretch"],
+                        density=scene.material.density, stretch=stretch,
                         thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
     timings["model_s"] = time.perf_counter() - t
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
                     patterns=patterns, names=names, interfaces=interfaces, mesh=mesh, programmed=programmed,
-                    model=model, centers=centers, timings=timings, materials=materials)
+                    model=model, centers=centers, timings=timings, materials=materials, stretch_note=stretch_note)
 
 
 def _metric_mode(scene: Scene) -> str:
@@ -353,9 +357,40 @@ def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnin
         raise SceneError(f"mesh: {_user_names(str(exc), names)}") from None
 
 
-# Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in
-# the stability suite (lambda_par = 0.3); neo-Hookean stretching relaxes it (docs/stability.md).
+#: Below this programmed/reference edge-length ratio the spring (linear-in-length) membrane crumples in
+#: the stability suite (lambda_par = 0.3; docs/stability.md) and ends above the strain bar where
+#: neo-Hookean converges within it (issue 23: a circle pattern at lambda_par 0.4, h 0.003, p95 6.45e-3
+#: with springs, 2.65e-3 neo-Hookean); ``model.stretch: auto`` takes neo-Hookean there
+#: (``docs/extreme_stretch_auto.md``, ``python tools/extreme.py --lam 0.8 0.7 0.6 0.5 0.45 --h 0.005 --tag
+#: _stretch_auto``, the off-centre spiral in an ellipse at edge 0.04, AMD EPYC: strain p95 springs /
+#: neo-Hookean 2.8e-4 / 2.7e-4 at lambda_par 0.8, 6.3e-4 / 5.4e-4 at 0.7, 1.37e-3 / 1.36e-3 at 0.6 (springs
+#: 2.2-2.8 s, neo-Hookean 4.2-4.5 s), 6.96e-3 / 4.79e-3 at 0.5, 1.77e-2 / 8.4e-3 at 0.45: the same above
+#: 0.6 and springs faster; neo-Hookean closer to the metric below).
 SPRINGS_MIN_RATIO = 0.6
+
+
+def programmed_ratio(mesh, rest1: np.ndarray) -> float:
+    """The smallest programmed over reference edge length over the mesh's triangle edges (local edge ``k``:
+    ``T[t, k] -> T[t, (k + 1) % 3]``, as ``rest1``): how strongly the programmed metric contracts."""
+    V = np.asarray(mesh.V, dtype=float)[:, :2]
+    T = np.asarray(mesh.T)
+    rest0 = np.linalg.norm(V[np.roll(T, -1, axis=1)] - V[T], axis=-1)
+    return float(np.min(np.asarray(rest1) / rest0))
+
+
+def choose_stretch(asked: str, ratio: float) -> tuple:
+    """``(stretch term name, note or None)``: ``model.stretch`` as asked, or for ``auto`` the spring membrane
+    where the programmed edges keep ``SPRINGS_MIN_RATIO`` or more of their reference length (the default
+    scenes, unchanged) and neo-Hookean below it; the note says what ``auto`` chose and why."""
+    from morphsim.scene.parse import STRETCH_AUTO
+
+    if asked != STRETCH_AUTO:
+        return asked, None
+    if ratio < SPRINGS_MIN_RATIO:
+        return "neo_hookean", (f"model.stretch: auto chose neo_hookean: programmed edges shrink to {ratio:.2f} of "
+                               f"their reference length (< {SPRINGS_MIN_RATIO}), where springs crumple")
+    return "springs", (f"model.stretch: auto chose springs: programmed edges keep {ratio:.2f} or more of their "
+                       f"reference length (>= {SPRINGS_MIN_RATIO})")
 
 
 def assembly_warnings(scene: Scene, model) -> List[str]:

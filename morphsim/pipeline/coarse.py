@@ -29,7 +29,8 @@ from typing import Optional
 import numpy as np
 
 __all__ = ["coarse_edge", "auto_factor", "coarse_scene", "ramp_fits", "carry_shape", "COARSE_FACTOR",
-           "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "COARSE_MAX_EDGE_H", "CARRIED_MAX_ITER"]
+           "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "COARSE_MAX_EDGE_H", "CARRIED_MAX_ITER", "COARSE_RETRY_P95",
+           "COARSE_RETRY_RAMP"]
 
 COARSE_FACTOR = 3.0            # at most this many times the scene's edge
 COARSE_TRIANGLES = 2000        # the coarse mesh keeps about this many triangles or more
@@ -40,10 +41,26 @@ COARSE_MIN_FACTOR = 1.5        # below this a coarse level does not pay (scenes 
 #: spirals_pm125_twinning (h 0.005) at 12 h stopped at residual 3.8e-4 after 40 (and ramped again: 46 s),
 #: at 10 h it converges in 16 (9.5 s, the same energy 6.282934e-7); h = 0.01 scenes ramp at 6 h
 COARSE_MAX_EDGE_H = 10.0
-#: Newton iterations on the scene's mesh from the carried shape before the single-level path takes over.
-#: Measured: 5-11 where the coarse shape is near the scene mesh's minimum; scenes/stability/thin.yaml
-#: (h 0.001, coarse edge 63 h) was at residual 2.6e-3 after 300 (its single-level run: 128 iterations)
-CARRIED_MAX_ITER = 40
+#: Newton iterations on the scene's mesh from the carried shape before the single-level path takes over
+#: (a ramp on the scene's mesh, then its own Newton finish).  Measured (AMD EPYC, 2 cores): from carried
+#: shapes near the scene mesh's minimum 5-17 iterations; spirals_pm125_twinning (coarse edge 10 h) 46 and
+#: axisym_continuous 73, where the former limit of 40 threw the carried shape away and ramped again (21 s
+#: and 17 s against 13.8 s and 13.4 s; the fallback's own Newton then took 49 and 101 iterations to the same
+#: energies, 6.2417e-7 and 6.7208e-7); the cone at lambda_par 0.85, h 0.004, edge 0.02 from a coarse
+#: equilibrium 10 times the final energy: 131 iterations to the same minimum as its single-level run
+#: (1.6510e-7; 19.7 s of Newton against 26 s for the second ramp).  scenes/stability/thin.yaml (h 0.001,
+#: coarse edge 63 h, before COARSE_MAX_EDGE_H) was at residual 2.6e-3 after 300
+CARRIED_MAX_ITER = 150
+
+
+#: a coarse equilibrium whose strain p95 outside the blunted zones exceeds this ramps again on the coarse
+#: mesh over COARSE_RETRY_RAMP times the steps, and the lower-energy equilibrium is carried.  Measured (AMD
+#: EPYC): the coarse equilibria of the shipped scenes have p95 2.1e-4 - 3.67e-3 (anticone_spirals the
+#: highest, a good state); the cone at lambda_par 0.85, h 0.004 ramped on edge 0.04 (10 h) over 0.1 bending
+#: periods lands in a state of 10 times the energy with p95 5.7e-3 (twice the ramp: p95 2.4e-4, the
+#: scene mesh's minimum after 11 Newton iterations instead of 131)
+COARSE_RETRY_P95 = 4.5e-3
+COARSE_RETRY_RAMP = 2.0
 
 
 def coarse_edge(scene, n_triangles: int) -> Optional[float]:

@@ -7,6 +7,7 @@ arguments.  Outputs are written even when the run stops early (blow-up, Ctrl-C, 
 """
 from __future__ import annotations
 
+import math
 import os
 import time
 from dataclasses import dataclass
@@ -119,6 +120,7 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     watch = _Watch(asm_c, recorder, progress, backend.energies)
     rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"],
                observers=watch.observers, progress=watch.progress)
+    rc = _coarse_retry(scene, asm_c, backend, rc, recorder, progress, log)
     if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
         rc.x = carry_shape(mc, rc.x, asm.model)[0]
         rc.phases["dynamic"]["mesh"] = "coarse"
@@ -148,6 +150,35 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
                          ramp_steps=rc.ramp_steps, rescue=rc.rescue, message=rf.message, history=rc.history,
                          phases=phases, energy_history=rf.energy_history)
     return result, backend, setup_s, ""
+
+
+def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress, log):
+    """The coarse level's result, or a second one: where the coarse equilibrium's strain p95 exceeds
+    ``COARSE_RETRY_P95`` (:mod:`morphsim.pipeline.coarse`), the coarse mesh ramps again over
+    ``COARSE_RETRY_RAMP`` times the steps and the lower-energy equilibrium of the two is carried."""
+    from morphsim.pipeline.coarse import COARSE_RETRY_P95, COARSE_RETRY_RAMP
+    from morphsim.solvers.relax import solve
+
+    if not rc.converged or "newton" not in rc.phases:
+        return rc
+    p95 = asm_c.evaluate(rc.x, 1.0)["summary"]["outside"]["p95"]
+    if not p95 > COARSE_RETRY_P95:
+        return rc
+    ramp = int(COARSE_RETRY_RAMP * rc.ramp_steps)
+    log(f"the coarse equilibrium's strain p95 is {p95:.3g} (> {COARSE_RETRY_P95:g}): the coarse mesh ramps "
+        f"again over {ramp} steps")
+    step0 = rc.steps + rc.phases["newton"]["iterations"]
+    watch = _Watch(asm_c, recorder, progress, backend.energies, step0=step0, t0=rc.time)
+    r2 = solve(backend, asm_c.model, dict(scene.solver, ramp_steps=ramp), scene_initial_shape(asm_c),
+               every=scene.output["every"], observers=watch.observers, progress=watch.progress)
+    e1, e2 = rc.phases["newton"]["energy"], (r2.phases.get("newton") or {}).get("energy", math.inf)
+    keep = r2 if r2.converged and e2 < e1 else rc
+    log(f"coarse equilibria: energy {e1:.6g} after {rc.ramp_steps} ramp steps, {e2:.6g} after {ramp}; "
+        f"carried: the {'second' if keep is r2 else 'first'}")
+    keep.phases["dynamic"]["retry"] = {"p95_first": p95, "ramp_steps": [rc.ramp_steps, ramp],
+                                       "energies": [e1, e2], "kept": "second" if keep is r2 else "first",
+                                       "steps": rc.steps + r2.steps}
+    return keep
 
 
 def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_dir: str):
@@ -197,10 +228,13 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     t_all = time.perf_counter()
     if asm is None:
         asm = assemble(scene)
+    scene = asm.scene                          # as run: model.stretch: auto resolved
     model = asm.model
     log(f"mesh: {model.n_vertices} vertices, {model.n_triangles} triangles, {len(asm.interfaces)} interfaces"
         f" (trace {asm.timings['trace_s']:.2f} s, mesh {asm.timings['mesh_s']:.2f} s, "
         f"model {asm.timings['model_s']:.2f} s)")
+    if asm.stretch_note:
+        log(asm.stretch_note)
     for w in asm.warnings:
         log(f"warning: {w}")
 

@@ -26,7 +26,8 @@ from morphsim.scene.expressions import EXPR_NAMES
 from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mapping, as_number, as_point
 
 __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS", "FAMILIES",
-           "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS"]
+           "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS", "STRETCHES",
+           "STRETCH_AUTO"]
 
 
 
@@ -37,7 +38,8 @@ __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "M
 DEFAULTS: Dict[str, Dict[str, Any]] = {
     "material": {"lambda_perp": None, "mu": 1.0, "density": 1.0},
     "mesh": {"min_angle": 30.0},
-    "model": {"metric": "edge", "stretch": "springs", "gauss_points": 3},
+    # stretch auto: springs, or neo_hookean under strong programmed contraction (morphsim.pipeline.assemble.choose_stretch)
+    "model": {"metric": "edge", "stretch": "auto", "gauss_points": 3},
     "solver": {
         # warp: the default (the Newton finish's Hessian kernels are Warp, so a run pays for one kernel framework;
         # same throughput as Taichi on 2 cores, 0.4 s set-up against 1.2 s); taichi: multithreaded CPU kernels
@@ -67,6 +69,9 @@ GRID_EXTENSIONS = (".npy", ".csv")
 MATERIAL_KINDS = tuple(MATERIAL_BUILDERS)
 _SHEET_KEYS = ("thickness", "mu", "density")
 _MATERIAL_KEYS = {"lce": ("lambda_par", "lambda_perp"), "gel": ("swelling",), "passive": ()}
+#: ``model.stretch``: ``auto`` (chosen from the programmed contraction) or a stretch term's name
+STRETCH_AUTO = "auto"
+STRETCHES = (STRETCH_AUTO,) + tuple(names_of_role("stretch"))
 FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
 DOMAINS = tuple(DOMAIN_BUILDERS)
 BACKENDS = tuple(BACKEND_REGISTRY)
@@ -544,7 +549,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
 
     model = _section(raw, "model")
     as_choice(model["metric"], "model.metric", METRICS)
-    as_choice(model["stretch"], "model.stretch", names_of_role("stretch"))
+    as_choice(model["stretch"], "model.stretch", STRETCHES)
     as_number(model["gauss_points"], "model.gauss_points", lo=1, hi=10, integer=True)
 
     solver = _section(raw, "solver")
