@@ -1,4 +1,4 @@
-"""Taichi kernels of the hinge bending ``E_b = w(s) theta^2``, ``theta = atan2((N1 x N2) . e / |e|, N1 . N2)``
+"""Taichi kernels of the hinge bending ``E_b = w(s) (theta - s theta1)^2``, ``theta = atan2((N1 x N2) . e / |e|, N1 . N2)``
 (NumPy definition, the angle's sign and gradient: ``morphsim/sim/terms/hinge.py``), and the branch-free
 ``fast_atan2`` they use.  Interface: ``kernels/taichi/__init__.py``.
 """
@@ -45,11 +45,13 @@ class Term:
         H = elements.shape[0]                      # >= 1: padded when the model has no hinges
         self.x, self.hinges, self.hinge_f = x, elements, out
         self.hinge_w0, self.hinge_w1 = ti.field(fp, shape=H), ti.field(fp, shape=H)
-        w0, w1 = np.zeros(H, np_fp), np.zeros(H, np_fp)
+        self.hinge_theta1 = ti.field(fp, shape=H)
+        w0, w1, th1 = np.zeros(H, np_fp), np.zeros(H, np_fp), np.zeros(H, np_fp)
         if len(model.hinges):
-            w0[:], w1[:] = model.hinge_w0, model.hinge_w1
+            w0[:], w1[:], th1[:] = model.hinge_w0, model.hinge_w1, model.hinge_rest_angles(1.0)
         self.hinge_w0.from_numpy(w0)
         self.hinge_w1.from_numpy(w1)
+        self.hinge_theta1.from_numpy(th1)
 
     @ti.func
     def corners(self, e, s, want_energy: ti.template()):
@@ -62,12 +64,13 @@ class Term:
         N2 = (x0 - x1).cross(x3 - x1)
         theta = fast_atan2(N1.cross(N2).dot(ed), N1.dot(N2) * le)
         w = (1.0 - s) * self.hinge_w0[e] + s * self.hinge_w1[e]
+        d = theta - s * self.hinge_theta1[e]
         energy = 0.0
         if ti.static(want_energy):
-            energy = w * theta * theta
+            energy = w * d * d
         else:
             # force = c dtheta/dx
-            c = -2.0 * w * theta
+            c = -2.0 * w * d
             f2 = (-c * le / N1.dot(N1)) * N1
             f3 = (-c * le / N2.dot(N2)) * N2
             inv_le2 = 1.0 / le2

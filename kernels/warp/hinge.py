@@ -1,4 +1,4 @@
-"""Warp kernels of the hinge bending ``E_b = w(s) theta^2`` (NumPy definition and the angle's sign and
+"""Warp kernels of the hinge bending ``E_b = w(s) (theta - s theta1)^2`` (NumPy definition and the angle's sign and
 gradient: ``morphsim/sim/terms/hinge.py``).  Interface: ``kernels/warp/__init__.py``.
 """
 # no ``from __future__ import annotations``: Warp evaluates the closure-typed annotations
@@ -9,7 +9,7 @@ ELEMENT = "hinge"
 
 
 def arrays(model):
-    return [(model.hinge_w0, "scalar"), (model.hinge_w1, "scalar")]
+    return [(model.hinge_w0, "scalar"), (model.hinge_w1, "scalar"), (model.hinge_rest_angles(1.0), "scalar")]
 
 
 def build(t):
@@ -25,9 +25,9 @@ def build(t):
 
     @t.kernel
     def hinge_forces(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
-                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
-                     hinge_f: wp.array(dtype=vec3)):
-        # force_j = -2 w theta dtheta/dx_j
+                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), theta1: wp.array(dtype=scalar),
+                     s: scalar, hinge_f: wp.array(dtype=vec3)):
+        # force_j = -2 w (theta - s theta1) dtheta/dx_j
         e = wp.tid()
         h = hinges[e]
         x0 = x[h[0]]
@@ -46,7 +46,7 @@ def build(t):
         a3 = wp.dot(x3 - x0, ev) / le2
         d0 = -(scalar(1.0) - a2) * d2 - (scalar(1.0) - a3) * d3
         d1 = -a2 * d2 - a3 * d3
-        c = scalar(-2.0) * ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta
+        c = scalar(-2.0) * ((scalar(1.0) - s) * w0[e] + s * w1[e]) * (theta - s * theta1[e])
         hinge_f[4 * e + 0] = c * d0
         hinge_f[4 * e + 1] = c * d1
         hinge_f[4 * e + 2] = c * d2
@@ -54,11 +54,11 @@ def build(t):
 
     @t.kernel
     def hinge_energy(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
-                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), s: scalar,
-                     out: wp.array(dtype=scalar)):
+                     w0: wp.array(dtype=scalar), w1: wp.array(dtype=scalar), theta1: wp.array(dtype=scalar),
+                     s: scalar, out: wp.array(dtype=scalar)):
         e = wp.tid()
         h = hinges[e]
-        theta = hinge_theta(x[h[0]], x[h[1]], x[h[2]], x[h[3]])
-        out[e] = ((scalar(1.0) - s) * w0[e] + s * w1[e]) * theta * theta
+        d = hinge_theta(x[h[0]], x[h[1]], x[h[2]], x[h[3]]) - s * theta1[e]
+        out[e] = ((scalar(1.0) - s) * w0[e] + s * w1[e]) * d * d
 
     return hinge_forces, hinge_energy

@@ -15,7 +15,7 @@ from morphsim.base.errors import SceneError
 from morphsim.scene.build import make_domain, make_material, make_pattern
 
 __all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
-           "initial_shape", "choose_stretch", "programmed_ratio", "SPRINGS_MIN_RATIO"]
+           "initial_shape", "choose_stretch", "programmed_ratio", "programmed_curvature", "SPRINGS_MIN_RATIO"]
 
 
 @dataclass
@@ -255,6 +255,12 @@ def assemble(scene: Scene) -> Assembly:
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
                         density=scene.material.density, stretch=stretch,
                         thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
+    bbar = programmed_curvature(scene, mesh, names, programmed.abar)
+    if bbar is not None:
+        from morphsim.sim.rest_angles import rest_angles
+
+        model = replace(model, hinge_theta1=rest_angles(model.X, model.T, model.hinges, model.hinge_tris,
+                                                        model.rest1, bbar))
     timings["model_s"] = time.perf_counter() - t
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
@@ -268,6 +274,26 @@ def _metric_mode(scene: Scene) -> str:
     metric (:mod:`morphsim.sim.programmed`)."""
     mode = scene.model["metric"]
     return "cells" if scene.mesh_file is not None and mode == "edge" else mode
+
+
+def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray) -> Optional[np.ndarray]:
+    """The programmed second fundamental form per triangle, ``(m, 2, 2)`` in 1 / length (reference
+    coordinates), from each region's ``patterns.<P>.curvature`` (``K``: ``K abar`` with ``abar`` the
+    triangle's programmed metric; a tensor: itself; none: 0), or None where no pattern gives one."""
+    specs = [scene.patterns[n].curvature for n in names]
+    if all(c is None for c in specs):
+        return None
+    region = np.asarray(mesh.region)
+    bbar = np.zeros((len(region), 2, 2))
+    for r, c in enumerate(specs):
+        sel = region == r
+        if c is None or not np.any(sel):
+            continue
+        if c[0] == "umbilic":
+            bbar[sel] = c[1] * np.asarray(abar)[sel]
+        else:
+            bbar[sel] = np.array([[c[1], c[2]], [c[2], c[3]]])
+    return bbar
 
 
 def gel_thickness_ratio(mesh, region_materials) -> Optional[np.ndarray]:
@@ -404,10 +430,34 @@ def assembly_warnings(scene: Scene, model) -> List[str]:
 
 
 def scene_initial_shape(asm: Assembly) -> np.ndarray:
-    """The scene's symmetry-breaking start: a bump per pattern centre inside the domain, signed by
-    ``buckle`` (up = +z)."""
-    cs = [(c, 1.0 if asm.scene.patterns[n].buckle == "up" else -1.0)
-          for n, c in centres_inside(asm.patterns, asm.names, asm.domain)]
+    """The scene's symmetry-breaking start: a bump per pattern centre inside the domain (for a pattern without
+    one, at the centroid of the domain), signed by ``buckle``: up = +z, down, ``auto`` (the default where
+    the pattern programs a curvature) the side that curvature bends to (the sign of its region's mean rest
+    angle: a negative mean angle is a bowl, +z outside), none no bump (a flat start where every pattern
+    says none)."""
+    pats = asm.scene.patterns
+    signs = {n: _buckle_sign(asm, n) for n in asm.names}
+    cs = [(c, signs[n]) for n, c in centres_inside(asm.patterns, asm.names, asm.domain) if signs[n] != 0.0]
     size = float(np.max(np.ptp(asm.mesh.V, axis=0)))
     sv = asm.scene.solver
+    if not cs:
+        # no centre inside the domain: one bump at the domain's centroid, signed by the first pattern that has one
+        sign = next((signs[n] for n in asm.names if signs[n] != 0.0), 0.0)
+        amplitude = sv["initial_amplitude"] if sign != 0.0 else 0.0
+        return initial_shape(asm.mesh.V, [(asm.mesh.V.mean(axis=0), sign or 1.0)], size, amplitude,
+                             sv["initial_width"])
     return initial_shape(asm.mesh.V, cs, size, sv["initial_amplitude"], sv["initial_width"])
+
+
+def _buckle_sign(asm: Assembly, name: str) -> float:
+    """+1, -1 or 0 (no bump) for pattern ``name``'s ``buckle``."""
+    b = asm.scene.patterns[name].buckle
+    if b == "none":
+        return 0.0
+    if b != "auto":
+        return 1.0 if b == "up" else -1.0
+    th = asm.model.hinge_rest_angles(1.0)
+    region = np.asarray(asm.mesh.region)[np.asarray(asm.model.hinge_tris)[:, 0]]
+    sel = region == asm.names.index(name)
+    mean = float(np.mean(th[sel])) if np.any(sel) else 0.0
+    return -1.0 if mean < 0 else 1.0

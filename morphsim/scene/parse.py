@@ -27,7 +27,7 @@ from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mappi
 
 __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS", "FAMILIES",
            "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS", "STRETCHES",
-           "STRETCH_AUTO"]
+           "STRETCH_AUTO", "BUCKLES"]
 
 
 
@@ -72,6 +72,9 @@ _MATERIAL_KEYS = {"lce": ("lambda_par", "lambda_perp"), "gel": ("swelling",), "p
 #: ``model.stretch``: ``auto`` (chosen from the programmed contraction) or a stretch term's name
 STRETCH_AUTO = "auto"
 STRETCHES = (STRETCH_AUTO,) + tuple(names_of_role("stretch"))
+#: ``patterns.<P>.buckle``: the sign of the initial bump at the pattern's centre; auto (the default where the
+#: pattern programs a curvature): the side that curvature bends to; none: no bump
+BUCKLES = ("up", "down", "auto", "none")
 FAMILIES = ("bisector", "orthogonal", "continuous", "plus", "minus", "first", "second")
 DOMAINS = tuple(DOMAIN_BUILDERS)
 BACKENDS = tuple(BACKEND_REGISTRY)
@@ -120,7 +123,11 @@ class PatternSpec:
     has_center: bool = True                 # field, data: whether the scene gave a centre (a singular point)
     file: Optional[str] = None              # data: the file (absolute path): a mesh with cell data, or a grid
     grid: Optional[Tuple[Tuple[float, float], Tuple[float, float]]] = None   # data: a grid's x and y ranges
-    buckle: str = "up"                      # up | down: sign of the initial bump at the centre
+    buckle: str = "up"                      # up | down | auto | none: the initial bump at the centre (BUCKLES)
+    #: programmed curvature (the second fundamental form bbar, 1 / length): ("umbilic", K) for bbar = K abar
+    #: (a sphere of radius 1 / |K| in the programmed metric), ("tensor", b11, b12, b22) in reference
+    #: coordinates; None: flat rest angles.  Positive curves the sheet towards +z
+    curvature: Optional[tuple] = None
     material: Optional[MaterialSpec] = None  # the region's material (its own, or the sheet's)
     target: Optional[dict] = None           # designed: the target surface (morphsim.theory.targets.parse_target)
 
@@ -357,7 +364,8 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
     for pname, p in pats.items():
         pp = f"patterns.{pname}"
         as_mapping(p, pp)
-        check_keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid", "target"))
+        check_keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid", "target",
+                           "curvature"))
         mat = _parse_material(p["material"], f"{pp}.material", sheet) if "material" in p else sheet
         k = _pattern_kind(p, pp, mat)
         need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle",
@@ -378,7 +386,8 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
             angle=as_number(p["angle"], f"{pp}.angle") if k == "uniform" else None,
             angle_of_xy=p["angle"] if k == "field" else None,
             has_center=k not in ("field", "data") or "center" in p,
-            buckle=as_choice(p.get("buckle", "up"), f"{pp}.buckle", ("up", "down")), material=mat,
+            buckle=as_choice(p.get("buckle", "auto" if "curvature" in p else "up"), f"{pp}.buckle", BUCKLES),
+            curvature=_curvature(p["curvature"], f"{pp}.curvature") if "curvature" in p else None, material=mat,
             target=_designed_target(p["target"], f"{pp}.target") if k == "designed" else None,
             **(_parse_data_pattern(p, pp, mat, mesh_file, base_dir) if k == "data" else {}))
         if k == "axisymmetric":
@@ -388,6 +397,23 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
         patterns[str(pname)] = spec
 
     return patterns
+
+
+def _curvature(v, path: str) -> tuple:
+    """``patterns.<P>.curvature``: a number ``K`` (bbar = K abar) or ``[b11, b12, b22]`` /
+    ``[[b11, b12], [b12, b22]]`` (reference coordinates), in 1 / length."""
+    allowed = ("a number K (bbar = K abar: a sphere of radius 1/K) or [b11, b12, b22] or [[b11, b12], [b12, b22]] "
+               "(1 / length, reference coordinates)")
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return ("umbilic", as_number(v, path))
+    if isinstance(v, (list, tuple)) and len(v) == 2 and all(isinstance(r, (list, tuple)) and len(r) == 2 for r in v):
+        b = [[as_number(v[i][j], f"{path}[{i}][{j}]") for j in range(2)] for i in range(2)]
+        if b[0][1] != b[1][0]:
+            fail(path, v, "a symmetric tensor (b12 = b21); " + allowed)
+        return ("tensor", b[0][0], b[0][1], b[1][1])
+    if isinstance(v, (list, tuple)) and len(v) == 3:
+        return ("tensor",) + tuple(as_number(c, f"{path}[{i}]") for i, c in enumerate(v))
+    fail(path, v, allowed)
 
 
 def _designed_target(target, path: str) -> dict:

@@ -13,8 +13,8 @@ Energy (the one definition every backend and ``morphsim/sim/reference.py`` imple
   ``E_s = sum_t mu h area_ref[t] / 2 * (tr(g abar^-1) + 1 / det(g abar^-1) - 3)`` where
   ``g = F^T F``, ``F = [x1 - x0, x2 - x0] @ Dinv[t]`` (3 x 2) and ``abar(s)`` is the metric of the
   triangle's rest lengths: ``(abar11, abar12, abar22) = len2metric[t] @ L(s)^2``.
-* Bending, hinges on interior edges, flat rest angle:
-  ``E_b = sum_e w_e(s) * theta_e^2`` with ``w_e(s) = (1 - s) hinge_w0 + s hinge_w1`` and ``theta_e`` the
+* Bending, hinges on interior edges, rest angle ``s theta1_e`` (0 unless a programmed curvature is given,
+  :mod:`morphsim.sim.rest_angles`): ``E_b = sum_e w_e(s) * (theta_e - s theta1_e)^2`` with ``w_e(s) = (1 - s) hinge_w0 + s hinge_w1`` and ``theta_e`` the
   signed dihedral angle (see ``hinge_angle`` in ``morphsim/sim/reference.py``).  ``hinge_w = HINGE_C * mu *
   h_A^3 * |e|^2 / (A_1 + A_2)`` with rest (actuated) edge length ``|e|``, rest areas ``A_i`` and the
   actuated thickness ``h_A = h * area_ref / area_rest`` (volume conserved; a gel's ``h_A = lambda h``,
@@ -73,6 +73,9 @@ class Model:
     density: float = 1.0
     stretch: str = "springs"
     edges: Optional[np.ndarray] = None   # (E, 2) unique edges (for analysis/plots)
+    #: (H,) rest angle of each hinge at s = 1 (radians; the programmed curvature, :mod:`.rest_angles`);
+    #: None: flat (every rest angle 0)
+    hinge_theta1: Optional[np.ndarray] = None
 
     @property
     def n_vertices(self) -> int:
@@ -87,6 +90,12 @@ class Model:
 
     def hinge_weights(self, s: float) -> np.ndarray:
         return (1.0 - s) * self.hinge_w0 + s * self.hinge_w1
+
+    def hinge_rest_angles(self, s: float) -> np.ndarray:
+        """(H,) the hinges' rest angles at actuation ``s``, ``s hinge_theta1`` (zeros for a flat sheet)."""
+        if self.hinge_theta1 is None:
+            return np.zeros(len(self.hinges))
+        return s * self.hinge_theta1
 
     def programmed_metric(self, s: float = 1.0) -> np.ndarray:
         """Each triangle's programmed metric at actuation ``s`` (m, 2, 2), from its rest lengths (reference

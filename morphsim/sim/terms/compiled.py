@@ -9,7 +9,7 @@ Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: s
 
 * Springs (per triangle edge ``k``: ``T[k] -> T[k+1]``): ``K = c / L^2 u u^T + c (l / L - 1) / (L l)
   (I - u u^T)`` placed as ``[[K, -K], [-K, K]]`` on the edge's corners.
-* Hinges: ``2 w (grad theta grad theta^T + theta Hess theta)``.  Pass 1 (one thread per hinge and
+* Hinges: ``2 w (grad theta grad theta^T + (theta - thetabar) Hess theta)``.  Pass 1 (one thread per hinge and
   corner ``c``) writes the four 3 x 3 Jacobian blocks ``d g_i / d x_c`` of the angle gradient
   (``hinge.angle_hessian``'s term-by-term derivation); pass 2 (one thread per block ``(i, c)``)
   symmetrises them, adds the Gauss-Newton part and scatters.
@@ -152,10 +152,10 @@ def _build():
 
     @kernel
     def hinge_scatter(jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta: wp.array(dtype=f64),
-                      w: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
+                      w: wp.array(dtype=f64), rest: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
                       data: wp.array(dtype=f64)):
         h, i, c = wp.tid()
-        th = theta[h]
+        th = theta[h] - rest[h]                    # theta minus the rest angle
         B = f64(2.0) * w[h] * (wp.outer(grad[h, i], grad[h, c])
                                + (f64(0.5) * th) * (jac[h, i, c] + wp.transpose(jac[h, c, i])))
         # element layout (h, corner i, d, corner c, e): 12 x 12, row stride 12
@@ -198,8 +198,11 @@ class HessianKernels:
             nh = len(m.hinges)
             w = wp.array(np.ascontiguousarray(m.hinge_weights(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             wp.launch(K["jac"], dim=(nh, 4), inputs=[xa, self.hinges, self.jac, self.grad, self.theta], device=self.dev)
+            rest = wp.array(np.ascontiguousarray(m.hinge_rest_angles(s), dtype=np.float64), dtype=wp.float64,
+                            device=self.dev)
             wp.launch(K["scatter"], dim=(nh, 4, 4),
-                      inputs=[self.jac, self.grad, self.theta, w, self.slot, self.offsets[name], out], device=self.dev)
+                      inputs=[self.jac, self.grad, self.theta, w, rest, self.slot, self.offsets[name], out],
+                      device=self.dev)
         else:
             raise ValueError(f"no compiled Hessian for term {name!r}")
         wp.synchronize_device(self.dev)

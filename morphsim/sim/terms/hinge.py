@@ -1,4 +1,6 @@
-"""Hinge bending on interior edges with a flat rest angle: ``E_e = w_e(s) theta_e^2``.
+"""Hinge bending on interior edges: ``E_e = w_e(s) (theta_e - thetabar_e(s))^2``, the rest angle
+``thetabar_e(s) = s model.hinge_theta1[e]`` (``model.hinge_rest_angles``: 0 for a flat sheet; a programmed
+curvature, :mod:`morphsim.sim.rest_angles`).
 
 Hinge ``(v0, v1, v2, v3)``: edge ``v0 -> v1``, wings ``v2`` (triangle ``(v0, v1, v2)``) and ``v3``
 (triangle ``(v1, v0, v3)``).  With ``e = x1 - x0``, ``N1 = e x (x2 - x0)``, ``N2 = (x0 - x1) x (x3 - x1)``:
@@ -11,8 +13,9 @@ Gradient (Bridson et al. 2003; Tamstorf & Grinspun 2013), ``a_j = (x_j - x0) . e
 
 Hessian of theta: the Jacobian of those four vectors, term by term (``dN1``, ``dN2`` are cross-product
 matrices of the edge vectors; ``d(N / |N|^2) = (I - 2 n n^T) dN / |N|^2``; ``d|e| = e/|e| . de``;
-``d a_j`` from the quotient rule), symmetrised.  Energy Hessian ``2 w (grad theta grad theta^T + theta
-Hess theta)``; ``project=True`` clamps each 12 x 12 element's negative eigenvalues to zero.
+``d a_j`` from the quotient rule), symmetrised.  Energy gradient ``2 w (theta - thetabar) grad theta``,
+Hessian ``2 w (grad theta grad theta^T + (theta - thetabar) Hess theta)``; ``project=True`` clamps each
+12 x 12 element's negative eigenvalues to zero.
 
 Stiffness bound: ``2 w |grad theta|^2`` with ``|grad theta|`` from the rest heights of the wings
 (``stiffness_rows``); it holds while the wings keep heights of the order of their rest heights.
@@ -124,19 +127,20 @@ def angle_hessian(x, hinges):
 
 
 def energy(model, x, s):
-    return model.hinge_weights(s) * angle(x, model.hinges) ** 2
+    return model.hinge_weights(s) * (angle(x, model.hinges) - model.hinge_rest_angles(s)) ** 2
 
 
 def gradient(model, x, s):
     theta, g = angle_gradient(x, model.hinges)
-    return (2.0 * model.hinge_weights(s) * theta)[:, None, None] * g
+    return (2.0 * model.hinge_weights(s) * (theta - model.hinge_rest_angles(s)))[:, None, None] * g
 
 
 def hessian(model, x, s, project=False):
     theta, g, Hth = angle_hessian(x, model.hinges)
     w = model.hinge_weights(s)
     gv = g.reshape(len(theta), 12)
-    H = (2.0 * w)[:, None, None] * (gv[:, :, None] * gv[:, None, :] + theta[:, None, None] * Hth)
+    dth = theta - model.hinge_rest_angles(s)
+    H = (2.0 * w)[:, None, None] * (gv[:, :, None] * gv[:, None, :] + dth[:, None, None] * Hth)
     return project_psd(H) if project else H
 
 

@@ -1,0 +1,169 @@
+"""Programmed curvature (``patterns.<P>.curvature``, morphsim/sim/rest_angles.py): the hinges' rest angles
+from a second fundamental form ``bbar``, the hinge term with rest angles (NumPy, Warp, Taichi, the compiled
+Hessian), and sheets that take the programmed shape.
+
+* The rest angles of a flat mesh for ``abar = I``, ``bbar = kappa e1 e1`` against the dihedral angles of the
+  same mesh wrapped isometrically onto the exact cylinder of radius ``1 / kappa``: the difference is of third
+  order in ``kappa edge`` (halving the edge divides it by about 8).
+* The hinge energy with rest angles: gradient and Hessian against central differences; the Warp and Taichi
+  kernels and the compiled Hessian against the NumPy term.
+* A strip with ``abar = I``, ``bbar = kappa e1 e1`` curls into a cylinder of radius ``1 / kappa`` (fit) within
+  1 % (issue 19's target; measured 0.03 %) with strain p95 <= 0.003.
+* The gel cap's metric (stereographic, the sphere of radius 1) with ``curvature: K`` (``bbar = K abar``, the
+  sphere's own second fundamental form: a compatible pair) becomes the sphere within 0.5 % RMS (measured
+  1e-5) with no ``buckle:`` given, the side chosen by the sign of K.
+"""
+import numpy as np
+import pytest
+import yaml
+
+from morphsim.base.errors import SceneError
+from morphsim.pipeline.run import run_scene
+from morphsim.scene.parse import parse_scene
+from morphsim.sim.model import build_model
+from morphsim.sim.rest_angles import rest_angles
+from morphsim.sim.terms import assembly, hinge
+from test_reference import random_config, random_model
+from test_terms import REL, _central_differences
+
+
+def _strip_mesh(edge, L=1.0, W=0.3):
+    """A structured right-triangle mesh of [0, L] x [0, W], anticlockwise, with alternating diagonals."""
+    nx, ny = int(round(L / edge)), max(2, int(round(W / edge)))
+    xs, ys = np.linspace(0, L, nx + 1), np.linspace(0, W, ny + 1)
+    X = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
+    idx = lambda i, j: i * (ny + 1) + j                                   # noqa: E731
+    T = []
+    for i in range(nx):
+        for j in range(ny):
+            a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
+            T += [[a, b, c], [a, c, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, c, d]]
+    return X, np.array(T, dtype=np.int32)
+
+
+def _cylinder_error(edge, kappa=2.0):
+    X, T = _strip_mesh(edge)
+    e = X[np.roll(T, -1, axis=1)] - X[T]
+    model = build_model(X, T, np.linalg.norm(e, axis=-1), thickness=0.01)
+    bbar = np.zeros((len(T), 2, 2))
+    bbar[:, 0, 0] = kappa
+    tb = rest_angles(model.X, model.T, model.hinges, model.hinge_tris, model.rest1, bbar)
+    # the isometric wrap onto the cylinder of radius 1/kappa about the line x = 0, z = 1/kappa (bending to +z)
+    x = np.stack([np.sin(kappa * X[:, 0]) / kappa, X[:, 1], (1 - np.cos(kappa * X[:, 0])) / kappa], -1)
+    exact = hinge.angle(x, model.hinges)
+    return np.max(np.abs(tb - exact)), np.max(np.abs(exact))
+
+
+def test_rest_angles_are_the_dihedral_angles_of_the_mesh_on_the_exact_cylinder():
+    err1, size1 = _cylinder_error(0.05)
+    err2, _ = _cylinder_error(0.025)
+    # the angles themselves are O(kappa edge) = 0.1; the difference O((kappa edge)^3): measured 8.3e-5 at edge
+    # 0.05, 1.04e-5 at 0.025, 1.30e-6 at 0.0125 (ratios 8.0)
+    assert size1 > 0.05
+    assert err1 < 2e-3 * size1
+    assert err1 / err2 > 6.0                      # third order: 8 for a halved edge
+
+
+def _curved_model(stretch="springs"):
+    model = random_model(stretch)
+    rng = np.random.default_rng(3)
+    model.hinge_theta1 = 0.3 * rng.standard_normal(len(model.hinges))
+    return model
+
+
+@pytest.mark.parametrize("s", [0.0, 0.6, 1.0])
+def test_hinge_with_rest_angles_gradient_and_hessian_match_differences(s):
+    model = _curved_model()
+    x = random_config(model)
+    el = hinge.elements(model)
+    g = hinge.gradient(model, x, s)
+    for i, a, j, fd in _central_differences(lambda y: hinge.energy(model, y, s), x, el):
+        assert abs(fd - g[i, a, j]) <= REL * np.abs(g[i]).max()
+    H = hinge.hessian(model, x, s)
+    for i, a, j, fd in _central_differences(lambda y: hinge.gradient(model, y, s), x, el):
+        np.testing.assert_allclose(fd.reshape(-1), H[i][:, 3 * a + j], rtol=0, atol=REL * np.abs(H[i]).max())
+    # the rest angles enter (from s > 0): the same model without them has another energy
+    flat = random_model("springs")
+    differs = abs(np.sum(hinge.energy(flat, x, s)) - np.sum(hinge.energy(model, x, s))) > 1e-3 * np.sum(hinge.energy(flat, x, s))
+    assert differs == (s > 0)
+
+
+def test_compiled_hessian_and_kernels_agree_with_the_numpy_term():
+    from kernels.taichi_backend import TaichiBackend
+    from kernels.warp_backend import WarpBackend
+
+    model = _curved_model()
+    x = random_config(model)
+    s = 0.7
+    pattern = assembly.HessianPattern(model)
+    h_np = pattern.data(x, s, False, False)
+    h_cp = pattern.data(x, s, False, True)
+    # measured 4.5e-16 relative: the same formulas in float64
+    assert np.max(np.abs(h_cp - h_np)) <= 1e-12 * np.max(np.abs(h_np))
+    f_ref = -assembly.gradient(model, x, s)
+    e_ref = float(np.sum(hinge.energy(model, x, s)))
+    for cls in (WarpBackend, TaichiBackend):
+        be = cls(model, device="cpu", precision="f64")
+        be.set_state(x, np.zeros_like(x))
+        f = be.forces(s)
+        # measured 1.6e-16 (forces) and 7.3e-16 (energy) relative; float64 round-off
+        assert np.linalg.norm(f - f_ref) <= 1e-12 * np.linalg.norm(f_ref), cls.__name__
+        assert abs(be.energies(s)[1] - e_ref) <= 1e-12 * e_ref, cls.__name__
+
+
+def _fit_circle_xz(x):
+    A = np.c_[x[:, 0], x[:, 2], np.ones(len(x))]
+    c = np.linalg.lstsq(A, -(x[:, 0] ** 2 + x[:, 2] ** 2), rcond=None)[0]
+    xc, zc = -c[0] / 2, -c[1] / 2
+    return np.sqrt(xc ** 2 + zc ** 2 - c[2]), zc
+
+
+def _fit_sphere(x):
+    c = np.linalg.lstsq(np.c_[2 * x, np.ones(len(x))], np.sum(x * x, axis=1), rcond=None)[0]
+    ctr = c[:3]
+    R = np.sqrt(c[3] + ctr @ ctr)
+    return R, ctr, np.sqrt(np.mean((np.linalg.norm(x - ctr, axis=1) - R) ** 2))
+
+
+def test_a_strip_with_programmed_curvature_curls_into_the_cylinder(tmp_path):
+    kappa = 1.0
+    raw = {"name": "curl", "material": {"lambda_par": 1.0, "lambda_perp": 1.0, "thickness": 0.01},
+           "domain": {"rectangle": {"width": 2.0, "height": 0.4}}, "mesh": {"edge": 0.04},
+           "patterns": {"A": {"kind": "uniform", "angle": 0.0, "curvature": [kappa, 0.0, 0.0]}},
+           "output": {"every": 500, "record": False}}
+    res = run_scene(parse_scene(raw), out_dir=str(tmp_path))
+    s = res.summary
+    assert s["converged"] and s["strain"]["outside"]["p95"] <= 3e-3
+    R, zc = _fit_circle_xz(res.x)
+    assert abs(R * kappa - 1.0) <= 0.01                         # measured 2.7e-4
+    assert zc > 0                                                # positive curvature bends towards +z
+    assert np.ptp(res.x[:, 1]) == pytest.approx(0.4, rel=0.01)  # the axis along y: no twist, no stretch
+
+
+@pytest.mark.parametrize("K", [1.0, -1.0])
+def test_the_gel_cap_with_its_own_curvature_is_the_sphere_on_the_side_the_sign_says(K, tmp_path):
+    raw = yaml.safe_load(open("scenes/gel_cap.yaml"))
+    raw["mesh"] = {"edge": 0.04}
+    raw["patterns"] = {"cap": {"center": [0.0, 0.0], "curvature": K}}       # no buckle: given
+    raw["output"] = {"every": 500, "record": False}
+    scene = parse_scene(raw)
+    assert scene.patterns["cap"].buckle == "auto"
+    res = run_scene(scene, out_dir=str(tmp_path))
+    assert res.summary["converged"] and res.summary["strain"]["outside"]["p95"] <= 3e-3
+    R, ctr, rms = _fit_sphere(res.x)
+    # the metric c / (1 + r^2 / (4 R0^2)) with c = R0 = 1 is the sphere of radius c R0 = 1
+    assert abs(R - 1.0) <= 0.005 and rms <= 0.005 * R                        # measured 4.5e-5 and 9.4e-6
+    assert np.sign(ctr[2]) == np.sign(K)                                     # K > 0: a bowl, its centre above
+
+
+@pytest.mark.parametrize("value,match", [
+    ("round", r"patterns.A.curvature = 'round': a number K"),
+    ([1.0, 2.0], r"patterns.A.curvature = \[1.0, 2.0\]: a number K"),
+    ([[1.0, 0.5], [0.0, 1.0]], r"patterns.A.curvature = .*symmetric"),
+    ([1.0, "x", 0.0], r"patterns.A.curvature\[1\]"),
+])
+def test_bad_curvature_names_the_key(value, match):
+    raw = yaml.safe_load(open("scenes/cone.yaml"))
+    raw["patterns"]["A"]["curvature"] = value
+    with pytest.raises(SceneError, match=match):
+        parse_scene(raw)
