@@ -13,6 +13,7 @@ import numpy as np
 from morphsim.scene.parse import Scene
 from morphsim.base.errors import SceneError
 from morphsim.scene.build import make_domain, make_material, make_pattern
+from morphsim.theory.bilayer import bilayer_forms
 
 __all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
            "initial_shape", "choose_stretch", "programmed_ratio", "programmed_curvature", "SPRINGS_MIN_RATIO"]
@@ -245,7 +246,10 @@ def assemble(scene: Scene) -> Assembly:
     timings["mesh_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    region_metric = [(lambda p, pat=patterns[n], mat=materials[n]: metric(pat, mat, p)) for n in names]
+    bottoms = {n: make_pattern(spec.bottom, materials[n]) for n, spec in scene.patterns.items() if spec.bottom}
+    region_metric = [(lambda p, pat=patterns[n], mat=materials[n]: metric(pat, mat, p)) if n not in bottoms else
+                     (lambda p, pat=patterns[n], bot=bottoms[n], mat=materials[n]:
+                      bilayer_forms(metric(pat, mat, p), metric(bot, mat, p), 1.0)[0]) for n in names]
     programmed = programmed_lengths(mesh, region_metric,
                                     mode=_metric_mode(scene),
                                     n_gauss=scene.model["gauss_points"])
@@ -255,7 +259,8 @@ def assemble(scene: Scene) -> Assembly:
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
                         density=scene.material.density, stretch=stretch,
                         thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
-    bbar = programmed_curvature(scene, mesh, names, programmed.abar)
+    bbar = programmed_curvature(scene, mesh, names, programmed.abar,
+                                {n: (patterns[n], b, materials[n]) for n, b in bottoms.items()})
     if bbar is not None:
         from morphsim.sim.rest_angles import rest_angles
 
@@ -276,17 +281,29 @@ def _metric_mode(scene: Scene) -> str:
     return "cells" if scene.mesh_file is not None and mode == "edge" else mode
 
 
-def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray) -> Optional[np.ndarray]:
+def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, bilayers=None) -> Optional[np.ndarray]:
     """The programmed second fundamental form per triangle, ``(m, 2, 2)`` in 1 / length (reference
     coordinates), from each region's ``patterns.<P>.curvature`` (``K``: ``K abar`` with ``abar`` the
-    triangle's programmed metric; a tensor: itself; none: 0), or None where no pattern gives one."""
+    triangle's programmed metric; a tensor: itself; none: 0) or its bilayer (``bilayers``: name -> (top
+    pattern, bottom pattern, material); :func:`morphsim.theory.bilayer.bilayer_forms` at the centroid, with
+    the actuated thickness of the two volume-conserving halves), or None where no pattern gives one."""
+    from morphsim.theory.patterns import metric
+
+    bilayers = bilayers or {}
     specs = [scene.patterns[n].curvature for n in names]
-    if all(c is None for c in specs):
+    if all(c is None for c in specs) and not bilayers:
         return None
     region = np.asarray(mesh.region)
     bbar = np.zeros((len(region), 2, 2))
+    cents = np.asarray(mesh.V)[np.asarray(mesh.T)].mean(axis=1)
     for r, c in enumerate(specs):
         sel = region == r
+        if names[r] in bilayers and np.any(sel):
+            top, bot, mat = bilayers[names[r]]
+            a_t, a_b = metric(top, mat, cents[sel]), metric(bot, mat, cents[sel])
+            h_act = 0.5 * scene.material.thickness * (1 / np.sqrt(np.linalg.det(a_t)) + 1 / np.sqrt(np.linalg.det(a_b)))
+            bbar[sel] = bilayer_forms(a_t, a_b, 1.0)[1] / h_act[:, None, None]
+            continue
         if c is None or not np.any(sel):
             continue
         if c[0] == "umbilic":

@@ -128,6 +128,9 @@ class PatternSpec:
     #: (a sphere of radius 1 / |K| in the programmed metric), ("tensor", b11, b12, b22) in reference
     #: coordinates; None: flat rest angles.  Positive curves the sheet towards +z
     curvature: Optional[tuple] = None
+    #: a bilayer: this pattern is the top (+z) half and ``bottom`` the director pattern of the bottom half
+    #: (same material); the region's metric and curvature are the bilayer's (:mod:`morphsim.theory.bilayer`)
+    bottom: Optional["PatternSpec"] = None
     material: Optional[MaterialSpec] = None  # the region's material (its own, or the sheet's)
     target: Optional[dict] = None           # designed: the target surface (morphsim.theory.targets.parse_target)
 
@@ -365,7 +368,10 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
         pp = f"patterns.{pname}"
         as_mapping(p, pp)
         check_keys(p, pp, ("kind", "center", "alpha", "alpha_of_r", "angle", "buckle", "material", "file", "grid", "target",
-                           "curvature"))
+                           "curvature", "bottom"))
+        if "bottom" in p and "curvature" in p:
+            raise SceneError(f"{pp}.bottom: a bilayer programs its own curvature; give {pp}.bottom or "
+                             f"{pp}.curvature, not both")
         mat = _parse_material(p["material"], f"{pp}.material", sheet) if "material" in p else sheet
         k = _pattern_kind(p, pp, mat)
         need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle",
@@ -386,7 +392,9 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
             angle=as_number(p["angle"], f"{pp}.angle") if k == "uniform" else None,
             angle_of_xy=p["angle"] if k == "field" else None,
             has_center=k not in ("field", "data") or "center" in p,
-            buckle=as_choice(p.get("buckle", "auto" if "curvature" in p else "up"), f"{pp}.buckle", BUCKLES),
+            buckle=as_choice(p.get("buckle", "auto" if "curvature" in p or "bottom" in p else "up"), f"{pp}.buckle",
+                             BUCKLES),
+            bottom=_bottom_layer(p["bottom"], pname, p, mat, mesh_file, base_dir) if "bottom" in p else None,
             curvature=_curvature(p["curvature"], f"{pp}.curvature") if "curvature" in p else None, material=mat,
             target=_designed_target(p["target"], f"{pp}.target") if k == "designed" else None,
             **(_parse_data_pattern(p, pp, mat, mesh_file, base_dir) if k == "data" else {}))
@@ -397,6 +405,24 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
         patterns[str(pname)] = spec
 
     return patterns
+
+
+def _bottom_layer(v, pname, p, mat, mesh_file, base_dir) -> "PatternSpec":
+    """``patterns.<P>.bottom``: the bottom half's director pattern, parsed as a pattern of the same material
+    (kinds with a director; its centre defaults to the top's); errors name ``patterns.<P>.bottom.<key>``."""
+    pp = f"patterns.{pname}.bottom"
+    as_mapping(v, pp)
+    for key in ("material", "buckle", "curvature", "bottom", "target"):
+        if key in v:
+            raise SceneError(f"{pp}.{key}: not used by a bilayer's bottom half (it takes the director keys: kind, "
+                             "center, alpha, alpha_of_r, angle, file, grid)")
+    if mat.kind != "lce":
+        raise SceneError(f"{pp}: a bilayer of director patterns needs an LCE material (patterns.{pname}'s is "
+                         f"{mat.kind!r})")
+    sub = dict(v)
+    sub.setdefault("center", p.get("center", [0.0, 0.0]))
+    spec = _parse_patterns({"patterns": {f"{pname}.bottom": sub}}, mat, mesh_file, base_dir)[f"{pname}.bottom"]
+    return replace(spec, material=mat)
 
 
 def _curvature(v, path: str) -> tuple:
