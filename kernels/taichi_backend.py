@@ -84,6 +84,7 @@ class TaichiBackend:
         # state and buffers
         self.x, self.v, self.f, self.f_eval = (vfield(3, n) for _ in range(4))
         self.mass = field(n)
+        self.f_ext, self.free = vfield(3, n), vfield(3, n)     # external forces; 1 free / 0 constrained per dof
         self.tri_f = vfield(3, 3 * m)
         self.hinge_f = vfield(3, 4 * self.H)
         self.stats = ti.field(ti.f64, shape=2)             # energies
@@ -99,6 +100,8 @@ class TaichiBackend:
 
         self.T.from_numpy(np.ascontiguousarray(model.T, dtype=np.int32))
         self.mass.from_numpy(model.mass.astype(F))
+        self.f_ext.from_numpy(np.ascontiguousarray(model.external_forces(), dtype=F))
+        self.free.from_numpy(np.ascontiguousarray(model.free_dofs(), dtype=F))
         self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
         self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
         hp = model.hinge_ptr.astype(np.int32)
@@ -135,12 +138,13 @@ class TaichiBackend:
 
     @ti.func
     def _gather(self, i):
-        acc = ti.Vector([0.0, 0.0, 0.0], dt=self.fp)
+        # the elements' corner forces plus the external force, times the free-dof mask (0: a constraint)
+        acc = self.f_ext[i]
         for k in range(self.tri_ptr[i], self.tri_ptr[i + 1]):
             acc += self.tri_f[self.tri_idx[k]]
         for k in range(self.hinge_ptr[i], self.hinge_ptr[i + 1]):
             acc += self.hinge_f[self.hinge_idx[k]]
-        return acc
+        return acc * self.free[i]
 
     # ---------------------------------------------------------------------------------- kernels
     @ti.kernel

@@ -105,31 +105,34 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     @func
     def gather(i: int, tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
-               hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3)) -> vec3:
-        f = vec3()
+               hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+               f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3)) -> vec3:
+        # the elements' corner forces plus the external force, times the free-dof mask (0: a constraint)
+        f = f_ext[i]
         for j in range(tri_ptr[i], tri_ptr[i + 1]):
             f += tri_f[tri_idx[j]]
         for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
             f += hinge_f[hinge_idx[j]]
-        return f
+        return wp.cw_mul(f, free[i])
 
     @kernel
     def gather_forces(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                       tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                       hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-                      f: wp.array(dtype=vec3)):
+                      f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), f: wp.array(dtype=vec3)):
         i = wp.tid()
-        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f)
+        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free)
 
     @kernel
     def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                     tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                     hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3),
                     mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
                     x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
                     partial: wp.array2d(dtype=wp.float64)):
         i = wp.tid()
-        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f)
+        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free)
         m = mass[i]
         # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
         vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
@@ -218,6 +221,9 @@ class WarpBackend:
         self.bend_kernels = K.terms[BEND][1]
         self.bend_arrays = [arr(a, kinds[k]) for a, k in K.terms[BEND][0].arrays(model)]
         self.mass = arr(model.mass, K.scalar)
+        # the constant external forces and the free-dof mask (1 free, 0 constrained), per vertex
+        self.f_ext = arr(model.external_forces(), K.vec3)
+        self.free = arr(model.free_dofs(), K.vec3)
         self.tri_ptr, self.tri_idx = i32(model.tri_ptr), i32(model.tri_idx)
         self.hinge_ptr, self.hinge_idx = i32(model.hinge_ptr), i32(model.hinge_idx)
 
@@ -258,7 +264,8 @@ class WarpBackend:
         tri_f, tri_e = self.stretch_kernels
         hinge_args = [self.x, self.hinges] + self.bend_arrays + [0.0]
         hinge_f, hinge_e = self.bend_kernels
-        gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f]
+        gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f,
+                       self.f_ext, self.free]
         # corner-force launches, parameter "s"
         self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
         self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]

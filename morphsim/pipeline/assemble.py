@@ -266,6 +266,11 @@ def assemble(scene: Scene) -> Assembly:
 
         model = replace(model, hinge_theta1=rest_angles(model.X, model.T, model.hinges, model.hinge_tris,
                                                         model.rest1, bbar))
+    if scene.constraints or scene.loads is not None:
+        from morphsim.pipeline.loads import experiment_arrays
+
+        f_ext, free = experiment_arrays(scene, mesh, domain, model)
+        model = replace(model, f_ext=f_ext, free=free)
     timings["model_s"] = time.perf_counter() - t
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,

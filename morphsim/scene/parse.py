@@ -19,6 +19,7 @@ import numpy as np
 from morphsim.base.errors import SceneError
 from morphsim.base.files import read_yaml
 from morphsim.base.term_names import names_of_role
+from morphsim.scene.experiment import parse_constraints, parse_loads
 from kernels import BACKENDS as BACKEND_REGISTRY
 from morphsim.scene.build import DOMAIN_BUILDERS, MATERIAL_BUILDERS, PATTERN_BUILDERS, make_domain
 from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
@@ -85,7 +86,7 @@ FINISHES = ("newton", "dynamic")
 METRICS = ("edge", "centroid")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
-             "regions", "actuation", "solver", "output")
+             "regions", "actuation", "constraints", "loads", "solver", "output")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -161,6 +162,8 @@ class Scene:
     raw: Optional[dict] = field(default=None, compare=False, repr=False)   # the mapping it was parsed from
     actuation: Tuple[float, ...] = (1.0,)   # the levels s at which equilibria are written (staged actuation)
     mesh_file: Optional[str] = None         # mesh.file (absolute path): the sheet's mesh is this file's triangles
+    constraints: Tuple = ()                 # ConstraintSpec, ... (morphsim.scene.experiment)
+    loads: Optional[Any] = None             # LoadSpec or None
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -620,6 +623,8 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         output["dir"] = os.path.join("out", name)
 
     actuation = _parse_actuation(raw.get("actuation", [1.0]))
+    constraints = parse_constraints(raw.get("constraints"), domain[0])
+    loads = parse_loads(raw.get("loads"))
     desc = raw.get("description", "")
     if not isinstance(desc, str):
         fail("description", desc, "expected text")
@@ -628,7 +633,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
                  solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw),
-                 actuation=actuation, mesh_file=mesh_file)
+                 actuation=actuation, mesh_file=mesh_file, constraints=constraints, loads=loads)
 
 
 def _set_path(raw: dict, key: str, value) -> None:

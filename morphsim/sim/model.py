@@ -76,6 +76,18 @@ class Model:
     #: (H,) rest angle of each hinge at s = 1 (radians; the programmed curvature, :mod:`.rest_angles`);
     #: None: flat (every rest angle 0)
     hinge_theta1: Optional[np.ndarray] = None
+    #: (n, 3) a constant external force per vertex (gravity, point forces; force units mu x length^2), or None
+    f_ext: Optional[np.ndarray] = None
+    #: (n, 3) 1.0 for a free degree of freedom, 0.0 for a constrained one (clamps), or None: all free
+    free: Optional[np.ndarray] = None
+
+    def external_forces(self) -> np.ndarray:
+        """(n, 3) the constant external forces (zeros without loads)."""
+        return np.zeros((len(self.X), 3)) if self.f_ext is None else self.f_ext
+
+    def free_dofs(self) -> np.ndarray:
+        """(n, 3) 1.0 where a coordinate moves, 0.0 where a constraint holds it (ones without constraints)."""
+        return np.ones((len(self.X), 3)) if self.free is None else self.free
 
     @property
     def n_vertices(self) -> int:

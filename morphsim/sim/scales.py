@@ -38,11 +38,21 @@ def stable_dt(model: Model) -> float:
     return best
 
 
+#: with external loads the force scale is at most this multiple of the largest load on a vertex, so that the
+#: residual target (1e-8 of it) leaves the load balanced: measured, a plate under its own weight converged
+#: on the scale mu h edge alone (2e-4, loads of 8e-13 per vertex) with its clamp reaction 6.5 % short
+LOAD_SCALE = 1e3
+
+
 def scales(model: Model) -> dict:
-    """Force and energy scales used by the convergence test."""
+    """Force and energy scales used by the convergence test: ``force = mu h edge`` (the force a unit strain
+    gives an element), or ``LOAD_SCALE`` times the largest external force on a vertex where that is less."""
     edge = float(np.mean(model.rest0))
     area = float(np.sum(model.area_ref))
     f0 = model.mu * model.thickness * edge
+    f_ext = getattr(model, "f_ext", None)
+    if f_ext is not None and np.any(f_ext != 0):
+        f0 = min(f0, LOAD_SCALE * float(np.max(np.linalg.norm(f_ext, axis=1))))
     e0 = model.mu * model.thickness * area
     return {"edge": edge, "area": area, "force": f0, "energy": e0}
 

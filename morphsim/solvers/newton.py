@@ -47,7 +47,8 @@ import numpy as np
 from kernels.quiet import quiet_fds
 from morphsim.sim.terms import assembly
 
-__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "TOL", "MAX_ITER",
+__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "load_energy", "TOL",
+           "MAX_ITER",
            "LAM_DEC", "LAM_DEC_LOCAL"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
@@ -141,17 +142,27 @@ def force_residual(g: np.ndarray, force_scale: float) -> float:
     return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / force_scale
 
 
+def load_energy(model, x) -> float:
+    """The potential of the constant external forces, ``-sum f_ext . x`` (0 without loads)."""
+    return 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
+
+
 class NumpyEnergy:
-    """Energy and gradient from the NumPy terms (:mod:`morphsim.sim.terms.assembly`)."""
+    """Energy and gradient from the NumPy terms (:mod:`morphsim.sim.terms.assembly`) plus the external
+    loads' potential; the gradient is zero on constrained coordinates (``model.free_dofs()``), as the
+    kernels' forces are."""
 
     def __init__(self, model):
         self.model = model
 
     def energy(self, x, s) -> float:
-        return assembly.energy(self.model, x, s)
+        return assembly.energy(self.model, x, s) + load_energy(self.model, x)
 
     def gradient(self, x, s) -> np.ndarray:
-        return assembly.gradient(self.model, x, s)
+        g = assembly.gradient(self.model, x, s)
+        if self.model.f_ext is not None:
+            g = g - self.model.f_ext
+        return g if self.model.free is None else g * self.model.free
 
     def parts(self, x, s):
         """``(stretch, bend)`` energies."""
@@ -175,11 +186,11 @@ class BackendEnergy:
 
     def energy(self, x, s) -> float:
         self._at(x)
-        return float(sum(self.backend.energies(s)))
+        return float(sum(self.backend.energies(s))) + load_energy(self.backend.model, x)
 
     def gradient(self, x, s) -> np.ndarray:
         self._at(x)
-        return -self.backend.forces(s)
+        return -self.backend.forces(s)          # the kernels add the loads and mask the constraints
 
     def parts(self, x, s):
         """``(stretch, bend)`` energies."""
@@ -200,7 +211,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     sc = scales(model)
     pattern = assembly.HessianPattern(model)
     F = Factor(pattern)
-    mdof = np.repeat(model.mass, 3)
+    fixed, fixed_entries, mdof = _constrained(model, pattern)
     w2 = bending_omega(model) ** 2                     # slowest bending mode, 1 / time^2
     lam = LAM0 * w2 if lam0 is None else lam0
     lam_min = LAM_MIN * w2
@@ -232,6 +243,9 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             it += 1
             if H is None:
                 H = timed("hessian", pattern.data, x, s, False, compiled)
+                if fixed_entries is not None:           # constrained coordinates: identity rows and columns
+                    H[fixed_entries] = 0.0
+                    H[pattern.diag[fixed]] = 1.0
                 Hm = pattern.matrix(H)
             ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
             if not ok:
@@ -278,6 +292,18 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
         message = f"Newton stopped after {max_iter} iterations at residual {r:.3g} (target {tol:g})"
     return NewtonResult(x=x, iterations=it, converged=reason == "converged", reason=reason, residual=r, energy=E,
                         wall_s=time.perf_counter() - t0, history=history, message=message, timings=T, **counts)
+
+
+def _constrained(model, pattern) -> tuple:
+    """``(fixed dofs (3n,) bool or None, their CSR entries or None, the shift's masses per dof)``.  Constraints
+    (clamps): their coordinates keep their values (identity rows and columns, no shift); the shift is still
+    applied elsewhere (it damps the step), though the clamps, not it, remove the rigid motions."""
+    mdof = np.repeat(model.mass, 3)
+    if model.free is None:
+        return None, None, mdof
+    fixed = np.asarray(model.free).reshape(-1) == 0.0
+    rows = np.repeat(np.arange(pattern.n3), np.diff(pattern.indptr))
+    return fixed, fixed[rows] | fixed[pattern.indices], np.where(fixed, 0.0, mdof)
 
 
 def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray, lam: float, w2: float,

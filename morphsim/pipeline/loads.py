@@ -1,0 +1,75 @@
+"""The model's constraint mask and external forces from the scene's ``constraints`` and ``loads``
+(:mod:`morphsim.scene.experiment`), on a given mesh.
+
+* A side of a rectangle takes the vertices within ``CLAMP_BAND`` edge lengths of that side; a point the
+  nearest vertex; a box every vertex inside (boundary included).  A selection that takes no vertex is an
+  error naming the constraint.
+* Gravity ``g`` gives each vertex ``m_i g`` (``model.mass``: density x thickness x reference area / 3 per
+  triangle corner, the lumped mass the dynamics uses); a point force goes to the nearest vertex.
+"""
+from __future__ import annotations
+
+from typing import Optional, Tuple
+
+import numpy as np
+
+from morphsim.base.errors import SceneError
+
+__all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "CLAMP_BAND"]
+
+#: a named side holds the vertices within this many mesh edges of it: the side's row and the next one, so
+#: that the clamp holds the slope too (one row of held vertices is a line of pins about which the hinges
+#: let the sheet turn: measured, a strip "clamped" by its end row alone swung down under gravity)
+CLAMP_BAND = 1.0
+
+
+def select_vertices(select: Tuple, X: np.ndarray, domain, edge: float, path: str) -> np.ndarray:
+    """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes."""
+    kind, v = select
+    if kind == "point":
+        return np.array([int(np.argmin(np.sum((X - np.asarray(v)) ** 2, axis=1)))])
+    if kind == "box":
+        (x0, y0), (x1, y1) = v
+        idx = np.nonzero((X[:, 0] >= x0) & (X[:, 0] <= x1) & (X[:, 1] >= y0) & (X[:, 1] <= y1))[0]
+    else:
+        lo, hi = X.min(axis=0), X.max(axis=0)
+        axis, end = {"left": (0, lo), "right": (0, hi), "bottom": (1, lo), "top": (1, hi)}[v]
+        idx = np.nonzero(np.abs(X[:, axis] - end[axis]) <= CLAMP_BAND * edge)[0]
+    if not len(idx):
+        raise SceneError(f"{path}: selects no vertex of the mesh")
+    return idx
+
+
+def experiment_arrays(scene, mesh, domain, model) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]:
+    """``(f_ext (n, 3) or None, free (n, 3) or None)`` for ``model`` on ``mesh``."""
+    X = np.asarray(mesh.V, dtype=float)[:, :2]
+    free = None
+    if scene.constraints:
+        free = np.ones((len(X), 3))
+        for i, c in enumerate(scene.constraints):
+            idx = select_vertices(c.select, X, domain, scene.edge, f"constraints[{i}].clamp")
+            if c.fix == "all":
+                free[idx] = 0.0
+            else:
+                free[idx, 2] = 0.0
+    f_ext = None
+    loads = scene.loads
+    if loads is not None and (loads.gravity is not None or loads.forces):
+        f_ext = np.zeros((len(X), 3))
+        if loads.gravity is not None:
+            f_ext += np.asarray(model.mass)[:, None] * np.asarray(loads.gravity)[None, :]
+        for j, (p, f) in enumerate(loads.forces):
+            i = select_vertices(("point", p), X, domain, scene.edge, f"loads.forces[{j}].point")[0]
+            f_ext[i] += np.asarray(f)
+    return f_ext, free
+
+
+def clamp_reaction(model, x: np.ndarray, s: float = 1.0) -> Optional[list]:
+    """The total force the constraints exert on the sheet at ``x`` (``[Fx, Fy, Fz]``: the sum over the held
+    coordinates of ``dE/dx - f_ext``; at equilibrium minus the total load), or None without constraints."""
+    if model.free is None:
+        return None
+    from morphsim.sim.terms.assembly import gradient
+
+    r = (gradient(model, x, s) - model.external_forces()) * (1.0 - model.free)
+    return [float(v) for v in r.sum(axis=0)]

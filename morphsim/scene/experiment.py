@@ -1,0 +1,100 @@
+"""The scene's experiment keys: ``constraints`` (clamped or pinned vertices) and ``loads`` (gravity, point
+forces), validated into plain specs.  Which vertices a selection takes is decided on the mesh
+(:mod:`morphsim.pipeline.loads`).
+
+``constraints``: a list of ``{clamp: SELECTION, fix: all | z}``; SELECTION is a side of a rectangle domain
+(``left``, ``right``, ``bottom``, ``top``), ``{point: [x, y]}`` (the nearest vertex) or ``{box: [[x0, y0],
+[x1, y1]]}`` (every vertex inside).  ``fix: all`` (default) holds the three coordinates, ``z`` only the
+height (the vertex slides in the plane).  ``loads``: ``{gravity: [gx, gy, gz]}`` (an acceleration; each
+vertex carries its lumped mass ``density h area / 3`` per triangle), ``forces: [{point: [x, y], force:
+[fx, fy, fz]}]`` (on the nearest vertex).  Units: the scene's length, ``mu``, ``density``; a force in
+``mu`` x length^2, an acceleration in ``mu`` / (``density`` x length).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+from morphsim.base.errors import SceneError
+from morphsim.scene.values import as_mapping, as_number, as_point, check_keys, fail
+
+__all__ = ["ConstraintSpec", "LoadSpec", "parse_constraints", "parse_loads", "SIDES", "FIXES"]
+
+#: the named sides of a rectangle domain, and what a constraint holds
+SIDES = ("left", "right", "bottom", "top")
+FIXES = ("all", "z")
+
+
+@dataclass(frozen=True)
+class ConstraintSpec:
+    select: Tuple                      # ("side", name) | ("point", (x, y)) | ("box", ((x0, y0), (x1, y1)))
+    fix: str = "all"                   # all | z
+
+
+@dataclass(frozen=True)
+class LoadSpec:
+    gravity: Optional[Tuple[float, float, float]] = None
+    forces: Tuple = ()                 # ((x, y), (fx, fy, fz)), ...
+
+
+def _vector3(v, path):
+    if not isinstance(v, (list, tuple)) or len(v) != 3:
+        fail(path, v, "expected [x, y, z]")
+    return tuple(as_number(c, f"{path}[{i}]") for i, c in enumerate(v))
+
+
+def _selection(v, path: str, domain_kind: str) -> Tuple:
+    if isinstance(v, str):
+        if v not in SIDES:
+            fail(path, v, f"a side of the rectangle ({', '.join(SIDES)}), {{point: [x, y]}} or {{box: [[x0, y0], [x1, y1]]}}")
+        if domain_kind != "rectangle":
+            raise SceneError(f"{path} = {v!r}: a named side needs domain: rectangle (this domain is {domain_kind}); "
+                             "give {point: [x, y]} or {box: [[x0, y0], [x1, y1]]}")
+        return ("side", v)
+    as_mapping(v, path)
+    check_keys(v, path, ("point", "box"))
+    if len(v) != 1:
+        fail(path, v, "one of point or box")
+    if "point" in v:
+        return ("point", as_point(v["point"], f"{path}.point"))
+    b = v["box"]
+    if not isinstance(b, (list, tuple)) or len(b) != 2:
+        fail(f"{path}.box", b, "expected [[x0, y0], [x1, y1]]")
+    lo, hi = as_point(b[0], f"{path}.box[0]"), as_point(b[1], f"{path}.box[1]")
+    if not (lo[0] < hi[0] and lo[1] < hi[1]):
+        fail(f"{path}.box", b, "expected x0 < x1 and y0 < y1")
+    return ("box", (lo, hi))
+
+
+def parse_constraints(v, domain_kind: str) -> Tuple[ConstraintSpec, ...]:
+    """``constraints`` of a scene (``domain_kind``: the domain's kind, for named sides)."""
+    if v is None:
+        return ()
+    if not isinstance(v, list):
+        fail("constraints", v, "expected a list of {clamp: ..., fix: all | z}")
+    out = []
+    for i, c in enumerate(v):
+        path = f"constraints[{i}]"
+        as_mapping(c, path)
+        check_keys(c, path, ("clamp", "fix"), required=("clamp",))
+        fix = c.get("fix", "all")
+        if fix not in FIXES:
+            fail(f"{path}.fix", fix, f"allowed: {', '.join(FIXES)}")
+        out.append(ConstraintSpec(select=_selection(c["clamp"], f"{path}.clamp", domain_kind), fix=fix))
+    return tuple(out)
+
+
+def parse_loads(v) -> Optional[LoadSpec]:
+    """``loads`` of a scene, or None."""
+    if v is None:
+        return None
+    as_mapping(v, "loads")
+    check_keys(v, "loads", ("gravity", "forces"))
+    gravity = _vector3(v["gravity"], "loads.gravity") if "gravity" in v else None
+    forces = []
+    for i, f in enumerate(v.get("forces") or []):
+        path = f"loads.forces[{i}]"
+        as_mapping(f, path)
+        check_keys(f, path, ("point", "force"), required=("point", "force"))
+        forces.append((as_point(f["point"], f"{path}.point"), _vector3(f["force"], f"{path}.force")))
+    return LoadSpec(gravity=gravity, forces=tuple(forces))

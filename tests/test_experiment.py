@@ -1,0 +1,92 @@
+"""Constraints and loads (``constraints:``, ``loads:``; morphsim/scene/experiment.py, morphsim/pipeline/loads.py):
+clamped coordinates stay put in the dynamics and the Newton finish, the reaction at the clamp balances the
+load, a small load deflects the clamped strip in proportion to it, and bad keys are named.
+
+The tip deflection against Euler-Bernoulli with the plate modulus (``delta = 3 rho g L^4 / (8 mu h^2)``,
+D = mu h^3 / 3) is a measurement, not asserted here: the relaxed hinge model is 1.22-1.28 times softer
+(strip widths 0.1-0.4, edges 0.02 and 0.01), while an imposed cylinder has the plate energy within 1 %
+(tests/test_model.py): the calibration's Delaunay-irregularity factor (HINGE_C = 1/3 / 2.29) does not hold
+once the vertices relax (README, "Constraints and loads").
+"""
+import numpy as np
+import pytest
+
+from morphsim.base.errors import SceneError
+from morphsim.pipeline.run import run_scene
+from morphsim.scene.parse import parse_scene
+from morphsim.sim.terms import assembly
+
+
+def _cantilever(g=2.6667e-6, fix="all", side="left", width=0.2, **extra):
+    raw = {"name": "cantilever", "material": {"lambda_par": 1.0, "lambda_perp": 1.0, "thickness": 0.01},
+           "domain": {"rectangle": {"width": 1.0, "height": width}}, "mesh": {"edge": 0.02},
+           "patterns": {"A": {"kind": "uniform", "angle": 0.0, "buckle": "none"}},
+           "constraints": [{"clamp": side, "fix": fix}], "loads": {"gravity": [0.0, 0.0, -g]},
+           "output": {"every": 500, "record": False}}
+    raw.update(extra)
+    return raw
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = {}
+    for g in (2.6667e-6, 5.3334e-6):
+        d = tmp_path_factory.mktemp("cant")
+        out[g] = run_scene(parse_scene(_cantilever(g)), out_dir=str(d))
+    return out
+
+
+def test_the_clamp_holds_and_balances_the_weight(runs):
+    res = runs[2.6667e-6]
+    s, m, x = res.summary, res.assembly.model, res.x
+    assert s["converged"] and s["residual"] < 1e-8
+    held = m.free[:, 0] == 0.0
+    # the side's row and the next (within one edge): the slope is held too
+    x0 = m.X[:, 0].min()
+    assert np.all(held[m.X[:, 0] == x0]) and np.any(m.X[held, 0] > x0 + 0.5 * 0.02)
+    np.testing.assert_array_equal(x[held], np.c_[m.X[held], np.zeros(held.sum())])
+    # equilibrium: on a free vertex -dE/dx + f_ext = 0; on a held one the clamp adds its reaction
+    # R = dE/dx - f_ext.  The elastic forces sum to zero (translation invariance), so sum R = -weight
+    g_int = assembly.gradient(m, x, 1.0)
+    weight = m.f_ext.sum(axis=0)
+    scale = np.abs(weight).sum()
+    np.testing.assert_allclose(g_int.sum(axis=0), 0.0, atol=1e-10 * scale)
+    reaction = (g_int[held] - m.f_ext[held]).sum(axis=0)
+    # reaction + weight is minus the sum of the free vertices' residual forces (each below 1e-8 mu h edge):
+    # the issue's bar is 1 %; measured 3.9e-4 relative
+    np.testing.assert_allclose(reaction, -weight, atol=1e-2 * scale)
+
+
+def test_a_small_load_deflects_in_proportion(runs):
+    tips = {}
+    for g, res in runs.items():
+        X = res.assembly.model.X
+        tips[g] = -res.x[X[:, 0] > X[:, 0].max() - 1e-9, 2].mean()
+    g1, g2 = sorted(tips)
+    # deflection / length 1.2 %: the nonlinearity is O(delta^2 / L^2) ~ 1e-4 (measured ratio 1.9992)
+    assert tips[g2] / tips[g1] == pytest.approx(2.0, rel=2e-3)
+    assert tips[g1] > 0                                  # it hangs down
+
+
+def test_z_only_pins_let_the_sheet_slide(tmp_path):
+    res = run_scene(parse_scene(_cantilever(fix="z")), out_dir=str(tmp_path))
+    m = res.assembly.model
+    held = m.free[:, 2] == 0.0
+    assert np.all(m.free[held, :2] == 1.0)
+    np.testing.assert_array_equal(res.x[held, 2], 0.0)   # the heights are held
+
+
+@pytest.mark.parametrize("change,match", [
+    ({"constraints": [{"clamp": "front"}]}, r"constraints\[0\].clamp = 'front': a side of the rectangle"),
+    ({"constraints": [{"clamp": "left", "fix": "xy"}]}, r"constraints\[0\].fix = 'xy': allowed: all, z"),
+    ({"constraints": [{"clamp": {"box": [[0.6, 0.0], [0.7, 0.1]]}}]}, r"constraints\[0\].clamp: selects no vertex"),
+    ({"constraints": [{"fix": "z"}]}, r"constraints\[0\].clamp: missing"),
+    ({"loads": {"gravity": [0, -1]}}, r"loads.gravity = \[0, -1\]: expected \[x, y, z\]"),
+    ({"loads": {"weight": 1}}, r"loads.weight: unknown key"),
+    ({"domain": {"disc": {"radius": 1.0}}}, r"constraints\[0\].clamp = 'left': a named side needs domain: rectangle"),
+])
+def test_bad_experiment_keys_are_named(change, match, tmp_path):
+    raw = _cantilever()
+    raw.update(change)
+    with pytest.raises(SceneError, match=match):
+        run_scene(parse_scene(raw), out_dir=str(tmp_path))
