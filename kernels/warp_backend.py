@@ -106,9 +106,12 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     def gather(i: int, tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-               f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3)) -> vec3:
-        # the elements' corner forces plus the external force, times the free-dof mask (0: a constraint)
-        f = f_ext[i]
+               f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
+               table_z: scalar, table_k: scalar) -> vec3:
+        # the elements' corner forces plus the external force and the table's k d^2 upwards (penetration
+        # d = max(0, table_z - z)), times the free-dof mask (0: a constraint)
+        d = wp.max(table_z - x[i][2], scalar(0.0))
+        f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d)
         for j in range(tri_ptr[i], tri_ptr[i + 1]):
             f += tri_f[tri_idx[j]]
         for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
@@ -119,20 +122,22 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     def gather_forces(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                       tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                       hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-                      f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), f: wp.array(dtype=vec3)):
+                      f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
+                      table_z: scalar, table_k: scalar, f: wp.array(dtype=vec3)):
         i = wp.tid()
-        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free)
+        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k)
 
     @kernel
     def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                     tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                     hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3),
+                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), xg: wp.array(dtype=vec3),
+                    table_z: scalar, table_k: scalar,
                     mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
                     x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
                     partial: wp.array2d(dtype=wp.float64)):
         i = wp.tid()
-        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free)
+        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k)
         m = mass[i]
         # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
         vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
@@ -265,7 +270,7 @@ class WarpBackend:
         hinge_args = [self.x, self.hinges] + self.bend_arrays + [0.0]
         hinge_f, hinge_e = self.bend_kernels
         gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f,
-                       self.f_ext, self.free]
+                       self.f_ext, self.free, self.x, float(self.model.table_z), float(self.model.table_k)]
         # corner-force launches, parameter "s"
         self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
         self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]

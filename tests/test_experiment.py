@@ -90,3 +90,57 @@ def test_bad_experiment_keys_are_named(change, match, tmp_path):
     raw.update(change)
     with pytest.raises(SceneError, match=match):
         run_scene(parse_scene(raw), out_dir=str(tmp_path))
+
+
+def _cone_on_table(**table):
+    return {"name": "cone_on_table", "material": {"lambda_par": 0.9, "thickness": 0.01},
+            "domain": {"disc": {"radius": 1.0}}, "mesh": {"edge": 0.05},
+            "patterns": {"A": {"kind": "circle", "center": [0.0, 0.0], "buckle": "up"}},
+            "loads": {"gravity": [0.0, 0.0, -1.0e-6]}, "contact": {"table": table},
+            "output": {"every": 500, "record": False}}
+
+
+def test_a_cone_actuating_on_a_table_rests_on_it(tmp_path):
+    res = run_scene(parse_scene(_cone_on_table(z=0.0)), out_dir=str(tmp_path))
+    s, x = res.summary, res.x
+    assert s["converged"] and s["strain"]["outside"]["p95"] <= 3e-3
+    size = float(np.max(np.ptp(res.assembly.mesh.V, axis=0)))
+    # the penalty is set so that the whole weight on one vertex sinks it by 1e-6 of the size; shared
+    # by the rim it sinks less (measured 9.8e-7 of 2e-6 at edge 0.04)
+    assert x[:, 2].min() >= -1e-6 * size
+    assert s["table_penetration_max"] <= 1e-6 * size
+    # the table carries the weight: the bar is 1 %; measured 1e-13 relative
+    weight = -s["total_load"][2]
+    assert s["table_reaction"][2] == pytest.approx(weight, rel=1e-2)
+    # a cone with its tip up stands on its rim
+    X = res.assembly.model.X
+    low = np.argsort(x[:, 2])[:20]
+    assert np.all(np.hypot(*X[low].T) > 0.9)
+
+
+def test_the_table_penalty_gradient_agrees_with_energy_differences():
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.solvers.newton import NumpyEnergy
+
+    asm = assemble(parse_scene(_cone_on_table(z=0.02)))
+    m = asm.model
+    rng = np.random.default_rng(0)
+    x = np.c_[m.X, 0.03 * rng.standard_normal(len(m.X))]           # about half the vertices below z = 0.02
+    ev = NumpyEnergy(m)
+    g = ev.gradient(x, 1.0)
+    h = 1e-7
+    for i in rng.choice(len(x), 8, replace=False):
+        xp, xm = x.copy(), x.copy()
+        xp[i, 2] += h
+        xm[i, 2] -= h
+        fd = (ev.energy(xp, 1.0) - ev.energy(xm, 1.0)) / (2 * h)
+        assert abs(fd - g[i, 2]) <= 1e-6 * np.abs(g).max()
+
+
+def test_a_table_needs_a_load():
+    raw = _cone_on_table(z=0.0)
+    del raw["loads"]
+    from morphsim.pipeline.assemble import assemble
+
+    with pytest.raises(SceneError, match=r"contact.table: nothing presses the sheet on the table"):
+        assemble(parse_scene(raw))

@@ -15,7 +15,7 @@ import numpy as np
 
 from morphsim.base.errors import SceneError
 
-__all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "CLAMP_BAND"]
+__all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_penalty", "table_reaction", "CLAMP_BAND"]
 
 #: a named side holds the vertices within this many mesh edges of it: the side's row and the next one, so
 #: that the clamp holds the slope too (one row of held vertices is a line of pins about which the hinges
@@ -73,3 +73,26 @@ def clamp_reaction(model, x: np.ndarray, s: float = 1.0) -> Optional[list]:
 
     r = (gradient(model, x, s) - model.external_forces()) * (1.0 - model.free)
     return [float(v) for v in r.sum(axis=0)]
+
+
+def table_penalty(scene, mesh, f_ext) -> float:
+    """The table's penalty constant ``k`` (``E = k/3 max(0, z_table - z)^3`` per vertex): the whole downward
+    load ``W`` on one vertex sinks it by ``d = penetration x size`` (``k d^2 = W``; shared by several
+    vertices each sinks less), ``size`` the mesh's largest extent."""
+    from morphsim.base.errors import SceneError
+
+    load = 0.0 if f_ext is None else float(-np.sum(f_ext[:, 2]))
+    if load <= 0.0:
+        raise SceneError("contact.table: nothing presses the sheet on the table; give a downward load "
+                         "(loads: {gravity: [0, 0, -g]} or forces)")
+    size = float(np.max(np.ptp(np.asarray(mesh.V), axis=0)))
+    d = scene.contact.penetration * size
+    return load / (d * d)
+
+
+def table_reaction(model, x: np.ndarray) -> Optional[list]:
+    """The table's total force on the sheet ``[0, 0, sum k d_i^2]``, or None without a table."""
+    if not model.table_k:
+        return None
+    d = np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
+    return [0.0, 0.0, float(model.table_k * np.sum(d * d))]

@@ -280,10 +280,13 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         if stages is not None:
             summary["stages"] = stages
         if model.free is not None or model.f_ext is not None:
-            from morphsim.pipeline.loads import clamp_reaction
+            from morphsim.pipeline.loads import clamp_reaction, table_reaction
 
             summary["clamp_reaction"] = clamp_reaction(model, x, scene.actuation[-1])
             summary["total_load"] = [float(v) for v in model.external_forces().sum(axis=0)]
+            summary["table_reaction"] = table_reaction(model, x)
+            if model.table_k:
+                summary["table_penetration_max"] = float(max(0.0, model.table_z - float(np.min(x[:, 2]))))
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()

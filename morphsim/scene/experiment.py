@@ -7,7 +7,9 @@ forces), validated into plain specs.  Which vertices a selection takes is decide
 [x1, y1]]}`` (every vertex inside).  ``fix: all`` (default) holds the three coordinates, ``z`` only the
 height (the vertex slides in the plane).  ``loads``: ``{gravity: [gx, gy, gz]}`` (an acceleration; each
 vertex carries its lumped mass ``density h area / 3`` per triangle), ``forces: [{point: [x, y], force:
-[fx, fy, fz]}]`` (on the nearest vertex).  Units: the scene's length, ``mu``, ``density``; a force in
+[fx, fy, fz]}]`` (on the nearest vertex).  ``contact: {table: {z, penetration}}``: a rigid plane the sheet
+rests on, a penalty ``k/3 max(0, z - z_i)^3`` per vertex with ``k`` set so that the total load on one
+vertex would sink it by ``penetration`` times the domain's size (:mod:`morphsim.pipeline.loads`).  Units: the scene's length, ``mu``, ``density``; a force in
 ``mu`` x length^2, an acceleration in ``mu`` / (``density`` x length).
 """
 from __future__ import annotations
@@ -18,7 +20,11 @@ from typing import Optional, Tuple
 from morphsim.base.errors import SceneError
 from morphsim.scene.values import as_mapping, as_number, as_point, check_keys, fail
 
-__all__ = ["ConstraintSpec", "LoadSpec", "parse_constraints", "parse_loads", "SIDES", "FIXES"]
+__all__ = ["ConstraintSpec", "LoadSpec", "TableSpec", "parse_constraints", "parse_loads", "parse_contact", "SIDES",
+           "FIXES", "PENETRATION"]
+
+#: the table's default maximum penetration, a fraction of the domain's size (issue 19's bar: 1e-6)
+PENETRATION = 1e-6
 
 #: the named sides of a rectangle domain, and what a constraint holds
 SIDES = ("left", "right", "bottom", "top")
@@ -35,6 +41,26 @@ class ConstraintSpec:
 class LoadSpec:
     gravity: Optional[Tuple[float, float, float]] = None
     forces: Tuple = ()                 # ((x, y), (fx, fy, fz)), ...
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    z: float = 0.0                     # the plane z = z (normal +z: the sheet stays above it)
+    penetration: float = PENETRATION   # the largest penetration under the total load, a fraction of the size
+
+
+def parse_contact(v) -> Optional[TableSpec]:
+    """``contact: {table: {z: 0.0, penetration: 1e-6}}`` (a rigid plane below the sheet), or None."""
+    if v is None:
+        return None
+    as_mapping(v, "contact")
+    check_keys(v, "contact", ("table",), required=("table",))
+    t = v["table"] if v["table"] is not None else {}
+    as_mapping(t, "contact.table")
+    check_keys(t, "contact.table", ("z", "penetration"))
+    return TableSpec(z=as_number(t.get("z", 0.0), "contact.table.z"),
+                     penetration=as_number(t.get("penetration", PENETRATION), "contact.table.penetration",
+                                           lo=0.0, lo_open=True, hi=1e-2))
 
 
 def _vector3(v, path):

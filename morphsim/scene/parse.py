@@ -19,7 +19,7 @@ import numpy as np
 from morphsim.base.errors import SceneError
 from morphsim.base.files import read_yaml
 from morphsim.base.term_names import names_of_role
-from morphsim.scene.experiment import parse_constraints, parse_loads
+from morphsim.scene.experiment import parse_constraints, parse_contact, parse_loads
 from kernels import BACKENDS as BACKEND_REGISTRY
 from morphsim.scene.build import DOMAIN_BUILDERS, MATERIAL_BUILDERS, PATTERN_BUILDERS, make_domain
 from morphsim.scene.expressions import xyr_code, alpha_function, xy_function
@@ -86,7 +86,7 @@ FINISHES = ("newton", "dynamic")
 METRICS = ("edge", "centroid")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
-             "regions", "actuation", "constraints", "loads", "solver", "output")
+             "regions", "actuation", "constraints", "loads", "contact", "solver", "output")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -164,6 +164,7 @@ class Scene:
     mesh_file: Optional[str] = None         # mesh.file (absolute path): the sheet's mesh is this file's triangles
     constraints: Tuple = ()                 # ConstraintSpec, ... (morphsim.scene.experiment)
     loads: Optional[Any] = None             # LoadSpec or None
+    contact: Optional[Any] = None           # TableSpec or None
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -625,6 +626,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     actuation = _parse_actuation(raw.get("actuation", [1.0]))
     constraints = parse_constraints(raw.get("constraints"), domain[0])
     loads = parse_loads(raw.get("loads"))
+    contact = parse_contact(raw.get("contact"))
     desc = raw.get("description", "")
     if not isinstance(desc, str):
         fail("description", desc, "expected text")
@@ -633,7 +635,8 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     return Scene(name=name, material=material, domain=domain, edge=edge, min_angle=min_angle,
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
                  solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw),
-                 actuation=actuation, mesh_file=mesh_file, constraints=constraints, loads=loads)
+                 actuation=actuation, mesh_file=mesh_file, constraints=constraints, loads=loads,
+                 contact=contact)
 
 
 def _set_path(raw: dict, key: str, value) -> None:

@@ -81,6 +81,11 @@ class Model:
     #: (n, 3) 1.0 for a free degree of freedom, 0.0 for a constrained one (clamps), or None: all free
     free: Optional[np.ndarray] = None
 
+    #: a rigid table z = table_z below the sheet: penalty ``table_k / 3 max(0, table_z - z)^3`` per vertex
+    #: (force ``table_k d^2`` upwards at penetration d); table_k 0: no table
+    table_z: float = 0.0
+    table_k: float = 0.0
+
     def external_forces(self) -> np.ndarray:
         """(n, 3) the constant external forces (zeros without loads)."""
         return np.zeros((len(self.X), 3)) if self.f_ext is None else self.f_ext

@@ -27,12 +27,23 @@ def state_dt(model: Model, x: np.ndarray, s: float) -> float:
     return 2.0 / math.sqrt(float(np.max(row / model.mass)))
 
 
+def table_stiffness(model: Model) -> float:
+    """The table's contact stiffness ``2 k d`` at the penetration where its force is the whole load on one
+    vertex (``k d^2 = F``: ``2 sqrt(k F)``), the bound the stable step takes; 0 without a table."""
+    k = getattr(model, "table_k", 0.0)
+    if not k:
+        return 0.0
+    f = getattr(model, "f_ext", None)
+    load = float(np.abs(f[:, 2]).sum()) if f is not None else 0.0
+    return 2.0 * math.sqrt(k * max(load, 0.0))
+
+
 def stable_dt(model: Model) -> float:
     """Estimated critical time step ``2 / omega_max`` of the undamped explicit scheme (Gershgorin bound),
     the smaller of the values at s = 0 and s = 1."""
     best = math.inf
     for s in (0.0, 1.0):
-        row = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s))
+        row = _vertex_stiffness(model, model.rest_lengths(s), model.hinge_weights(s)) + table_stiffness(model)
         lam = float(np.max(row / model.mass))
         best = min(best, 2.0 / math.sqrt(lam))
     return best

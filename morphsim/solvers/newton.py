@@ -143,8 +143,17 @@ def force_residual(g: np.ndarray, force_scale: float) -> float:
 
 
 def load_energy(model, x) -> float:
-    """The potential of the constant external forces, ``-sum f_ext . x`` (0 without loads)."""
-    return 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
+    """The potential of the constant external forces, ``-sum f_ext . x``, plus the table's penalty
+    ``k/3 sum max(0, table_z - z)^3`` (0 without loads and table)."""
+    e = 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
+    if model.table_k:
+        d = np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
+        e += model.table_k / 3.0 * float(np.sum(d ** 3))
+    return e
+
+
+def _table_penetration(model, x) -> np.ndarray:
+    return np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
 
 
 class NumpyEnergy:
@@ -162,6 +171,9 @@ class NumpyEnergy:
         g = assembly.gradient(self.model, x, s)
         if self.model.f_ext is not None:
             g = g - self.model.f_ext
+        if self.model.table_k:
+            g = g.copy()
+            g[:, 2] -= self.model.table_k * _table_penetration(self.model, x) ** 2
         return g if self.model.free is None else g * self.model.free
 
     def parts(self, x, s):
@@ -243,6 +255,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             it += 1
             if H is None:
                 H = timed("hessian", pattern.data, x, s, False, compiled)
+                if model.table_k:                        # the table's penalty: 2 k d on the z diagonal
+                    H[pattern.diag[2::3]] += 2.0 * model.table_k * _table_penetration(model, x)
                 if fixed_entries is not None:           # constrained coordinates: identity rows and columns
                     H[fixed_entries] = 0.0
                     H[pattern.diag[fixed]] = 1.0
