@@ -136,6 +136,13 @@ def test_a_strip_with_programmed_curvature_curls_into_the_cylinder(tmp_path):
     assert s["converged"] and s["strain"]["outside"]["p95"] <= 3e-3
     R, zc = _fit_circle_xz(res.x)
     assert abs(R * kappa - 1.0) <= 0.01                         # measured 2.7e-4
+    # final.vtu's curvature fields: mean -kappa / 2 (towards +z), Gaussian 0
+    import meshio
+
+    cells = meshio.read(str(tmp_path / "final.vtu")).cell_data
+    H, K = cells["mean_curvature"][0], cells["gaussian_curvature"][0]
+    assert np.nanmedian(H) == pytest.approx(-kappa / 2, rel=0.01)
+    assert np.nanmedian(np.abs(K)) < 3e-2 * kappa ** 2          # measured 1.24e-2: the relaxed mesh's deficits
     assert zc > 0                                                # positive curvature bends towards +z
     assert np.ptp(res.x[:, 1]) == pytest.approx(0.4, rel=0.01)  # the axis along y: no twist, no stretch
 
@@ -167,3 +174,26 @@ def test_bad_curvature_names_the_key(value, match):
     raw["patterns"]["A"]["curvature"] = value
     with pytest.raises(SceneError, match=match):
         parse_scene(raw)
+
+
+def test_triangle_curvatures_on_the_exact_cylinder_and_sphere():
+    """Mean curvature from the hinge angles (Steiner) and Gaussian from the angle deficits, per triangle:
+    measured at edge 0.05 on the unit strip, cylinder R = 0.5: H -1.00042 (exact -1), |K| <= 3e-13; sphere
+    R = 1.5 (azimuthal equidistant wrap): H -0.666667 (exact -2/3), K 0.444486 (exact 4/9)."""
+    from morphsim.sim.measures import triangle_curvatures
+
+    X, T = _strip_mesh(0.05)
+    e = X[np.roll(T, -1, axis=1)] - X[T]
+    m = build_model(X, T, np.linalg.norm(e, axis=-1), thickness=0.01)
+    k = 2.0
+    x = np.stack([np.sin(k * X[:, 0]) / k, X[:, 1], (1 - np.cos(k * X[:, 0])) / k], -1)
+    H, K = triangle_curvatures(x, m.T, m.hinges, m.hinge_tris)
+    assert np.nanmedian(H) == pytest.approx(-k / 2, rel=2e-3)
+    assert np.nanmax(np.abs(K)) < 1e-10
+    Xc = X - X.mean(axis=0)
+    R = 1.5
+    r, phi = np.hypot(*Xc.T), np.arctan2(Xc[:, 1], Xc[:, 0])
+    xs = np.stack([R * np.sin(r / R) * np.cos(phi), R * np.sin(r / R) * np.sin(phi), R * (1 - np.cos(r / R))], -1)
+    H, K = triangle_curvatures(xs, m.T, m.hinges, m.hinge_tris)
+    assert np.nanmedian(H) == pytest.approx(-1 / R, rel=2e-3)
+    assert np.nanmedian(K) == pytest.approx(1 / R ** 2, rel=2e-3)

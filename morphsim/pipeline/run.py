@@ -57,7 +57,14 @@ def _write_state(asm: Assembly, x: np.ndarray, s: float, path: Optional[str]):
         ev = failed_evaluation(model.n_triangles)
     es, eb = per_triangle_energies(model, x, s)
     if path is not None:
-        write_vtu(path, x, model.X, model.T, cell_fields(asm, ev, es, eb, s))
+        from morphsim.sim.measures import triangle_curvatures
+
+        fields = cell_fields(asm, ev, es, eb, s)
+        if np.all(np.isfinite(x)):
+            # mean (1/length, negative towards +z) and Gaussian (angle deficit, 1/length^2) curvature
+            fields["mean_curvature"], fields["gaussian_curvature"] = triangle_curvatures(x, model.T, model.hinges,
+                                                                                       model.hinge_tris)
+        write_vtu(path, x, model.X, model.T, fields)
     return ev, es, eb
 
 

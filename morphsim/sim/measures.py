@@ -27,7 +27,7 @@ from morphsim.base.checks import check_array as _array
 from morphsim.geometry.polyline import as_polyline as as_polyline, closest_on_polyline
 
 __all__ = ["triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary",
-           "interior_vertices", "vertex_angle_deficits", "length_angle_deficits", "profile_along_curve",
+           "interior_vertices", "vertex_angle_deficits", "triangle_curvatures", "length_angle_deficits", "profile_along_curve",
            "crease_curvature_profile"]
 
 
@@ -237,6 +237,48 @@ def vertex_angle_deficits(x3d, T, interior_mask=None) -> np.ndarray:
     v = x[np.roll(T, -2, axis=1)] - x[T]       # corner k: towards T[k+2]
     ang = np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("mkd,mkd->mk", u, v))
     return _deficits_from_angles(T, ang, len(x), interior_mask)
+
+
+def triangle_curvatures(x3d, T, hinges, hinge_tris) -> tuple:
+    """``(mean (m,), gaussian (m,))`` curvature per triangle of the deformed mesh, 1 / length and 1 / length^2.
+
+    * Gaussian: each interior vertex's angle deficit over a third of its triangles' deformed area
+      (:func:`vertex_angle_deficits`), averaged over the triangle's interior vertices (NaN where it has none).
+    * Mean: each hinge's integrated mean curvature ``theta_e |e| / 2`` (Steiner's formula for the dihedral
+      angle ``theta_e``, :func:`morphsim.sim.terms.hinge.angle`), half to each end vertex, over a third of the
+      vertex's triangles' area, averaged over the triangle's interior vertices as for K (per triangle directly,
+      ``sum theta_e |e| / (4 A_t)``, the relaxed unstructured strip of scenes/curl_strip scattered from 0.4
+      to 1.6 times the exact value).  The sign is the hinge angle's: a sheet
+      curving towards +z (the reference normal) has H < 0 (``tests/test_experiment.py`` checks both on an
+      exact cylinder and sphere: H -> -1/(2R) and -1/R, K -> 0 and 1/R^2).
+    """
+    from morphsim.sim.terms.hinge import angle
+
+    x = np.asarray(x3d, dtype=np.float64)
+    T = _triangles(T, len(x))
+    e1, e2 = x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]
+    area = 0.5 * np.linalg.norm(np.cross(e1, e2), axis=-1)
+    n = len(x)
+    deficit = vertex_angle_deficits(x, T)
+    va = np.bincount(T.reshape(-1), weights=np.repeat(area / 3.0, 3), minlength=n)
+    kv = deficit / np.where(va > 0, va, np.nan)
+    import warnings
+
+    with warnings.catch_warnings():             # a triangle with no interior vertex: NaN, not a warning
+        warnings.simplefilter("ignore", RuntimeWarning)
+        K = np.nanmean(kv[T], axis=1) if len(T) else np.zeros(0)
+    H = np.full(len(T), np.nan)
+    hinges = np.asarray(hinges)
+    if len(hinges):
+        th = angle(x, hinges)
+        le = np.linalg.norm(x[hinges[:, 1]] - x[hinges[:, 0]], axis=-1)
+        w = th * le / 4.0                        # half of theta |e| / 2 to each end vertex
+        hv = (np.bincount(hinges[:, 0], weights=w, minlength=n) + np.bincount(hinges[:, 1], weights=w, minlength=n))
+        hv = np.where(np.isfinite(deficit), hv / np.where(va > 0, va, np.nan), np.nan)   # interior vertices
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            H = np.nanmean(hv[T], axis=1)
+    return H, K
 
 
 def length_angle_deficits(L, T, n, interior_mask=None) -> np.ndarray:
