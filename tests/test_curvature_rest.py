@@ -164,10 +164,11 @@ def test_the_gel_cap_with_its_own_curvature_is_the_sphere_on_the_side_the_sign_s
 
 
 @pytest.mark.parametrize("value,match", [
-    ("round", r"patterns.A.curvature = 'round': a number K"),
+    ("round", r"patterns.A.curvature = 'round': unknown name 'round'; allowed: x, y, r"),
+    (True, r"patterns.A.curvature = True: a number K"),
     ([1.0, 2.0], r"patterns.A.curvature = \[1.0, 2.0\]: a number K"),
     ([[1.0, 0.5], [0.0, 1.0]], r"patterns.A.curvature = .*symmetric"),
-    ([1.0, "x", 0.0], r"patterns.A.curvature\[1\]"),
+    ([1.0, "q", 0.0], r"patterns.A.curvature\[1\] = 'q': unknown name 'q'"),
 ])
 def test_bad_curvature_names_the_key(value, match):
     raw = yaml.safe_load(open("scenes/cone.yaml"))
@@ -197,3 +198,25 @@ def test_triangle_curvatures_on_the_exact_cylinder_and_sphere():
     H, K = triangle_curvatures(xs, m.T, m.hinges, m.hinge_tris)
     assert np.nanmedian(H) == pytest.approx(-1 / R, rel=2e-3)
     assert np.nanmedian(K) == pytest.approx(1 / R ** 2, rel=2e-3)
+
+
+def test_a_curvature_expression_is_evaluated_on_the_sheet(tmp_path):
+    """``curvature: ["0.5 + 0.5 * x", 0, 0]`` on the strip x in [-1, 1]: the bending grows along it; the
+    rest angles of the expression equal those of the constant tensor where the expression is that constant
+    (at the centroids: the expression is sampled per triangle)."""
+    from morphsim.pipeline.assemble import assemble
+
+    base = {"name": "curl", "material": {"lambda_par": 1.0, "lambda_perp": 1.0, "thickness": 0.01},
+            "domain": {"rectangle": {"width": 2.0, "height": 0.4}}, "mesh": {"edge": 0.05},
+            "patterns": {"A": {"kind": "uniform", "angle": 0.0, "curvature": ["0.5 + 0.5 * x", 0.0, 0.0]}},
+            "output": {"every": 500, "record": False}}
+    expr = assemble(parse_scene(base))
+    const = dict(base, patterns={"A": {"kind": "uniform", "angle": 0.0, "curvature": [0.5, 0.0, 0.0]}})
+    flat = assemble(parse_scene(const))
+    th_e, th_c = expr.model.hinge_rest_angles(1.0), flat.model.hinge_rest_angles(1.0)
+    mid = np.abs(expr.model.X[expr.model.hinges[:, :2]].mean(axis=1)[:, 0]) < 0.02     # near x = 0
+    assert np.allclose(th_e[mid], th_c[mid], rtol=0.1, atol=1e-4)
+    right = expr.model.X[expr.model.hinges[:, :2]].mean(axis=1)[:, 0] > 0.8
+    assert np.abs(th_e[right]).mean() > 1.7 * np.abs(th_c[right]).mean()               # 0.5 + 0.5 x ~ 0.95 there
+    with pytest.raises(SceneError, match=r"patterns.A.curvature\[0\] = 'z \+ 1'"):
+        parse_scene(dict(base, patterns={"A": {"kind": "uniform", "angle": 0.0, "curvature": ["z + 1", 0.0, 0.0]}}))

@@ -313,11 +313,22 @@ def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, bilayers=N
             continue
         if c is None or not np.any(sel):
             continue
+        path = f"patterns.{names[r]}.curvature"
+        vals = [_curvature_values(v, cents[sel], scene.patterns[names[r]].center, path) for v in c[1:]]
         if c[0] == "umbilic":
-            bbar[sel] = c[1] * np.asarray(abar)[sel]
+            bbar[sel] = vals[0][:, None, None] * np.asarray(abar)[sel]
         else:
-            bbar[sel] = np.array([[c[1], c[2]], [c[2], c[3]]])
+            bbar[sel] = np.stack([np.stack([vals[0], vals[1]], -1), np.stack([vals[1], vals[2]], -1)], -2)
     return bbar
+
+
+def _curvature_values(v, points, center, path) -> np.ndarray:
+    """A curvature component at ``points``: a number, or an expression in x, y and r (from ``center``)."""
+    if isinstance(v, str):
+        from morphsim.scene.expressions import field_function
+
+        return field_function(v, path, center)(points)
+    return np.full(len(points), float(v))
 
 
 def gel_thickness_ratio(mesh, region_materials) -> Optional[np.ndarray]:

@@ -77,17 +77,26 @@ def xyr_code(expr, path):
     return code
 
 
+def _on_points(code, center):
+    """The compiled expression in x, y, r as a function of reference points ``(N, 2) -> (points, values)``."""
+    cx, cy = (float(v) for v in center)
+
+    def f(points):
+        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        x, y = p[:, 0], p[:, 1]
+        return p, _evaluate(code, x.shape, x=x, y=y, r=np.hypot(x - cx, y - cy))
+
+    return f
+
+
 def swelling_function(expr: str, path: str, center=(0.0, 0.0)):
     """A gel's swelling expression as a function of reference points ``(N, 2) -> (N,)`` (the in-plane
     linear stretch; ``r`` is the distance from ``center``).  It raises SceneError naming ``path`` where a
     value is not finite and positive (called on the sheet's points when the metric is built)."""
-    code = xyr_code(expr, path)
-    cx, cy = (float(v) for v in center)
+    at = _on_points(xyr_code(expr, path), center)
 
-    def lam(points, _code=code):
-        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        x, y = p[:, 0], p[:, 1]
-        v = _evaluate(_code, x.shape, x=x, y=y, r=np.hypot(x - cx, y - cy))
+    def lam(points):
+        p, v = at(points)
         bad = ~(np.isfinite(v) & (v > 0))
         if np.any(bad):
             q = p[np.argmax(bad)]
@@ -96,6 +105,22 @@ def swelling_function(expr: str, path: str, center=(0.0, 0.0)):
         return v
 
     return lam
+
+
+def field_function(expr: str, path: str, center=(0.0, 0.0)):
+    """An expression in ``x``, ``y`` and ``r`` (the distance from ``center``) as a function of reference points
+    ``(N, 2) -> (N,)`` of any sign (a programmed curvature component, 1 / length); SceneError naming ``path``
+    where a value on the sheet is not finite."""
+    at = _on_points(xyr_code(expr, path), center)
+
+    def f(points):
+        p, v = at(points)
+        if not np.all(np.isfinite(v)):
+            q = p[np.argmax(~np.isfinite(v))]
+            fail(path, expr, f"must be finite on the sheet; it is not at (x, y) = ({q[0]:.4g}, {q[1]:.4g})")
+        return v
+
+    return f
 
 
 EXPR_NAMES = {k: getattr(np, k) for k in ("sin", "cos", "tan", "exp", "log", "sqrt", "arctan", "arctan2", "tanh",

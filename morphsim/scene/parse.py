@@ -433,16 +433,23 @@ def _curvature(v, path: str) -> tuple:
     """``patterns.<P>.curvature``: a number ``K`` (bbar = K abar) or ``[b11, b12, b22]`` /
     ``[[b11, b12], [b12, b22]]`` (reference coordinates), in 1 / length."""
     allowed = ("a number K (bbar = K abar: a sphere of radius 1/K) or [b11, b12, b22] or [[b11, b12], [b12, b22]] "
-               "(1 / length, reference coordinates)")
-    if isinstance(v, (int, float)) and not isinstance(v, bool):
-        return ("umbilic", as_number(v, path))
+               "(1 / length, reference coordinates); each a number or an expression in x, y, r")
+
+    def component(c, p):
+        if isinstance(c, str):
+            xyr_code(c, p)                   # validated here, evaluated on the mesh (morphsim.pipeline.assemble)
+            return c
+        return as_number(c, p)
+
+    if isinstance(v, str) or (isinstance(v, (int, float)) and not isinstance(v, bool)):
+        return ("umbilic", component(v, path))
     if isinstance(v, (list, tuple)) and len(v) == 2 and all(isinstance(r, (list, tuple)) and len(r) == 2 for r in v):
-        b = [[as_number(v[i][j], f"{path}[{i}][{j}]") for j in range(2)] for i in range(2)]
+        b = [[component(v[i][j], f"{path}[{i}][{j}]") for j in range(2)] for i in range(2)]
         if b[0][1] != b[1][0]:
             fail(path, v, "a symmetric tensor (b12 = b21); " + allowed)
         return ("tensor", b[0][0], b[0][1], b[1][1])
     if isinstance(v, (list, tuple)) and len(v) == 3:
-        return ("tensor",) + tuple(as_number(c, f"{path}[{i}]") for i, c in enumerate(v))
+        return ("tensor",) + tuple(component(c, f"{path}[{i}]") for i, c in enumerate(v))
     fail(path, v, allowed)
 
 
