@@ -269,7 +269,7 @@ def assemble(scene: Scene) -> Assembly:
     if scene.constraints or scene.loads is not None or scene.contact is not None:
         from morphsim.pipeline.loads import experiment_arrays, table_penalty
 
-        f_ext, free = experiment_arrays(scene, mesh, domain, model)
+        f_ext, free = experiment_arrays(scene, mesh, model)
         model = replace(model, f_ext=f_ext, free=free)
         if scene.contact is not None:
             model = replace(model, table_z=scene.contact.z, table_k=table_penalty(scene, mesh, f_ext))

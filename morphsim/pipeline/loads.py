@@ -23,7 +23,7 @@ __all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_pena
 CLAMP_BAND = 1.0
 
 
-def select_vertices(select: Tuple, X: np.ndarray, domain, edge: float, path: str) -> np.ndarray:
+def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str) -> np.ndarray:
     """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes."""
     kind, v = select
     if kind == "point":
@@ -40,14 +40,14 @@ def select_vertices(select: Tuple, X: np.ndarray, domain, edge: float, path: str
     return idx
 
 
-def experiment_arrays(scene, mesh, domain, model) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]:
+def experiment_arrays(scene, mesh, model) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]:
     """``(f_ext (n, 3) or None, free (n, 3) or None)`` for ``model`` on ``mesh``."""
     X = np.asarray(mesh.V, dtype=float)[:, :2]
     free = None
     if scene.constraints:
         free = np.ones((len(X), 3))
         for i, c in enumerate(scene.constraints):
-            idx = select_vertices(c.select, X, domain, scene.edge, f"constraints[{i}].clamp")
+            idx = select_vertices(c.select, X, scene.edge, f"constraints[{i}].clamp")
             if c.fix == "all":
                 free[idx] = 0.0
             else:
@@ -59,7 +59,7 @@ def experiment_arrays(scene, mesh, domain, model) -> Tuple[Optional[np.ndarray],
         if loads.gravity is not None:
             f_ext += np.asarray(model.mass)[:, None] * np.asarray(loads.gravity)[None, :]
         for j, (p, f) in enumerate(loads.forces):
-            i = select_vertices(("point", p), X, domain, scene.edge, f"loads.forces[{j}].point")[0]
+            i = select_vertices(("point", p), X, scene.edge, f"loads.forces[{j}].point")[0]
             f_ext[i] += np.asarray(f)
     return f_ext, free
 
@@ -94,5 +94,4 @@ def table_reaction(model, x: np.ndarray) -> Optional[list]:
     """The table's total force on the sheet ``[0, 0, sum k d_i^2]``, or None without a table."""
     if not model.table_k:
         return None
-    d = np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
-    return [0.0, 0.0, float(model.table_k * np.sum(d * d))]
+    return [0.0, 0.0, float(model.table_k * np.sum(model.table_penetration(x) ** 2))]

@@ -293,7 +293,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             summary["total_load"] = [float(v) for v in model.external_forces().sum(axis=0)]
             summary["table_reaction"] = table_reaction(model, x)
             if model.table_k:
-                summary["table_penetration_max"] = float(max(0.0, model.table_z - float(np.min(x[:, 2]))))
+                summary["table_penetration_max"] = float(np.max(model.table_penetration(x)))
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()

@@ -86,6 +86,12 @@ class Model:
     table_z: float = 0.0
     table_k: float = 0.0
 
+    def table_penetration(self, x: np.ndarray) -> np.ndarray:
+        """(n,) each vertex's depth below the table, ``max(0, table_z - z)`` (zeros without a table)."""
+        if not self.table_k:
+            return np.zeros(len(self.X))
+        return np.maximum(self.table_z - np.asarray(x)[:, 2], 0.0)
+
     def external_forces(self) -> np.ndarray:
         """(n, 3) the constant external forces (zeros without loads)."""
         return np.zeros((len(self.X), 3)) if self.f_ext is None else self.f_ext

@@ -30,12 +30,9 @@ def state_dt(model: Model, x: np.ndarray, s: float) -> float:
 def table_stiffness(model: Model) -> float:
     """The table's contact stiffness ``2 k d`` at the penetration where its force is the whole load on one
     vertex (``k d^2 = F``: ``2 sqrt(k F)``), the bound the stable step takes; 0 without a table."""
-    k = getattr(model, "table_k", 0.0)
-    if not k:
+    if not model.table_k:
         return 0.0
-    f = getattr(model, "f_ext", None)
-    load = float(np.abs(f[:, 2]).sum()) if f is not None else 0.0
-    return 2.0 * math.sqrt(k * max(load, 0.0))
+    return 2.0 * math.sqrt(model.table_k * float(np.abs(model.external_forces()[:, 2]).sum()))
 
 
 def stable_dt(model: Model) -> float:
@@ -61,9 +58,8 @@ def scales(model: Model) -> dict:
     edge = float(np.mean(model.rest0))
     area = float(np.sum(model.area_ref))
     f0 = model.mu * model.thickness * edge
-    f_ext = getattr(model, "f_ext", None)
-    if f_ext is not None and np.any(f_ext != 0):
-        f0 = min(f0, LOAD_SCALE * float(np.max(np.linalg.norm(f_ext, axis=1))))
+    if model.f_ext is not None and np.any(model.f_ext != 0):
+        f0 = min(f0, LOAD_SCALE * float(np.max(np.linalg.norm(model.f_ext, axis=1))))
     e0 = model.mu * model.thickness * area
     return {"edge": edge, "area": area, "force": f0, "energy": e0}
 

@@ -147,13 +147,8 @@ def load_energy(model, x) -> float:
     ``k/3 sum max(0, table_z - z)^3`` (0 without loads and table)."""
     e = 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
     if model.table_k:
-        d = np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
-        e += model.table_k / 3.0 * float(np.sum(d ** 3))
+        e += model.table_k / 3.0 * float(np.sum(model.table_penetration(x) ** 3))
     return e
-
-
-def _table_penetration(model, x) -> np.ndarray:
-    return np.maximum(model.table_z - np.asarray(x)[:, 2], 0.0)
 
 
 class NumpyEnergy:
@@ -173,7 +168,7 @@ class NumpyEnergy:
             g = g - self.model.f_ext
         if self.model.table_k:
             g = g.copy()
-            g[:, 2] -= self.model.table_k * _table_penetration(self.model, x) ** 2
+            g[:, 2] -= self.model.table_k * self.model.table_penetration(x) ** 2
         return g if self.model.free is None else g * self.model.free
 
     def parts(self, x, s):
@@ -256,7 +251,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             if H is None:
                 H = timed("hessian", pattern.data, x, s, False, compiled)
                 if model.table_k:                        # the table's penalty: 2 k d on the z diagonal
-                    H[pattern.diag[2::3]] += 2.0 * model.table_k * _table_penetration(model, x)
+                    H[pattern.diag[2::3]] += 2.0 * model.table_k * model.table_penetration(x)
                 if fixed_entries is not None:           # constrained coordinates: identity rows and columns
                     H[fixed_entries] = 0.0
                     H[pattern.diag[fixed]] = 1.0
