@@ -102,6 +102,7 @@ class TaichiBackend:
         self.mass.from_numpy(model.mass.astype(F))
         self.f_ext.from_numpy(np.ascontiguousarray(model.external_forces(), dtype=F))
         self.table_z, self.table_k = float(model.table_z), float(model.table_k)   # compile-time constants
+        self.experiment = model.f_ext is not None or model.free is not None or bool(model.table_k)
         self.free.from_numpy(np.ascontiguousarray(model.free_dofs(), dtype=F))
         self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
         self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
@@ -139,15 +140,20 @@ class TaichiBackend:
 
     @ti.func
     def _gather(self, i):
-        # the elements' corner forces plus the external force and the table's k d^2 upwards (penetration
-        # d = max(0, table_z - z)), times the free-dof mask (0: a constraint)
-        d = ti.max(self.table_z - self.x[i][2], 0.0)
-        acc = self.f_ext[i] + ti.Vector([0.0, 0.0, self.table_k * d * d], dt=self.fp)
+        # the elements' corner forces (plus, in an experiment, the external force and the table's k d^2
+        # upwards at penetration d = max(0, table_z - z), times the free-dof mask: 0 for a constraint); a
+        # compile-time branch, so that other models read none of those fields (as the Warp gather)
+        acc = ti.Vector([0.0, 0.0, 0.0], dt=self.fp)
+        if ti.static(self.experiment):
+            d = ti.max(self.table_z - self.x[i][2], 0.0)
+            acc = self.f_ext[i] + ti.Vector([0.0, 0.0, self.table_k * d * d], dt=self.fp)
         for k in range(self.tri_ptr[i], self.tri_ptr[i + 1]):
             acc += self.tri_f[self.tri_idx[k]]
         for k in range(self.hinge_ptr[i], self.hinge_ptr[i + 1]):
             acc += self.hinge_f[self.hinge_idx[k]]
-        return acc * self.free[i]
+        if ti.static(self.experiment):
+            acc = acc * self.free[i]
+        return acc
 
     # ---------------------------------------------------------------------------------- kernels
     @ti.kernel

@@ -102,56 +102,72 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     terms = {name: (mod, mod.build(types)) for name, mod in term_modules().items()}
 
     # ------------------------------------------------------------------ per-vertex gather and update
-    @func
-    def gather(i: int, tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
-               tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
-               hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-               f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
-               table_z: scalar, table_k: scalar) -> vec3:
-        # the elements' corner forces plus the external force and the table's k d^2 upwards (penetration
-        # d = max(0, table_z - z)), times the free-dof mask (0: a constraint)
-        d = wp.max(table_z - x[i][2], scalar(0.0))
-        f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d)
-        for j in range(tri_ptr[i], tri_ptr[i + 1]):
-            f += tri_f[tri_idx[j]]
-        for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
-            f += hinge_f[hinge_idx[j]]
-        return wp.cw_mul(f, free[i])
+    def vertex_kernels(experiment: bool):
+        """``(gather_forces, step_update)``; with ``experiment`` (a model with loads, constraints or a table)
+        the gather adds the external forces and the table's and masks the held coordinates, without it
+        (every other model) it reads none of those arrays (compile-time ``wp.static``).  Measured on the cone
+        (AMD EPYC, 2 cores, interleaved runs): always adding them cost 12 % of Warp's and 8 % of Taichi's
+        throughput (7.0 -> 6.2 and 11.4 -> 10.5 M triangle-steps/s); with the branch 6.5 / 6.6 and 10.1 / 10.7,
+        the same as before within the noise."""
 
-    @kernel
-    def gather_forces(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
-                      tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
-                      hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-                      f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
-                      table_z: scalar, table_k: scalar, f: wp.array(dtype=vec3)):
-        i = wp.tid()
-        f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k)
+        @func
+        def gather(i: int, tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+                   tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+                   hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                   f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
+                   table_z: scalar, table_k: scalar) -> vec3:
+            # the elements' corner forces (plus, in an experiment, the external force and the table's k d^2
+            # upwards at penetration d = max(0, table_z - z), times the free-dof mask: 0 for a constraint)
+            f = vec3()
+            if wp.static(experiment):
+                d = wp.max(table_z - x[i][2], scalar(0.0))
+                f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d)
+            for j in range(tri_ptr[i], tri_ptr[i + 1]):
+                f += tri_f[tri_idx[j]]
+            for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
+                f += hinge_f[hinge_idx[j]]
+            if wp.static(experiment):
+                f = wp.cw_mul(f, free[i])
+            return f
 
-    @kernel
-    def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
-                    tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
-                    hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
-                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), xg: wp.array(dtype=vec3),
-                    table_z: scalar, table_k: scalar,
-                    mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
-                    x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
-                    partial: wp.array2d(dtype=wp.float64)):
-        i = wp.tid()
-        fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k)
-        m = mass[i]
-        # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
-        vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
-        f[i] = fi
-        v[i] = vi
-        # reductions [kinetic, power, fnorm2, vnorm2, fmax] in float64, row i % P
-        r = i % partial.shape[0]
-        v2 = wp.float64(wp.dot(vi, vi))
-        f2 = wp.float64(wp.dot(fi, fi))
-        wp.atomic_add(partial, r, 0, wp.float64(0.5) * wp.float64(m) * v2)
-        wp.atomic_add(partial, r, 1, wp.float64(wp.dot(fi, vi)))
-        wp.atomic_add(partial, r, 2, f2)
-        wp.atomic_add(partial, r, 3, v2)
-        wp.atomic_max(partial, r, 4, f2)
+        @kernel
+        def gather_forces(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+                          tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+                          hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                          f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
+                          table_z: scalar, table_k: scalar, f: wp.array(dtype=vec3)):
+            i = wp.tid()
+            f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k)
+
+        @kernel
+        def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
+                        tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
+                        hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
+                        f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), xg: wp.array(dtype=vec3),
+                        table_z: scalar, table_k: scalar,
+                        mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
+                        x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
+                        partial: wp.array2d(dtype=wp.float64)):
+            i = wp.tid()
+            fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k)
+            m = mass[i]
+            # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
+            vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
+            f[i] = fi
+            v[i] = vi
+            # reductions [kinetic, power, fnorm2, vnorm2, fmax] in float64, row i % P
+            r = i % partial.shape[0]
+            v2 = wp.float64(wp.dot(vi, vi))
+            f2 = wp.float64(wp.dot(fi, fi))
+            wp.atomic_add(partial, r, 0, wp.float64(0.5) * wp.float64(m) * v2)
+            wp.atomic_add(partial, r, 1, wp.float64(wp.dot(fi, vi)))
+            wp.atomic_add(partial, r, 2, f2)
+            wp.atomic_add(partial, r, 3, v2)
+            wp.atomic_max(partial, r, 4, f2)
+
+        return gather_forces, step_update
+
+    vertex = {e: vertex_kernels(e) for e in (False, True)}
 
     @kernel
     def drift(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), dt: scalar):
@@ -185,7 +201,8 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
     K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
     K.terms = terms                   # name -> (term kernel module, (forces kernel, energy kernel))
-    for k in (gather_forces, drift, step_update, stats_finalize, mix):
+    K.vertex = vertex                 # experiment? -> (gather_forces, step_update)
+    for k in (drift, stats_finalize, mix):
         setattr(K, k.func.__name__, k)
     _KERNELS[precision] = K
     return K
@@ -277,8 +294,10 @@ class WarpBackend:
         if self.nh:
             self._corner_cmds.append(record(hinge_f, self.nh, hinge_args + [self.hinge_f]))
             self._energy_cmds.append(record(hinge_e, self.nh, hinge_args + [self.hinge_e]))
-        self._gather_cmd = record(K.gather_forces, self.n, gather_args + [self.f_eval])
-        self._update_cmd = record(K.step_update, self.n,
+        m = self.model
+        gather_forces, step_update = K.vertex[m.f_ext is not None or m.free is not None or bool(m.table_k)]
+        self._gather_cmd = record(gather_forces, self.n, gather_args + [self.f_eval])
+        self._update_cmd = record(step_update, self.n,
                                   gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])
         self._drift_cmd = record(K.drift, self.n, [self.x, self.v, 0.0])
         self._finalize_cmd = record(K.stats_finalize, 1, [self.partial, self.stats])
