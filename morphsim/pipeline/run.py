@@ -23,11 +23,48 @@ __all__ = ["run_scene", "RunResult", "make_backend"]
 
 @dataclass
 class RunResult:
+    """What :func:`run_scene` returns: ``summary`` (the content of ``summary.json``, a dict), ``assembly``
+    (the mesh, the model and the traced interfaces), ``x`` (n, 3) the final positions in the scene's length
+    unit, ``solve`` (the solver's result), ``out_dir`` (where the outputs are) and ``recording`` (the path of
+    this run's ``.rrd``; None when it was run without one)."""
+
     summary: dict
     assembly: Assembly
     x: np.ndarray
     solve: object
     out_dir: str
+    recording: Optional[str] = None
+
+    def to_dict(self) -> dict:
+        """The run's arrays and summary as one dict (NumPy arrays; lengths in the scene's unit): ``x`` (n, 3)
+        final positions, ``reference`` (n, 2) the flat sheet's vertices, ``triangles`` (m, 3) vertex indices,
+        ``strain`` (m,) the RMS principal strain of each triangle against its programmed metric at the last
+        actuation level (dimensionless), ``outside`` (m,) bool: outside the blunted zones (the triangles the
+        summary's ``strain.outside`` counts), ``region`` (m,) the index of each triangle's pattern in
+        ``patterns`` (the pattern names), ``summary`` (the ``summary.json`` dict), ``out_dir``."""
+        ev = self.assembly.evaluate(self.x, self.assembly.scene.actuation[-1])
+        return {"x": np.asarray(self.x), "reference": np.asarray(self.assembly.mesh.V),
+                "triangles": np.asarray(self.assembly.model.T), "strain": ev["strain"], "outside": ev["mask"],
+                "region": np.asarray(self.assembly.mesh.region), "patterns": list(self.assembly.names),
+                "summary": self.summary, "out_dir": self.out_dir}
+
+    def show(self, width="auto", height=None) -> None:
+        """Show the run in Rerun's viewer inline in the current Jupyter cell (needs the ``notebook`` extra):
+        the run's recording (every logged frame, both timelines), or for a run made without one its final
+        state as one frame (written to ``out_dir/final_state.rrd``), coloured by strain.  ``width`` /
+        ``height`` in pixels or ``"auto"`` (default: the cell's width,
+        :data:`morphsim.io.notebook.DEFAULT_HEIGHT`).  Returns None; for a handle on the widget use
+        :func:`morphsim.io.notebook.show_recording`."""
+        from morphsim.io.notebook import DEFAULT_HEIGHT, show_recording, write_final_recording
+
+        path = self.recording
+        if path is None:
+            asm = self.assembly
+            finite = np.all(np.isfinite(self.x))
+            strain = asm.evaluate(self.x, asm.scene.actuation[-1])["strain"] if finite else None
+            path = write_final_recording(os.path.join(self.out_dir, "final_state.rrd"), asm.scene.name,
+                                         asm.model.T, self.x, strain, asm.interface_curves_3d(self.x))
+        show_recording(path, width=width, height=DEFAULT_HEIGHT if height is None else height)
 
 
 def make_backend(model, solver: dict, log: Optional[Callable[[str], None]] = None, note: str = ""):
@@ -297,4 +334,5 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()
-    return RunResult(summary=summary, assembly=asm, x=x, solve=result, out_dir=out_dir)
+    return RunResult(summary=summary, assembly=asm, x=x, solve=result, out_dir=out_dir,
+                     recording=recorder.path if recorder is not None else None)
