@@ -102,7 +102,10 @@ class TaichiBackend:
         self.mass.from_numpy(model.mass.astype(F))
         self.f_ext.from_numpy(np.ascontiguousarray(model.external_forces(), dtype=F))
         self.table_z, self.table_k = float(model.table_z), float(model.table_k)   # compile-time constants
-        self.experiment = model.f_ext is not None or model.free is not None or bool(model.table_k)
+        # the upper slide: its heights at s = 0 and 1 and its penalty (compile-time; its height per call from s)
+        self.slide_z0, self.slide_z1, self.slide_k = float(model.slide_z0), float(model.slide_z1), float(model.slide_k)
+        self.experiment = (model.f_ext is not None or model.free is not None or bool(model.table_k)
+                           or bool(model.slide_k))
         self.free.from_numpy(np.ascontiguousarray(model.free_dofs(), dtype=F))
         self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
         self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
@@ -139,14 +142,22 @@ class TaichiBackend:
             self._hinge(e, s, False)
 
     @ti.func
-    def _gather(self, i):
-        # the elements' corner forces (plus, in an experiment, the external force and the table's k d^2
-        # upwards at penetration d = max(0, table_z - z), times the free-dof mask: 0 for a constraint); a
-        # compile-time branch, so that other models read none of those fields (as the Warp gather)
+    def _slide_z(self, s_):
+        # the upper slide's height at actuation s (Model.slide_z)
+        t = ti.min(ti.max(s_, 0.0), 1.0)
+        return ti.cast((1.0 - t) * self.slide_z0 + t * self.slide_z1, self.fp)
+
+    @ti.func
+    def _gather(self, i, zs):
+        # the elements' corner forces (plus, in an experiment, the external force, the table's k d^2
+        # upwards at penetration d = max(0, table_z - z) and the upper slide's k d^2 downwards at
+        # d = max(0, z - zs), times the free-dof mask: 0 for a constraint); a compile-time branch, so that
+        # other models read none of those fields (as the Warp gather)
         acc = ti.Vector([0.0, 0.0, 0.0], dt=self.fp)
         if ti.static(self.experiment):
             d = ti.max(self.table_z - self.x[i][2], 0.0)
-            acc = self.f_ext[i] + ti.Vector([0.0, 0.0, self.table_k * d * d], dt=self.fp)
+            u = ti.max(self.x[i][2] - zs, 0.0)
+            acc = self.f_ext[i] + ti.Vector([0.0, 0.0, self.table_k * d * d - self.slide_k * u * u], dt=self.fp)
         for k in range(self.tri_ptr[i], self.tri_ptr[i + 1]):
             acc += self.tri_f[self.tri_idx[k]]
         for k in range(self.hinge_ptr[i], self.hinge_ptr[i + 1]):
@@ -159,6 +170,7 @@ class TaichiBackend:
     @ti.kernel
     def _k_step(self, s_: ti.f64, dt_: ti.f64, gamma_: ti.f64, out: ti.types.ndarray(dtype=ti.f64, ndim=1)):
         s = ti.cast(s_, self.fp)
+        zs = self._slide_z(s_)
         dt = ti.cast(dt_, self.fp)
         damp = ti.cast(1.0 / (1.0 + gamma_ * dt_), self.fp)
         # drift x <- x + dt v, then the force at the new positions, then the kick
@@ -172,7 +184,7 @@ class TaichiBackend:
             for b in range(self.n_vblocks):
                 acc = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0], dt=ti.f64)
                 for i in range(b * self.vblock, ti.min((b + 1) * self.vblock, self.n)):
-                    st = self._vertex_update(i, dt, damp)
+                    st = self._vertex_update(i, dt, damp, zs)
                     acc += ti.Vector([st[0], st[1], st[2], st[3], 0.0])
                     acc[4] = ti.max(acc[4], st[4])
                 self.partial[b] = acc
@@ -191,7 +203,7 @@ class TaichiBackend:
             for k in ti.static(range(5)):
                 self.stats5[k] = 0.0
             for i in range(self.n):
-                st = self._vertex_update(i, dt, damp)
+                st = self._vertex_update(i, dt, damp, zs)
                 for k in ti.static(range(4)):
                     self.stats5[k] += st[k]
                 ti.atomic_max(self.stats5[4], st[4])
@@ -200,9 +212,9 @@ class TaichiBackend:
             out[4] = ti.sqrt(self.stats5[4])
 
     @ti.func
-    def _vertex_update(self, i, dt, damp):
+    def _vertex_update(self, i, dt, damp, zs):
         """Gather and kick; returns (m|v|^2/2, f.v, |f|^2, |v|^2, |f|^2) in float64."""
-        fi = self._gather(i)
+        fi = self._gather(i, zs)
         vi = (self.v[i] + (dt / self.mass[i]) * fi) * damp
         self.v[i] = vi
         self.f[i] = fi
@@ -215,10 +227,11 @@ class TaichiBackend:
     @ti.kernel
     def _k_forces(self, s_: ti.f64):
         s = ti.cast(s_, self.fp)
+        zs = self._slide_z(s_)
         self._corner_pass(s)
         ti.loop_config(block_dim=self.block_dim)
         for i in range(self.n):
-            self.f_eval[i] = self._gather(i)
+            self.f_eval[i] = self._gather(i, zs)
 
     @ti.kernel
     def _k_energies(self, s_: ti.f64) -> vec2:

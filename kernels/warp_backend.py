@@ -115,13 +115,15 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                    tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                    hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
-                   table_z: scalar, table_k: scalar) -> vec3:
-            # the elements' corner forces (plus, in an experiment, the external force and the table's k d^2
-            # upwards at penetration d = max(0, table_z - z), times the free-dof mask: 0 for a constraint)
+                   table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar) -> vec3:
+            # the elements' corner forces (plus, in an experiment, the external force, the table's k d^2
+            # upwards at penetration d = max(0, table_z - z) and the upper slide's k u^2 downwards at
+            # u = max(0, z - slide_z), times the free-dof mask: 0 for a constraint)
             f = vec3()
             if wp.static(experiment):
                 d = wp.max(table_z - x[i][2], scalar(0.0))
-                f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d)
+                u = wp.max(x[i][2] - slide_z, scalar(0.0))
+                f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d - slide_k * u * u)
             for j in range(tri_ptr[i], tri_ptr[i + 1]):
                 f += tri_f[tri_idx[j]]
             for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
@@ -135,21 +137,24 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                           tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                           hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                           f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
-                          table_z: scalar, table_k: scalar, f: wp.array(dtype=vec3)):
+                          table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar,
+                          f: wp.array(dtype=vec3)):
             i = wp.tid()
-            f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k)
+            f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k,
+                          slide_z, slide_k)
 
         @kernel
         def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
                         tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                         hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                         f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), xg: wp.array(dtype=vec3),
-                        table_z: scalar, table_k: scalar,
+                        table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar,
                         mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
                         x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
                         partial: wp.array2d(dtype=wp.float64)):
             i = wp.tid()
-            fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k)
+            fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k,
+                        slide_z, slide_k)
             m = mass[i]
             # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
             vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
@@ -287,7 +292,8 @@ class WarpBackend:
         hinge_args = [self.x, self.hinges] + self.bend_arrays + [0.0]
         hinge_f, hinge_e = self.bend_kernels
         gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f,
-                       self.f_ext, self.free, self.x, float(self.model.table_z), float(self.model.table_k)]
+                       self.f_ext, self.free, self.x, float(self.model.table_z), float(self.model.table_k),
+                       float(self.model.slide_z(0.0)), float(self.model.slide_k)]
         # corner-force launches, parameter "s"
         self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
         self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]
@@ -295,7 +301,8 @@ class WarpBackend:
             self._corner_cmds.append(record(hinge_f, self.nh, hinge_args + [self.hinge_f]))
             self._energy_cmds.append(record(hinge_e, self.nh, hinge_args + [self.hinge_e]))
         m = self.model
-        gather_forces, step_update = K.vertex[m.f_ext is not None or m.free is not None or bool(m.table_k)]
+        gather_forces, step_update = K.vertex[m.f_ext is not None or m.free is not None or bool(m.table_k)
+                                              or bool(m.slide_k)]
         self._gather_cmd = record(gather_forces, self.n, gather_args + [self.f_eval])
         self._update_cmd = record(step_update, self.n,
                                   gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])
@@ -311,6 +318,7 @@ class WarpBackend:
 
     def forces(self, s):
         self._run(self._corner_cmds, float(s))
+        self._gather_cmd.set_param_by_name("slide_z", self.model.slide_z(s))
         self._gather_cmd.launch()
         return self.f_eval.numpy().astype(np.float64)
 
@@ -327,6 +335,8 @@ class WarpBackend:
         u = self._update_cmd
         u.set_param_by_name("dt", float(dt))
         u.set_param_by_name("gamma", float(gamma))
+        if self.model.slide_k:
+            u.set_param_by_name("slide_z", self.model.slide_z(s))
         u.launch()
         self._finalize_cmd.launch()
         # the one device -> host copy of a step (5 float64); copied: on CPU .numpy() is a view

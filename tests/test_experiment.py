@@ -144,3 +144,97 @@ def test_a_table_needs_a_load():
 
     with pytest.raises(SceneError, match=r"contact.table: nothing presses the sheet on the table"):
         assemble(parse_scene(raw))
+
+
+# ----------------------------------------------------------------------------------------------
+# two slides (contact.slides): the upper one moves down with the actuation to the gap
+# ----------------------------------------------------------------------------------------------
+def _dome_between_slides(**slides):
+    return {"name": "squashed_dome", "material": {"kind": "gel", "swelling": "1 / (1 + r**2 / 4)", "thickness": 0.01},
+            "domain": {"disc": {"radius": 1.0}}, "mesh": {"edge": 0.06},
+            "patterns": {"cap": {"center": [0.0, 0.0], "curvature": -1.0}},
+            "contact": {"slides": dict({"gap": 0.25}, **slides)}, "output": {"every": 500, "record": False}}
+
+
+def test_a_dome_squashed_between_slides_stays_in_the_gap(tmp_path):
+    res = run_scene(parse_scene(_dome_between_slides()), out_dir=str(tmp_path))
+    s, x = res.summary, res.x
+    assert s["converged"] and s["residual"] <= 1e-8
+    size = float(np.max(np.ptp(res.assembly.mesh.V, axis=0)))
+    # the stated penetration (1e-6 of the size) holds on both slides, after the finish's penalty rounds
+    assert x[:, 2].min() >= -1e-6 * size and x[:, 2].max() <= 0.25 + 1e-6 * size
+    assert s["slides"]["penetration_max"] <= 1e-6 * size and s["contact_rounds"]
+    # the free cap is 0.4 high: the upper slide presses it, and nothing else loads the sheet, so the two
+    # slides' forces balance to the finish's residual (measured 1e-12 relative)
+    lo, up = s["slides"]["lower"][2], s["slides"]["upper"][2]
+    assert lo > 0 and up < 0 and s["slides"]["touching"][1] > 0
+    assert abs(lo + up) <= 1e-6 * lo
+    assert s["strain_bar"] is None and s["strain_ok"]
+
+
+def test_the_slides_penalty_gradient_and_stiffness_agree_with_differences():
+    from dataclasses import replace
+
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.solvers.newton import NumpyEnergy
+
+    m = assemble(parse_scene(_dome_between_slides(start=0.5))).model
+    m = replace(m, table_z=0.01)
+    s = 0.5                                      # the upper slide half way down: z = 0.375
+    rng = np.random.default_rng(1)
+    x = np.c_[m.X, 0.375 * rng.random(len(m.X)) * 2 - 0.1]     # vertices below, between and above
+    ev = NumpyEnergy(m)
+    g = ev.gradient(x, s)
+    kz = m.contact_stiffness_z(x, s)
+    h = 1e-7
+    hit = np.nonzero((m.table_penetration(x) > 1e-3) | (m.slide_penetration(x, s) > 1e-3))[0]
+    assert len(hit) > 10
+    for i in rng.choice(hit, 8, replace=False):
+        xp, xm = x.copy(), x.copy()
+        xp[i, 2] += h
+        xm[i, 2] -= h
+        fd = (ev.energy(xp, s) - ev.energy(xm, s)) / (2 * h)
+        assert abs(fd - g[i, 2]) <= 1e-6 * np.abs(g).max()
+        # the penalty's second derivative against differences of its force (the elastic part cancels)
+        fdk = -(m.contact_force_z(xp, s)[i] - m.contact_force_z(xm, s)[i]) / (2 * h)
+        assert fdk == pytest.approx(kz[i], rel=1e-6)
+
+
+@pytest.mark.parametrize("backend", ["warp", "taichi"])
+def test_the_kernels_push_as_the_slides_do(backend):
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.pipeline.run import make_backend
+    from morphsim.solvers.newton import NumpyEnergy
+
+    scene = parse_scene(_dome_between_slides(start=0.5))
+    m = assemble(scene).model
+    be, _ = make_backend(m, dict(scene.solver, backend=backend, precision="f64"))
+    rng = np.random.default_rng(2)
+    for s in (0.3, 1.0):
+        x = np.c_[m.X, 0.5 * rng.random(len(m.X)) - 0.05]
+        be.set_state(x, np.zeros_like(x))
+        f = be.forces(s)
+        g = NumpyEnergy(m).gradient(x, s)
+        assert np.any(m.slide_penetration(x, s) > 0) and np.any(m.table_penetration(x) > 0)
+        # f64 kernels against the NumPy terms: round-off of the force sums (measured ~1e-16 relative)
+        assert np.abs(f + g).max() <= 1e-10 * np.abs(g).max()
+
+
+@pytest.mark.parametrize("slides, match", [
+    ({"gap": -0.1}, r"contact.slides.gap = -0.1"),
+    ({"gap": 0.2, "start": 0.1}, r"contact.slides.start = 0.1: at least the gap"),
+    ({"gap": 0.2, "spacing": 1}, r"contact.slides.spacing: unknown key"),
+    ({}, r"contact.slides.gap: missing"),
+])
+def test_bad_slides_keys_are_named(slides, match):
+    raw = _dome_between_slides()
+    raw["contact"] = {"slides": slides}
+    with pytest.raises(SceneError, match=match):
+        parse_scene(raw)
+
+
+def test_a_table_and_slides_are_one_or_the_other():
+    raw = _dome_between_slides()
+    raw["contact"]["table"] = {}
+    with pytest.raises(SceneError, match=r"contact = .*: one of table or slides"):
+        parse_scene(raw)

@@ -109,6 +109,11 @@ def judge_strain(summary: dict, scene) -> None:
     """Add ``strain_ok`` and, for an equilibrium above :data:`STRAIN_BAR`, say so in the message."""
     out = summary["strain"]["outside"]
     p95 = out.get("p95", float("nan"))
+    if getattr(getattr(scene, "contact", None), "gap", None) is not None:
+        # slides squash the sheet off its programmed metric on purpose: the bar does not judge that
+        summary["strain_bar"] = None
+        summary["strain_ok"] = True
+        return
     ok = not (out.get("count", 0) > 0 and np.isfinite(p95) and p95 > STRAIN_BAR)
     summary["strain_bar"] = STRAIN_BAR
     summary["strain_ok"] = bool(ok)

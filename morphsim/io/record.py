@@ -92,7 +92,8 @@ class Recorder:
             self.rec.log("world/interfaces", rr.LineStrips3D([np.asarray(c, np.float32) for c in interfaces_3d],
                                                              radii=0.004, colors=[255, 60, 60]))
         groups = {"residual": "convergence", "kinetic": "convergence", "stretch_energy": "energy",
-                  "bend_energy": "energy", "strain_rms": "strain", "strain_p95": "strain", "s": "convergence"}
+                  "bend_energy": "energy", "strain_rms": "strain", "strain_p95": "strain", "s": "convergence",
+                  "slide_force_lower": "contact", "slide_force_upper": "contact", "slide_gap": "contact"}
         for k, v in scalars.items():
             if v is None or not np.isfinite(v):
                 continue

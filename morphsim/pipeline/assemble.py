@@ -267,12 +267,12 @@ def assemble(scene: Scene) -> Assembly:
         model = replace(model, hinge_theta1=rest_angles(model.X, model.T, model.hinges, model.hinge_tris,
                                                         model.rest1, bbar))
     if scene.constraints or scene.loads is not None or scene.contact is not None:
-        from morphsim.pipeline.loads import experiment_arrays, table_penalty
+        from morphsim.pipeline.loads import contact_fields, experiment_arrays
 
         f_ext, free = experiment_arrays(scene, mesh, model)
         model = replace(model, f_ext=f_ext, free=free)
         if scene.contact is not None:
-            model = replace(model, table_z=scene.contact.z, table_k=table_penalty(scene, mesh, f_ext))
+            model = replace(model, **contact_fields(scene, mesh, model, f_ext))
     timings["model_s"] = time.perf_counter() - t
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,

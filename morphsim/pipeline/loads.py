@@ -15,7 +15,8 @@ import numpy as np
 
 from morphsim.base.errors import SceneError
 
-__all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_penalty", "table_reaction", "CLAMP_BAND"]
+__all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_penalty", "table_reaction", "contact_fields",
+           "slide_forces", "CLAMP_BAND"]
 
 #: a named side holds the vertices within this many mesh edges of it: the side's row and the next one, so
 #: that the clamp holds the slope too (one row of held vertices is a line of pins about which the hinges
@@ -71,7 +72,10 @@ def clamp_reaction(model, x: np.ndarray, s: float = 1.0) -> Optional[list]:
         return None
     from morphsim.sim.terms.assembly import gradient
 
-    r = (gradient(model, x, s) - model.external_forces()) * (1.0 - model.free)
+    g = gradient(model, x, s) - model.external_forces()
+    if model.has_contact:
+        g[:, 2] -= model.contact_force_z(x, s)
+    r = g * (1.0 - model.free)
     return [float(v) for v in r.sum(axis=0)]
 
 
@@ -85,13 +89,47 @@ def table_penalty(scene, mesh, f_ext) -> float:
     if load <= 0.0:
         raise SceneError("contact.table: nothing presses the sheet on the table; give a downward load "
                          "(loads: {gravity: [0, 0, -g]} or forces)")
-    size = float(np.max(np.ptp(np.asarray(mesh.V), axis=0)))
-    d = scene.contact.penetration * size
+    d = scene.contact.penetration * _size(mesh)
     return load / (d * d)
 
 
 def table_reaction(model, x: np.ndarray) -> Optional[list]:
-    """The table's total force on the sheet ``[0, 0, sum k d_i^2]``, or None without a table."""
-    if not model.table_k:
+    """The table's total force on the sheet ``[0, 0, sum k d_i^2]``, or None without a table (or with slides:
+    :func:`slide_forces`)."""
+    if not model.table_k or model.slide_k:
         return None
     return [0.0, 0.0, float(model.table_k * np.sum(model.table_penetration(x) ** 2))]
+
+
+def _size(mesh) -> float:
+    return float(np.max(np.ptp(np.asarray(mesh.V), axis=0)))
+
+
+def contact_fields(scene, mesh, model, f_ext) -> dict:
+    """The model's contact fields for ``scene.contact`` (a table or two slides), to ``dataclasses.replace``:
+    the planes' heights, their penalty constants and the stated penetration as a length."""
+    from morphsim.scene.experiment import SlidesSpec
+    from morphsim.sim.scales import slide_soft_k
+
+    c = scene.contact
+    depth = c.penetration * _size(mesh)
+    if not isinstance(c, SlidesSpec):
+        return {"table_z": c.z, "table_k": table_penalty(scene, mesh, f_ext), "contact_depth": depth}
+    start = _size(mesh) if c.start is None else c.start
+    start = max(start, c.gap)
+    k = slide_soft_k(model)
+    return {"table_z": c.z, "table_k": k, "slide_z0": c.z + start, "slide_z1": c.z + c.gap, "slide_k": k,
+            "contact_depth": depth}
+
+
+def slide_forces(model, x: np.ndarray, s: float = 1.0) -> Optional[dict]:
+    """The force each slide exerts on the sheet (``lower``: upwards, ``upper``: downwards, both ``[0, 0, Fz]``),
+    the gap at ``s`` and the deepest penetration of either slide; None without slides."""
+    if not model.slide_k:
+        return None
+    d_lo, d_up = model.table_penetration(x), model.slide_penetration(x, s)
+    return {"lower": [0.0, 0.0, float(model.table_k * np.sum(d_lo ** 2))],
+            "upper": [0.0, 0.0, -float(model.slide_k * np.sum(d_up ** 2))],
+            "gap": model.slide_z(s) - model.table_z,
+            "penetration_max": float(max(np.max(d_lo), np.max(d_up))),
+            "touching": [int(np.sum(d_lo > 0)), int(np.sum(d_up > 0))]}

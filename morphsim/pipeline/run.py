@@ -130,8 +130,18 @@ class _Watch:
         self.recorder.log_frame(self.step0 + fr.step, self.t0 + fr.time, fr.x, ev["strain"],
                                 {"residual": fr.residual, "kinetic": fr.kinetic, "stretch_energy": se,
                                  "bend_energy": be, "strain_rms": summ["rms"], "strain_p95": summ["p95"], "s": fr.s,
-                                 "phase": 1.0 if fr.phase == "newton" else 0.0},
+                                 "phase": 1.0 if fr.phase == "newton" else 0.0, **self._slides(fr)},
                                 self.asm.interface_curves_3d(fr.x))
+
+    def _slides(self, fr) -> dict:
+        """The slides' forces of a frame (the dynamic phase's soft penalties, or the frame's own), or {}."""
+        m = self.asm.model
+        if not m.slide_k:
+            return {}
+        lo, up = fr.slide_forces if fr.slide_forces is not None else (
+            m.table_k * float(np.sum(m.table_penetration(fr.x) ** 2)),
+            -m.slide_k * float(np.sum(m.slide_penetration(fr.x, fr.s) ** 2)))
+        return {"slide_force_lower": lo, "slide_force_upper": up, "slide_gap": m.slide_z(fr.s) - m.table_z}
 
     @property
     def observers(self) -> list:
@@ -203,7 +213,8 @@ def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress
     from morphsim.pipeline.coarse import COARSE_RETRY_P95, COARSE_RETRY_RAMP
     from morphsim.solvers.relax import solve
 
-    if not rc.converged or "newton" not in rc.phases:
+    if not rc.converged or "newton" not in rc.phases or asm_c.model.slide_k:
+        # (slides hold the sheet off its programmed metric: its strain says nothing of crumpling there)
         return rc
     p95 = asm_c.evaluate(rc.x, 1.0)["summary"]["outside"]["p95"]
     if not p95 > COARSE_RETRY_P95:
@@ -256,6 +267,25 @@ def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_d
         if not result.converged:
             break
     return result, backend, setup_s, stages
+
+
+def _experiment_summary(summary: dict, model, result, x, s: float):
+    """The constraints' and contact's reactions into ``summary`` (the penalties the finish ended with)."""
+    from dataclasses import replace
+
+    from morphsim.pipeline.loads import clamp_reaction, slide_forces, table_reaction
+
+    c = ((result.phases.get("newton") or {}).get("contact") if result is not None else None) or {}
+    if c:
+        model = replace(model, table_k=c["table_k"], slide_k=c["slide_k"])
+        summary["contact_rounds"] = c["rounds"]
+    summary["clamp_reaction"] = clamp_reaction(model, x, s)
+    summary["total_load"] = [float(v) for v in model.external_forces().sum(axis=0)]
+    summary["table_reaction"] = table_reaction(model, x)
+    if model.table_k and not model.slide_k:
+        summary["table_penetration_max"] = float(np.max(model.table_penetration(x)))
+    if model.slide_k:
+        summary["slides"] = slide_forces(model, x, s)
 
 
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
@@ -323,14 +353,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
                               compile_s)
         if stages is not None:
             summary["stages"] = stages
-        if model.free is not None or model.f_ext is not None:
-            from morphsim.pipeline.loads import clamp_reaction, table_reaction
-
-            summary["clamp_reaction"] = clamp_reaction(model, x, scene.actuation[-1])
-            summary["total_load"] = [float(v) for v in model.external_forces().sum(axis=0)]
-            summary["table_reaction"] = table_reaction(model, x)
-            if model.table_k:
-                summary["table_penetration_max"] = float(np.max(model.table_penetration(x)))
+        if model.free is not None or model.f_ext is not None or model.has_contact:
+            _experiment_summary(summary, model, result, x, scene.actuation[-1])
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:
             recorder.close()

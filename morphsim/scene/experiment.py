@@ -9,7 +9,12 @@ height (the vertex slides in the plane).  ``loads``: ``{gravity: [gx, gy, gz]}``
 vertex carries its lumped mass ``density h area / 3`` per triangle), ``forces: [{point: [x, y], force:
 [fx, fy, fz]}]`` (on the nearest vertex).  ``contact: {table: {z, penetration}}``: a rigid plane the sheet
 rests on, a penalty ``k/3 max(0, z - z_i)^3`` per vertex with ``k`` set so that the total load on one
-vertex would sink it by ``penetration`` times the domain's size (:mod:`morphsim.pipeline.loads`).  Units: the scene's length, ``mu``, ``density``; a force in
+vertex would sink it by ``penetration`` times the domain's size (:mod:`morphsim.pipeline.loads`).
+``contact: {slides: {gap, z, start, penetration}}``: two parallel glass slides, the lower one the plane
+``z`` (default 0) and the upper one moving down with the actuation from ``z + start`` (default: the domain's
+size) at s = 0 to ``z + gap`` at s = 1; the mid-surface stays between them (a sheet of thickness h between
+spacers of height G: ``gap: G - h``).  A soft penalty in the dynamic phase, stiffened in the finish until no
+vertex is outside the gap by more than ``penetration`` times the size.  Units: the scene's length, ``mu``, ``density``; a force in
 ``mu`` x length^2, an acceleration in ``mu`` / (``density`` x length).
 """
 from __future__ import annotations
@@ -20,7 +25,7 @@ from typing import Optional, Tuple
 from morphsim.base.errors import SceneError
 from morphsim.scene.values import as_mapping, as_number, as_point, check_keys, fail
 
-__all__ = ["ConstraintSpec", "LoadSpec", "TableSpec", "parse_constraints", "parse_loads", "parse_contact", "SIDES",
+__all__ = ["ConstraintSpec", "LoadSpec", "TableSpec", "SlidesSpec", "CONTACTS", "parse_constraints", "parse_loads", "parse_contact", "SIDES",
            "FIXES", "PENETRATION"]
 
 #: the table's default maximum penetration, a fraction of the domain's size (issue 19's bar: 1e-6)
@@ -49,18 +54,49 @@ class TableSpec:
     penetration: float = PENETRATION   # the largest penetration under the total load, a fraction of the size
 
 
-def parse_contact(v) -> Optional[TableSpec]:
-    """``contact: {table: {z: 0.0, penetration: 1e-6}}`` (a rigid plane below the sheet), or None."""
+@dataclass(frozen=True)
+class SlidesSpec:
+    gap: float                         # the upper slide's height above the lower one at s = 1 (mid-surface)
+    z: float = 0.0                     # the lower slide, the plane z = z
+    start: Optional[float] = None      # the upper slide's height above the lower at s = 0 (None: the size)
+    penetration: float = PENETRATION   # the largest penetration of either slide, a fraction of the size
+
+
+#: the kinds of ``contact``
+CONTACTS = ("table", "slides")
+
+
+def parse_contact(v):
+    """``contact: {table: {z: 0.0, penetration: 1e-6}}`` (a rigid plane below the sheet, a
+    :class:`TableSpec`), ``contact: {slides: {gap: g, ...}}`` (a :class:`SlidesSpec`), or None."""
     if v is None:
         return None
     as_mapping(v, "contact")
-    check_keys(v, "contact", ("table",), required=("table",))
+    check_keys(v, "contact", CONTACTS)
+    if len(v) != 1:
+        fail("contact", v, "one of " + " or ".join(CONTACTS))
+    if "slides" in v:
+        return _slides(v["slides"])
     t = v["table"] if v["table"] is not None else {}
     as_mapping(t, "contact.table")
     check_keys(t, "contact.table", ("z", "penetration"))
     return TableSpec(z=as_number(t.get("z", 0.0), "contact.table.z"),
                      penetration=as_number(t.get("penetration", PENETRATION), "contact.table.penetration",
                                            lo=0.0, lo_open=True, hi=1e-2))
+
+
+def _slides(t) -> SlidesSpec:
+    as_mapping(t, "contact.slides")
+    check_keys(t, "contact.slides", ("gap", "z", "start", "penetration"), required=("gap",))
+    gap = as_number(t["gap"], "contact.slides.gap", lo=0.0, lo_open=True)
+    start = None
+    if t.get("start") is not None:
+        start = as_number(t["start"], "contact.slides.start", lo=0.0, lo_open=True)
+        if start < gap:
+            fail("contact.slides.start", start, f"at least the gap ({gap:g}): the upper slide moves down to it")
+    return SlidesSpec(gap=gap, z=as_number(t.get("z", 0.0), "contact.slides.z"), start=start,
+                      penetration=as_number(t.get("penetration", PENETRATION), "contact.slides.penetration",
+                                            lo=0.0, lo_open=True, hi=1e-2))
 
 
 def _vector3(v, path):

@@ -82,15 +82,57 @@ class Model:
     free: Optional[np.ndarray] = None
 
     #: a rigid table z = table_z below the sheet: penalty ``table_k / 3 max(0, table_z - z)^3`` per vertex
-    #: (force ``table_k d^2`` upwards at penetration d); table_k 0: no table
+    #: (force ``table_k d^2`` upwards at penetration d); table_k 0: no table.  Two slides are this table (the
+    #: lower slide) and an upper plane at ``slide_z(s)`` with ``slide_k / 3 max(0, z - slide_z(s))^3``
     table_z: float = 0.0
     table_k: float = 0.0
+    #: the upper slide (its face, seen by the mid-surface) at ``(1 - s) slide_z0 + s slide_z1`` for s in [0, 1]
+    #: (it moves down with the actuation to its gap); slide_k 0: no upper slide
+    slide_z0: float = 0.0
+    slide_z1: float = 0.0
+    slide_k: float = 0.0
+    #: the contact's stated maximum penetration (a length; 0: none stated): the finish stiffens the penalties
+    #: until no vertex is deeper (:func:`morphsim.solvers.relax.contact_rounds`)
+    contact_depth: float = 0.0
 
     def table_penetration(self, x: np.ndarray) -> np.ndarray:
         """(n,) each vertex's depth below the table, ``max(0, table_z - z)`` (zeros without a table)."""
         if not self.table_k:
             return np.zeros(len(self.X))
         return np.maximum(self.table_z - np.asarray(x)[:, 2], 0.0)
+
+    def slide_z(self, s: float) -> float:
+        """The upper slide's height at actuation ``s`` (held at its ends outside [0, 1])."""
+        t = min(max(float(s), 0.0), 1.0)
+        return (1.0 - t) * self.slide_z0 + t * self.slide_z1
+
+    def slide_penetration(self, x: np.ndarray, s: float) -> np.ndarray:
+        """(n,) each vertex's height above the upper slide, ``max(0, z - slide_z(s))`` (zeros without one)."""
+        if not self.slide_k:
+            return np.zeros(len(self.X))
+        return np.maximum(np.asarray(x)[:, 2] - self.slide_z(s), 0.0)
+
+    def contact_energy(self, x: np.ndarray, s: float) -> float:
+        """The planes' penalty energy ``k/3 sum d^3`` (table and upper slide; 0 without contact)."""
+        e = 0.0
+        if self.table_k:
+            e += self.table_k / 3.0 * float(np.sum(self.table_penetration(x) ** 3))
+        if self.slide_k:
+            e += self.slide_k / 3.0 * float(np.sum(self.slide_penetration(x, s) ** 3))
+        return e
+
+    def contact_force_z(self, x: np.ndarray, s: float) -> np.ndarray:
+        """(n,) the planes' force on each vertex along z, ``table_k d_lo^2 - slide_k d_up^2``."""
+        return (self.table_k * self.table_penetration(x) ** 2
+                - self.slide_k * self.slide_penetration(x, s) ** 2)
+
+    def contact_stiffness_z(self, x: np.ndarray, s: float) -> np.ndarray:
+        """(n,) the penalty energy's second derivative in z per vertex, ``2 k d`` summed over the planes."""
+        return 2.0 * (self.table_k * self.table_penetration(x) + self.slide_k * self.slide_penetration(x, s))
+
+    @property
+    def has_contact(self) -> bool:
+        return bool(self.table_k) or bool(self.slide_k)
 
     def external_forces(self) -> np.ndarray:
         """(n, 3) the constant external forces (zeros without loads)."""

@@ -27,12 +27,28 @@ def state_dt(model: Model, x: np.ndarray, s: float) -> float:
     return 2.0 / math.sqrt(float(np.max(row / model.mass)))
 
 
+#: the slides' soft penalty of the dynamic phase: its contact stiffness ``2 k d`` at a penetration of this many
+#: thicknesses equals the median vertex stiffness of the sheet (so the explicit step shrinks by at most
+#: sqrt(2) while no vertex is deeper); the finish then stiffens it to the stated penetration
+SLIDE_SOFT_DEPTH = 0.5
+
+
+def slide_soft_k(model: Model) -> float:
+    """The slides' penalty constant ``k`` in the dynamic phase (:data:`SLIDE_SOFT_DEPTH`)."""
+    row = _vertex_stiffness(model, model.rest_lengths(1.0), model.hinge_weights(1.0))
+    return float(np.median(row)) / (2.0 * SLIDE_SOFT_DEPTH * model.thickness)
+
+
 def table_stiffness(model: Model) -> float:
-    """The table's contact stiffness ``2 k d`` at the penetration where its force is the whole load on one
-    vertex (``k d^2 = F``: ``2 sqrt(k F)``), the bound the stable step takes; 0 without a table."""
-    if not model.table_k:
-        return 0.0
-    return 2.0 * math.sqrt(model.table_k * float(np.abs(model.external_forces()[:, 2]).sum()))
+    """The contact stiffness the stable step takes: the table's ``2 k d`` at the penetration where its force is
+    the whole load on one vertex (``k d^2 = F``: ``2 sqrt(k F)``); with slides, their ``2 k d`` at
+    :data:`SLIDE_SOFT_DEPTH` thicknesses; 0 without contact."""
+    c = 0.0
+    if model.table_k:
+        c = 2.0 * math.sqrt(model.table_k * float(np.abs(model.external_forces()[:, 2]).sum()))
+    if model.slide_k:
+        c = max(c, 2.0 * max(model.slide_k, model.table_k) * SLIDE_SOFT_DEPTH * model.thickness)
+    return c
 
 
 def stable_dt(model: Model) -> float:

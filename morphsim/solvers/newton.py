@@ -142,12 +142,12 @@ def force_residual(g: np.ndarray, force_scale: float) -> float:
     return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / force_scale
 
 
-def load_energy(model, x) -> float:
-    """The potential of the constant external forces, ``-sum f_ext . x``, plus the table's penalty
-    ``k/3 sum max(0, table_z - z)^3`` (0 without loads and table)."""
+def load_energy(model, x, s: float = 1.0) -> float:
+    """The potential of the constant external forces, ``-sum f_ext . x``, plus the contact planes' penalty
+    (``Model.contact_energy``: the table's and the upper slide's ``k/3 sum d^3``; 0 without loads and contact)."""
     e = 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
-    if model.table_k:
-        e += model.table_k / 3.0 * float(np.sum(model.table_penetration(x) ** 3))
+    if model.has_contact:
+        e += model.contact_energy(x, s)
     return e
 
 
@@ -160,15 +160,15 @@ class NumpyEnergy:
         self.model = model
 
     def energy(self, x, s) -> float:
-        return assembly.energy(self.model, x, s) + load_energy(self.model, x)
+        return assembly.energy(self.model, x, s) + load_energy(self.model, x, s)
 
     def gradient(self, x, s) -> np.ndarray:
         g = assembly.gradient(self.model, x, s)
         if self.model.f_ext is not None:
             g = g - self.model.f_ext
-        if self.model.table_k:
+        if self.model.has_contact:
             g = g.copy()
-            g[:, 2] -= self.model.table_k * self.model.table_penetration(x) ** 2
+            g[:, 2] -= self.model.contact_force_z(x, s)
         return g if self.model.free is None else g * self.model.free
 
     def parts(self, x, s):
@@ -193,7 +193,7 @@ class BackendEnergy:
 
     def energy(self, x, s) -> float:
         self._at(x)
-        return float(sum(self.backend.energies(s))) + load_energy(self.backend.model, x)
+        return float(sum(self.backend.energies(s))) + load_energy(self.backend.model, x, s)
 
     def gradient(self, x, s) -> np.ndarray:
         self._at(x)
@@ -250,8 +250,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             it += 1
             if H is None:
                 H = timed("hessian", pattern.data, x, s, False, compiled)
-                if model.table_k:                        # the table's penalty: 2 k d on the z diagonal
-                    H[pattern.diag[2::3]] += 2.0 * model.table_k * model.table_penetration(x)
+                if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
+                    H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
                 if fixed_entries is not None:           # constrained coordinates: identity rows and columns
                     H[fixed_entries] = 0.0
                     H[pattern.diag[fixed]] = 1.0

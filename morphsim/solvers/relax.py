@@ -78,6 +78,9 @@ class Frame:
     final: bool = False
     phase: str = "dynamic"               # dynamic | newton
     energies: Optional[tuple] = None     # (stretch, bend) at x when the driver has them (Newton frames)
+    #: (lower, upper) the slides' vertical forces on the sheet with the penalties of this frame (Newton
+    #: frames of a model with slides; the finish stiffens them), or None
+    slide_forces: Optional[tuple] = None
 
 
 @dataclass
@@ -392,6 +395,38 @@ def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequenc
     return result
 
 
+#: the finish's contact rounds: while a vertex is deeper than the stated penetration, the penalties grow by
+#: ``CONTACT_MARGIN (depth / stated)^2`` (the cubic penalty's force ``k d^2`` then holds the same load at
+#: ``1 / sqrt(CONTACT_MARGIN)`` of the stated depth) and Newton runs again from the state reached
+CONTACT_ROUNDS = 6
+CONTACT_MARGIN = 2.0
+
+
+def contact_rounds(model, nr, s, settings, make_callback, newton_options):
+    """``(model, newton result, rounds)``: the finish's contact rounds (:data:`CONTACT_ROUNDS`) on a model
+    with a stated penetration (``model.contact_depth``); ``rounds`` lists each round's depth before and its
+    penalty factor (empty where the first finish already met the bound or did not converge).
+    ``make_callback(model, energy)``: the Newton callback for a round's model."""
+    from dataclasses import replace
+
+    from morphsim.solvers.newton import NumpyEnergy, newton
+
+    rounds = []
+    if not model.has_contact or not model.contact_depth:
+        return model, nr, rounds
+    for _ in range(CONTACT_ROUNDS):
+        depth = float(max(np.max(model.table_penetration(nr.x)), np.max(model.slide_penetration(nr.x, s))))
+        if not nr.converged or depth <= model.contact_depth:
+            break
+        f = CONTACT_MARGIN * (depth / model.contact_depth) ** 2
+        model = replace(model, table_k=model.table_k * f, slide_k=model.slide_k * f)
+        ev = NumpyEnergy(model)
+        nr = newton(model, nr.x, s, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"],
+                    callback=make_callback(model, ev), energy=ev, **newton_options)
+        rounds.append({"depth": depth, "factor": f, "iterations": nr.iterations, "reason": nr.reason})
+    return model, nr, rounds
+
+
 def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, s=1.0, **newton_options):
     """The second-order finish (``morphsim.solvers.newton.newton``) from ``x``; observers see one frame per accepted
     iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
@@ -404,19 +439,29 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     # energies to ~1e-14); the NumPy terms otherwise
     ev = BackendEnergy(backend) if backend is not None and backend.precision == "f64" else NumpyEnergy(model)
 
-    def callback(it, xi, r, E):
-        fr = Frame(step=step + it, time=t_sim, s=s, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
-                   energies=tuple(ev.parts(xi, s)) if observers else None)
-        for ob in observers:
-            ob(fr)
-        if progress is not None:
-            progress(fr)
+    def make_callback(m, energy):
+        def callback(it, xi, r, E):
+            forces = None
+            if m.slide_k and observers:
+                forces = (m.table_k * float(np.sum(m.table_penetration(xi) ** 2)),
+                          -m.slide_k * float(np.sum(m.slide_penetration(xi, s) ** 2)))
+            fr = Frame(step=step + it, time=t_sim, s=s, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
+                       energies=tuple(energy.parts(xi, s)) if observers else None, slide_forces=forces)
+            for ob in observers:
+                ob(fr)
+            if progress is not None:
+                progress(fr)
+        return callback
 
-    nr = newton(model, x, s, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"], callback=callback,
-                energy=ev, **newton_options)
-    # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes)
+    nr = newton(model, x, s, tol=settings["finish_tol"], max_iter=settings["finish_max_iter"],
+                callback=make_callback(model, ev), energy=ev, **newton_options)
+    model, nr, rounds = contact_rounds(model, nr, s, settings, make_callback, newton_options)
+    if rounds:
+        ev = NumpyEnergy(model)
+    # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes; the
+    # backend's penalties are the soft ones after contact rounds: no backend residual then)
     backend_residual = None
-    if backend is not None:
+    if backend is not None and not rounds:
         backend.set_state(nr.x, np.zeros_like(nr.x))
         backend_residual = force_residual(backend.forces(s), sc["force"])
     # the terms' residual is the finish's own when it ran on the terms
@@ -429,6 +474,8 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
             "residual": nr.residual, "backend_residual": backend_residual, "terms_residual": terms_residual,
             "energy": nr.energy, "parts": list(ev.parts(nr.x, s)),
             "reason": nr.reason}
+    if model.has_contact:
+        info["contact"] = {"table_k": model.table_k, "slide_k": model.slide_k, "rounds": rounds}
     energies = [h["energy"] for h in nr.history[-6:]]
     info["energy_decrease_last"] = [float(a - b) for a, b in zip(energies[:-1], energies[1:])]
     reason = "converged" if nr.converged else nr.reason
