@@ -2,7 +2,8 @@
 ``morphsim validate FILE``; ``morphsim check-scenes [NAMES...] [--edge E]`` (the validation table,
 :mod:`morphsim.validation.check_scenes`); ``morphsim design FILE [--out DIR] [--edge E]`` (inverse design verified
 by simulation, :mod:`morphsim.design.command`); ``morphsim sweep SWEEP.yaml`` / ``morphsim sweep report DIR``
-(:mod:`morphsim.sweep.engine`); ``morphsim examples`` (the shipped example scenes, :mod:`morphsim.io.examples`).
+(:mod:`morphsim.sweep.engine`); ``morphsim examples`` (the shipped example scenes, :mod:`morphsim.io.examples`);
+``morphsim schema scene|sweep|design`` (the files' JSON Schemas, :mod:`morphsim.scene.schema`).
 A FILE that does not exist may name a shipped example (``morphsim scene spirals``).
 
 Exit status: 0 converged with the strain within the bar, 1 ran but did not converge (step limit, blow-up,
@@ -16,7 +17,7 @@ import argparse
 import sys
 import time
 
-__all__ = ["build_parser", "main"]
+__all__ = ["build_parser", "main", "schema_text", "SCHEMAS"]
 
 #: whether the progress display left the cursor in the middle of a line (an error message starts a new one)
 _LINE_OPEN = [False]
@@ -59,7 +60,30 @@ def build_parser() -> argparse.ArgumentParser:
 
     design_arguments(sub.add_parser("design", help="design a pattern for a target surface or crease, run it and "
                                     "report the distance to the target (a design file or a kind: designed scene)"))
+    sub.add_parser("schema", help="print the JSON Schema of scene, sweep or design files (for editors: "
+                   "morphsim schema scene > scene.schema.json)").add_argument("kind", choices=tuple(SCHEMAS))
     return p
+
+
+#: ``morphsim schema KIND``: the function building each file kind's JSON Schema (``module:function``)
+SCHEMAS = {"scene": "morphsim.scene.schema:scene_schema", "sweep": "morphsim.sweep.schema:sweep_schema",
+           "design": "morphsim.design.schema:design_schema"}
+
+
+def schema_text(kind: str) -> str:
+    """The JSON text of the schema of ``kind`` (a key of :data:`SCHEMAS`), as printed and as shipped in
+    ``morphsim/io/schemas/<kind>.schema.json`` (``tools/make_schemas.py``)."""
+    import importlib
+
+    from morphsim.scene.schema import dump
+
+    module, func = SCHEMAS[kind].split(":")
+    return dump(getattr(importlib.import_module(module), func)())
+
+
+def _schema(args) -> int:
+    sys.stdout.write(schema_text(args.kind))
+    return 0
 
 
 def _progress_line(fr, p95):
@@ -198,7 +222,7 @@ def _print_summary(s, out_dir, scene, no_record):
 
 
 _COMMANDS = {"scene": _scene, "validate": _validate, "examples": _examples, "check-scenes": _check_scenes,
-             "sweep": _sweep, "design": _design}
+             "sweep": _sweep, "design": _design, "schema": _schema}
 
 
 def _os_message(exc: OSError) -> str:

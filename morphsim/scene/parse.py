@@ -28,7 +28,7 @@ from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mappi
 
 __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS", "FAMILIES",
            "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS", "STRETCHES",
-           "STRETCH_AUTO", "BUCKLES"]
+           "STRETCH_AUTO", "BUCKLES", "TOP_KEYS", "SHEET_KEYS", "MATERIAL_KEYS"]
 
 
 
@@ -60,7 +60,8 @@ DEFAULTS: Dict[str, Dict[str, Any]] = {
         "initial_amplitude": 0.1,   # symmetry-breaking bump height / domain size
         "initial_width": 0.5,       # bump width / domain size
     },
-    "output": {"dir": None, "every": 100, "record": True, "vtu": True},
+    # vtu_every: a VTU every N recorded frames plus the final state, and series.pvd (morphsim/io/series.py)
+    "output": {"dir": None, "every": 100, "record": True, "vtu": True, "vtu_every": None},
 }
 
 #: the allowed names, each read from its registry: pattern, material and domain kinds from their builders
@@ -87,6 +88,8 @@ METRICS = ("edge", "centroid")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
              "regions", "actuation", "constraints", "loads", "contact", "solver", "output")
+#: the allowed keys by their public names (the JSON Schema reads them: morphsim/scene/schema.py)
+TOP_KEYS, SHEET_KEYS, MATERIAL_KEYS = _TOP_KEYS, _SHEET_KEYS, _MATERIAL_KEYS
 
 
 # ----------------------------------------------------------------------------------------------
@@ -625,6 +628,9 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
     as_number(output["every"], "output.every", lo=1, integer=True)
     as_bool(output["record"], "output.record")
     as_bool(output["vtu"], "output.vtu")
+    ve = output["vtu_every"]
+    if ve is not None and (isinstance(ve, bool) or not isinstance(ve, int) or ve < 1):
+        fail("output.vtu_every", ve, "a positive integer")
     if output["dir"] is not None and not isinstance(output["dir"], str):
         fail("output.dir", output["dir"], "expected a folder path")
     if output["dir"] is None:

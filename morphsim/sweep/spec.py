@@ -41,7 +41,7 @@ from morphsim.base.errors import SweepError
 from morphsim.base.files import read_yaml
 
 __all__ = ["SweepSpec", "Point", "load_sweep", "parse_sweep", "SWEEP_DEFAULTS", "DEFAULT_COLLECT", "run_name",
-           "scene_key_error"]
+           "scene_key_error", "SWEEP_KEYS", "SPACES"]
 
 #: what every run of a sweep gets unless the sweep's ``set`` / ``vary`` says otherwise: no Rerun recording
 #: (it costs time and disk per run); one CPU thread per run (``solver.threads``; each worker slot is one core)
@@ -53,6 +53,9 @@ MAX_NAME = 120
 
 _TOP = ("name", "description", "base", "set", "vary", "collect", "timeout_s", "runner")
 _SPACES = ("linspace", "logspace")
+#: the sweep file's keys and the spaced-value forms by their public names (the JSON Schema reads them:
+#: morphsim/sweep/schema.py)
+SWEEP_KEYS, SPACES = _TOP, _SPACES
 
 
 
