@@ -258,7 +258,8 @@ def assemble(scene: Scene) -> Assembly:
         scene = replace(scene, model=dict(scene.model, stretch=stretch))
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
                         density=scene.material.density, stretch=stretch,
-                        thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]))
+                        thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]),
+                        regions=region_properties(scene, mesh, names))
     bbar = programmed_curvature(scene, mesh, names, programmed.abar,
                                 {n: (patterns[n], b, materials[n]) for n, b in bottoms.items()})
     if bbar is not None:
@@ -308,7 +309,8 @@ def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, bilayers=N
         if names[r] in bilayers and np.any(sel):
             top, bot, mat = bilayers[names[r]]
             a_t, a_b = metric(top, mat, cents[sel]), metric(bot, mat, cents[sel])
-            h_act = 0.5 * scene.material.thickness * (1 / np.sqrt(np.linalg.det(a_t)) + 1 / np.sqrt(np.linalg.det(a_b)))
+            h0 = (scene.patterns[names[r]].material or scene.material).thickness
+            h_act = 0.5 * h0 * (1 / np.sqrt(np.linalg.det(a_t)) + 1 / np.sqrt(np.linalg.det(a_b)))
             bbar[sel] = bilayer_forms(a_t, a_b, 1.0)[1] / h_act[:, None, None]
             continue
         if c is None or not np.any(sel):
@@ -329,6 +331,24 @@ def _curvature_values(v, points, center, path) -> np.ndarray:
 
         return field_function(v, path, center)(points)
     return np.full(len(points), float(v))
+
+
+#: the sheet properties a pattern's own material may set for its region
+REGION_PROPERTIES = ("thickness", "mu", "density")
+
+
+def region_properties(scene, mesh, names) -> dict:
+    """Per-triangle arrays ``{"thickness", "mu", "density"}`` (m,) for the properties some region's own
+    material sets differently from the sheet's (``patterns.<P>.material.thickness`` ...); {} where none does."""
+    region = np.asarray(mesh.region)
+    out = {}
+    for key in REGION_PROPERTIES:
+        sheet = getattr(scene.material, key)
+        vals = [getattr(scene.patterns[n].material or scene.material, key) for n in names]
+        if all(v == sheet for v in vals):
+            continue
+        out[key] = np.asarray(vals, dtype=np.float64)[region]
+    return out
 
 
 def gel_thickness_ratio(mesh, region_materials) -> Optional[np.ndarray]:

@@ -167,7 +167,7 @@ class Scene:
     mesh_file: Optional[str] = None         # mesh.file (absolute path): the sheet's mesh is this file's triangles
     constraints: Tuple = ()                 # ConstraintSpec, ... (morphsim.scene.experiment)
     loads: Optional[Any] = None             # LoadSpec or None
-    contact: Optional[Any] = None           # TableSpec or None
+    contact: Optional[Any] = None           # TableSpec, SlidesSpec or None (morphsim.scene.experiment)
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -278,18 +278,14 @@ def _parse_material(raw, path: str = "material", sheet: Optional[MaterialSpec] =
     """The top-level ``material`` (``sheet`` None: it carries the sheet's thickness, mu and density) or a
     pattern's own ``material`` (inheriting those from ``sheet``)."""
     m = as_mapping(raw, path)
-    if sheet is not None:
-        for k in m:
-            if k in _SHEET_KEYS:
-                raise SceneError(f"{path}.{k}: a property of the whole sheet; set it under material.{k}")
-    allowed = ("lambda_par", "lambda_perp") + (_SHEET_KEYS if sheet is None else ()) + ("kind", "swelling")
+    allowed = ("lambda_par", "lambda_perp") + _SHEET_KEYS + ("kind", "swelling")
     check_keys(m, path, allowed, required=("thickness",) if sheet is None else ())
     kind = as_choice(m.get("kind", "lce"), f"{path}.kind", MATERIAL_KINDS)
     own = _MATERIAL_KEYS[kind]
     for k in m:
         if k not in own and k not in _SHEET_KEYS + ("kind",):
             raise SceneError(f"{path}.{k}: not used by material kind {kind!r}" +
-                             (f" (it takes {', '.join(own)})" if own else " (a passive material takes no parameters)"))
+                             (f" (it takes {', '.join(own)})" if own else " (a passive material takes only thickness, mu and density)"))
     for k in own[:1]:
         if k not in m:
             raise SceneError(f"{path}.{k}: missing (required for material kind {kind!r})")
@@ -304,10 +300,14 @@ def _parse_material(raw, path: str = "material", sheet: Optional[MaterialSpec] =
             swelling = scene_swelling(swelling, f"{path}.swelling")
         else:
             swelling = as_number(swelling, f"{path}.swelling", lo=0, lo_open=True)
-    base = sheet if sheet is not None else MaterialSpec(
-        lambda_par=None, thickness=as_number(m["thickness"], f"{path}.thickness", lo=0, lo_open=True),
-        mu=as_number(m.get("mu", 1.0), f"{path}.mu", lo=0, lo_open=True),
-        density=as_number(m.get("density", 1.0), f"{path}.density", lo=0, lo_open=True))
+    # a pattern's own material inherits the sheet's thickness, mu and density unless it gives its own (a
+    # region of another thickness or modulus: per-triangle values in the model)
+    inherit = {} if sheet is None else {"thickness": sheet.thickness, "mu": sheet.mu, "density": sheet.density}
+    base = MaterialSpec(
+        lambda_par=None,
+        thickness=as_number(m.get("thickness", inherit.get("thickness")), f"{path}.thickness", lo=0, lo_open=True),
+        mu=as_number(m.get("mu", inherit.get("mu", 1.0)), f"{path}.mu", lo=0, lo_open=True),
+        density=as_number(m.get("density", inherit.get("density", 1.0)), f"{path}.density", lo=0, lo_open=True))
     return replace(base, kind=kind, path=path, swelling=swelling,
                    lambda_par=as_number(m["lambda_par"], f"{path}.lambda_par", lo=0, lo_open=True) if kind == "lce" else None,
                    lambda_perp=as_number(m.get("lambda_perp"), f"{path}.lambda_perp", lo=0, lo_open=True, allow_none=True))
@@ -353,9 +353,9 @@ def _pattern_kind(p, pp, mat: MaterialSpec) -> str:
                              "only a gel or passive region may leave it out")
         return "isotropic"
     k = as_choice(p["kind"], f"{pp}.kind", PATTERN_KINDS)
-    if k == "passive" and "material" in p:
-        raise SceneError(f"{pp}.material: not used by kind 'passive' (already a region of passive material); "
-                         "leave it out")
+    if k == "passive" and "material" in p and mat.kind != "passive":
+        raise SceneError(f"{pp}.material.kind = {mat.kind!r}: a region of kind passive is of passive material; "
+                         "its material may give only thickness, mu and density")
     if k == "isotropic" and mat.kind == "lce":
         fail(f"{pp}.kind", k, f"a region without a director needs a gel or passive material ({mat.path}.kind is "
               f"lce); give {pp}.material: {{kind: gel, swelling: ...}}")
@@ -379,7 +379,10 @@ def _parse_patterns(raw, sheet: MaterialSpec, mesh_file: Optional[str] = None,
         if "bottom" in p and "curvature" in p:
             raise SceneError(f"{pp}.bottom: a bilayer programs its own curvature; give {pp}.bottom or "
                              f"{pp}.curvature, not both")
-        mat = _parse_material(p["material"], f"{pp}.material", sheet) if "material" in p else sheet
+        own = p.get("material")
+        if p.get("kind") == "passive" and isinstance(own, dict) and "kind" not in own:
+            own = dict(own, kind="passive")          # a passive region's own thickness, mu or density
+        mat = _parse_material(own, f"{pp}.material", sheet) if "material" in p else sheet
         k = _pattern_kind(p, pp, mat)
         need = {"log_spiral": "alpha", "axisymmetric": "alpha_of_r", "uniform": "angle", "field": "angle",
                 "designed": "target"}.get(k)

@@ -68,14 +68,18 @@ class Model:
     tri_idx: np.ndarray      # (3 m,) int32
     hinge_ptr: np.ndarray    # (n + 1,) int32
     hinge_idx: np.ndarray    # (4 H,) int32
-    thickness: float
-    mu: float = 1.0
+    thickness: float         # the sheet's reference thickness (scales, blunted zones; per triangle: tri_thickness)
+    mu: float = 1.0          # the sheet's shear modulus (per triangle: tri_mu)
     density: float = 1.0
     stretch: str = "springs"
     edges: Optional[np.ndarray] = None   # (E, 2) unique edges (for analysis/plots)
     #: (H,) rest angle of each hinge at s = 1 (radians; the programmed curvature, :mod:`.rest_angles`);
     #: None: flat (every rest angle 0)
     hinge_theta1: Optional[np.ndarray] = None
+    #: (m,) reference thickness and shear modulus of each triangle where regions differ (a pattern's own
+    #: ``material.thickness`` / ``material.mu``), or None: the sheet's ``thickness`` and ``mu`` everywhere
+    tri_thickness: Optional[np.ndarray] = None
+    tri_mu: Optional[np.ndarray] = None
     #: (n, 3) a constant external force per vertex (gravity, point forces; force units mu x length^2), or None
     f_ext: Optional[np.ndarray] = None
     #: (n, 3) 1.0 for a free degree of freedom, 0.0 for a constrained one (clamps), or None: all free
@@ -133,6 +137,12 @@ class Model:
     @property
     def has_contact(self) -> bool:
         return bool(self.table_k) or bool(self.slide_k)
+
+    def membrane_modulus(self) -> np.ndarray:
+        """(m,) ``mu h`` of each triangle (force / length): the membrane terms' coefficient per reference area."""
+        h = self.thickness if self.tri_thickness is None else self.tri_thickness
+        mu = self.mu if self.tri_mu is None else self.tri_mu
+        return np.broadcast_to(np.asarray(mu * h, dtype=np.float64), (len(self.T),))
 
     def external_forces(self) -> np.ndarray:
         """(n, 3) the constant external forces (zeros without loads)."""
@@ -209,11 +219,17 @@ def _hinges(T: np.ndarray):
 
 
 def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: float, mu: float = 1.0,
-                density: float = 1.0, stretch: str = "springs", thickness_ratio: Optional[np.ndarray] = None) -> Model:
+                density: float = 1.0, stretch: str = "springs", thickness_ratio: Optional[np.ndarray] = None,
+                regions: Optional[dict] = None) -> Model:
     """Assemble the model from a reference mesh and programmed edge lengths ``rest1`` (m, 3).
 
     ``thickness_ratio`` (m,): the actuated over the reference thickness of each triangle (a gel's
-    ``lambda``); NaN entries, or None, conserve volume (``h_A = h * area_ref / area_rest``)."""
+    ``lambda``); NaN entries, or None, conserve volume (``h_A = h * area_ref / area_rest``).
+    ``regions``: per-triangle ``{"thickness", "mu", "density"}`` arrays (m,) where the regions differ (each
+    key optional; the scalars are the sheet's).  A triangle's springs and membrane scale with its ``mu h``,
+    its mass with its ``density h``; a hinge's weight is ``HINGE_C mu_e h_e^3 |e|^2 / (A_1 + A_2)`` with
+    ``mu_e`` and ``h_e`` the means of its two triangles' (actuated) values, so a hinge on the border of two
+    thicknesses bends as a plate of the mean thickness."""
     X = np.ascontiguousarray(X, dtype=np.float64)
     T = np.ascontiguousarray(T, dtype=np.int32)
     rest1 = np.ascontiguousarray(rest1, dtype=np.float64)
@@ -229,7 +245,13 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
         raise ValueError("mesh: triangles must be anticlockwise with positive area")
     Dinv = np.linalg.inv(D)
     hinges, htris, edges = _hinges(T)
-    h = float(thickness)
+    regions = regions or {}
+    tri_h = regions.get("thickness")
+    tri_mu = regions.get("mu")
+    h = float(thickness) if tri_h is None else np.asarray(tri_h, dtype=np.float64)
+    mu_t = float(mu) if tri_mu is None else np.asarray(tri_mu, dtype=np.float64)
+    rho = float(density) if regions.get("density") is None else np.asarray(regions["density"], dtype=np.float64)
+    mu_e = mu_t if tri_mu is None else 0.5 * (mu_t[htris[:, 0]] + mu_t[htris[:, 1]])
 
     t0 = htris[:, 0]
     # the hinge edge is local edge k0 of its first triangle
@@ -242,16 +264,17 @@ def build_model(X: np.ndarray, T: np.ndarray, rest1: np.ndarray, thickness: floa
             hA = np.where(np.isnan(ratio), hA, h * ratio)
         elen = L[t0, k0]
         hAe = 0.5 * (hA[htris[:, 0]] + hA[htris[:, 1]])
-        return HINGE_C * mu * hAe ** 3 * elen ** 2 / (A[htris[:, 0]] + A[htris[:, 1]])
+        return HINGE_C * mu_e * hAe ** 3 * elen ** 2 / (A[htris[:, 0]] + A[htris[:, 1]])
 
-    mass = np.bincount(T.reshape(-1), weights=np.repeat(density * h * area_ref / 3.0, 3), minlength=n)
+    mass = np.bincount(T.reshape(-1), weights=np.repeat(rho * h * area_ref / 3.0, 3), minlength=n)
     tri_ptr, tri_idx = _csr(T.reshape(-1), n)
     hinge_ptr, hinge_idx = _csr(hinges.reshape(-1), n)
     return Model(X=X, T=T, rest0=rest0, rest1=rest1, area_ref=area_ref, Dinv=Dinv,
                  len2metric=metric_from_lengths_map(X, T), hinges=hinges,
                  hinge_w0=weights(rest0), hinge_w1=weights(rest1, None if thickness_ratio is None else
                                                            np.asarray(thickness_ratio, dtype=np.float64)),
-                 spring_c=SPRING_C * mu * h * area_ref, hinge_tris=htris.astype(np.int32),
+                 spring_c=SPRING_C * mu_t * h * area_ref, hinge_tris=htris.astype(np.int32),
                  hinge_k0=k0.astype(np.int32), mass=mass,
                  tri_ptr=tri_ptr, tri_idx=tri_idx, hinge_ptr=hinge_ptr, hinge_idx=hinge_idx,
-                 thickness=h, mu=mu, density=density, stretch=stretch, edges=edges)
+                 thickness=float(thickness), mu=float(mu), density=float(density), stretch=stretch, edges=edges,
+                 tri_thickness=None if tri_h is None else h, tri_mu=None if tri_mu is None else mu_t)

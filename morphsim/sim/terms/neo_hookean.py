@@ -53,7 +53,7 @@ def _parts(model, F, s):
 
 
 def _k(model):
-    return model.mu * model.thickness * model.area_ref
+    return model.membrane_modulus() * model.area_ref
 
 
 def energy(model, x, s):

@@ -67,7 +67,7 @@ def elements(model):
 
 
 def _k(model):
-    return model.mu * model.thickness * model.area_ref                   # mu V_t
+    return model.membrane_modulus() * model.area_ref                   # mu V_t
 
 
 def _parts(model, F, s):
