@@ -164,8 +164,9 @@ MATERIAL_PROPS: Dict[str, dict] = {
     "mu": _d(POSITIVE, "shear modulus (the unit of stress; default 1)"),
     "density": _d(POSITIVE, "mass density (default 1)"),
 }
-#: keys of the whole sheet's material a pattern's own material may also give (none: it inherits them)
-PATTERN_MATERIAL_EXTRA: tuple = ()
+#: keys of the whole sheet's material a pattern's own material may also give (its region's own values;
+#: left out, it inherits the sheet's)
+PATTERN_MATERIAL_EXTRA: tuple = SHEET_KEYS
 
 
 def target_schema() -> dict:
@@ -205,8 +206,8 @@ def material_schema(sheet: bool = True) -> dict:
     for k in keys - set(props):
         props[k] = {}
     props["swelling"]["anyOf"][2] = _designed_swelling()
-    text = ("the sheet's material (thickness, mu and density belong to the whole sheet)" if sheet else
-            "the region's own material (it inherits the sheet's thickness, mu and density)")
+    text = ("the sheet's material (its thickness, mu and density are every region's default)" if sheet else
+            "the region's own material (it inherits the sheet's thickness, mu and density unless it gives its own)")
     return _object(props, required=("thickness",) if sheet else (), description=text)
 
 
