@@ -4,6 +4,7 @@ RunResult.show() of a run made without a recording writes and shows a one-frame 
 import importlib.metadata
 import json
 import os
+import sys
 
 import nbformat
 import numpy as np
@@ -19,10 +20,23 @@ NOTEBOOK = os.path.join(os.path.dirname(__file__), "..", "docs", "notebooks", "g
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
 
+def _this_python_kernel(tmp_path, monkeypatch) -> str:
+    """A kernelspec running ipykernel in this interpreter (the venv's), found first on JUPYTER_PATH, so that
+    a user's own ``python3`` kernelspec cannot point the notebook at another Python."""
+    spec = tmp_path / "jupyter" / "kernels" / "morphsim-test"
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "morphsim test", "language": "python"}))
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
+    return "morphsim-test"
+
+
 @pytest.mark.slow
-def test_getting_started_notebook_embeds_the_viewer(tmp_path):
+def test_getting_started_notebook_embeds_the_viewer(tmp_path, monkeypatch):
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    kernel = _this_python_kernel(tmp_path, monkeypatch)
+    NotebookClient(nb, timeout=300, kernel_name=kernel, resources={"metadata": {"path": str(tmp_path)}}).execute()
     code = [c for c in nb.cells if c.cell_type == "code"]
     show = [c for c in code if c.source.strip() == "result.show()"]
     assert len(show) == 1
@@ -34,7 +48,7 @@ def test_getting_started_notebook_embeds_the_viewer(tmp_path):
     version = importlib.metadata.version("rerun-sdk")
     assert importlib.metadata.version("rerun-notebook") == version
     assert state["state"]["_esm"].endswith(f"/version/{version}/notebook/widget.js")
-    # the run converged, wrote its recording, and the strain figure was drawn
+    # the run converged in this interpreter, wrote its recording, and the strain figure was drawn
     text = "".join(o.get("text", "") for c in code for o in c.outputs if o["output_type"] == "stream")
     assert "converged: True" in text
     out = tmp_path / "out" / "getting_started"
