@@ -1,0 +1,176 @@
+"""The flat sheet and director field of an LCE at fixed stretches that make a target surface (issue 20): a
+local/global fit in the manner of Aharoni et al., PNAS 115 (2018) 7206 and of ARAP parametrisation.
+
+Conventions (derivation in ``docs/design_surface.md``):
+
+* Per triangle ``t`` of the target, ``E_t`` (2, 2): its edges in its tangent frame
+  (:func:`morphsim.theory.surface_targets.triangle_frames`); the flat sheet ``X`` (n, 2) gives the flat edges
+  ``D_t``.  ``K_t = D_t E_t^-1`` maps target tangent vectors to flat ones (flat from target), ``J_t = K_t^-1``.
+* An LCE programmes ``a = l_par^2 n n^T + l_perp^2 n_perp n_perp^T`` on the flat sheet: the target's pulled-back
+  metric ``J^T J`` equals it iff ``J`` has singular values ``(l_par, l_perp)`` with ``n`` the right singular
+  vector of ``l_par``; equivalently ``K`` has singular values ``(1/l_par, 1/l_perp)`` with ``n`` the *left*
+  singular vector of ``1/l_par``.
+* **Energy** ``W(X, {R_t}) = sum_t A_t |K_t(X) - R_t|_F^2`` over maps ``R_t`` with those singular values
+  (``A_t`` the target area).  **Local step** (``X`` fixed): the nearest such ``R_t`` to ``K_t = P S Q^T``
+  (SVD, ``det(P Q^T) = +1`` enforced by flipping the last pair, orientation kept) is ``P diag(sigma) Q^T``
+  with the prescribed values sorted as ``S``: the Frobenius distance ``|P S Q^T - P' S' Q'^T|^2 =
+  |S|^2 + |S'|^2 - 2 tr(...)`` is minimal when the singular vectors coincide and the largest values pair
+  (von Neumann's trace inequality).  **Global step** (``R`` fixed): ``W`` is quadratic in ``X`` with the
+  target's cotan Laplacian as its matrix (``K_t = sum_j X_j grad phi_j^T``, ``sum_t A_t grad phi_i .
+  grad phi_j = L_ij``), so ``L X = b(R)`` -- one factorisation for every iteration (one vertex pinned: the
+  translation).  Each step lowers ``W``; iterate until its relative decrease is below ``tol``.
+* The director angle per triangle is the angle of ``n`` from the x axis of the flat sheet, in
+  ``(-pi/2, pi/2]``.  The residual per triangle: ``|J^T J - a(n)|_F / |a(n)|_F`` (relative metric error);
+  the singular values of ``J`` outside ``[min, max](l_par, l_perp)`` mark where the target is not reachable.
+
+Lengths in the target's unit, angles in radians.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+RAMP = (0.1, 0.2, 0.4, 0.7, 1.0)   # anisotropy continuation (fit_lce)
+ANDERSON = 5                        # Anderson acceleration window (fit_lce)
+
+__all__ = ["LCEFit", "fit_lce", "lce_metric", "gradient_operator", "nearest_stretch"]
+
+
+@dataclass(eq=False)
+class LCEFit:
+    """The fit's flat sheet ``X`` (n, 2), director ``angle`` (m,) (radians, flat sheet's x axis),
+    ``error`` (m,) (relative metric error), ``sigma`` (m, 2) (singular values of ``J``, largest first),
+    ``energy`` per iteration (``W / sum A``), ``iterations``."""
+
+    X: np.ndarray
+    angle: np.ndarray
+    error: np.ndarray
+    sigma: np.ndarray
+    energy: list
+    iterations: int
+    lambda_par: float
+    lambda_perp: float
+
+
+def lce_metric(angle: np.ndarray, lp: float, lq: float) -> np.ndarray:
+    """(m, 2, 2) ``l_par^2 n n^T + l_perp^2 n_perp n_perp^T`` with ``n = (cos angle, sin angle)``."""
+    c, s = np.cos(angle), np.sin(angle)
+    a11 = lp ** 2 * c * c + lq ** 2 * s * s
+    a12 = (lp ** 2 - lq ** 2) * c * s
+    a22 = lp ** 2 * s * s + lq ** 2 * c * c
+    return np.stack([np.stack([a11, a12], -1), np.stack([a12, a22], -1)], -2)
+
+
+def gradient_operator(E: np.ndarray, F: np.ndarray, n: int):
+    """``(G, A)``: the sparse (2 m, n) operator with ``(G f)[2 t + c]`` = component ``c`` (tangent frame) of
+    the gradient on target triangle ``t`` of the piecewise-linear ``f`` (n,), and the areas ``A`` (m,)."""
+    import scipy.sparse as sp
+
+    m = len(F)
+    A = 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
+    Ei = np.linalg.inv(E)                    # rows of E^-1: grad phi_1, grad phi_2; grad phi_0 = -their sum
+    g = np.stack([-(Ei[:, 0] + Ei[:, 1]), Ei[:, 0], Ei[:, 1]], 1)        # (m, 3, 2)
+    rows = np.repeat((2 * np.arange(m))[:, None, None] + np.arange(2)[None, None, :], 3, axis=1)
+    cols = np.repeat(F[:, :, None], 2, axis=2)
+    G = sp.csr_matrix((g.reshape(-1), (rows.reshape(-1), cols.reshape(-1))), shape=(2 * m, n))
+    return G, A
+
+
+def nearest_stretch(K: np.ndarray, big: float, small: float):
+    """``(R (m, 2, 2), P (m, 2, 2))``: per matrix of ``K`` the nearest orientation-preserving matrix with
+    singular values ``(big, small)`` (module docstring) and its left singular vectors (columns, ``big``'s
+    first)."""
+    P, S, Qt = np.linalg.svd(K)
+    flip = np.linalg.det(P) * np.linalg.det(Qt) < 0
+    P[flip, :, 1] *= -1
+    R = np.einsum("mij,j,mjk->mik", P, np.array([big, small]), Qt)
+    return R, P
+
+
+def _anderson(step, x, max_iter, tol, hist, window=ANDERSON):
+    """Iterate the local/global map ``x -> step(x)[0]`` with Anderson acceleration (the last ``window``
+    differences), safeguarded: a candidate whose energy exceeds the current one is replaced by the plain
+    step (which never raises it) and the history is cleared.  Returns ``(x, iterations)``."""
+    g, e = step(x)
+    hist.append(e)
+    dF, dG = [], []
+    for it in range(1, max_iter + 1):
+        f = g - x
+        cand = g
+        if dF:
+            Fm, Gm = np.stack(dF, 1), np.stack(dG, 1)
+            gamma = np.linalg.lstsq(Fm, f, rcond=None)[0]
+            cand = g - Gm @ gamma
+        g_c, e_c = step(cand)
+        if e_c > e and dF:                                  # rejected: the plain step
+            dF, dG = [], []
+            cand = g
+            g_c, e_c = step(cand)
+        dF.append((g_c - cand) - f)
+        dG.append(g_c - g)
+        dF, dG = dF[-window:], dG[-window:]
+        done = e - e_c <= tol * max(e, 1e-300)
+        x, g, e = cand, g_c, e_c
+        hist.append(e)
+        if done:
+            return x, it
+    return x, max_iter
+
+
+def fit_lce(target, lambda_par: float, lambda_perp: float, X0: np.ndarray, max_iter: int = 400,
+            tol: float = 1e-9, ramp=RAMP) -> LCEFit:
+    """The local/global fit (module docstring) from the flat sheet ``X0`` (e.g. a conformal flattening
+    scaled to the area ratio ``l_par l_perp``), continued in the anisotropy: the stretches
+    ``sqrt(l_par l_perp) (l_par / l_perp)^(+-f/2)`` for each fraction ``f`` of ``ramp`` in turn (up to
+    ``max_iter`` iterations each; measured on the saddle z = 0.2 (x^2 - y^2), l_par 0.85: straight to
+    f = 1, 3,000 iterations, rms metric error 3.2 %; through RAMP, 400 each, 2.1 %)."""
+    from morphsim.theory.conformal import SPDFactor
+    from morphsim.theory.surface_targets import triangle_frames
+
+    V, F = target.V, target.F
+    n = len(V)
+    E, _ = triangle_frames(V, F)
+    G, A = gradient_operator(E, F, n)
+    W = np.repeat(A, 2)
+    L = (G.T.multiply(W) @ G).tocsr()
+    keep = np.arange(1, n)                                # vertex 0 pinned (the translation)
+    fac = SPDFactor(L[keep][:, keep].tocsc())
+    X = np.array(X0, dtype=np.float64)
+    hist = []
+    total = 0
+    gm, ratio = np.sqrt(lambda_par * lambda_perp), np.sqrt(lambda_par / lambda_perp)
+    for f in ramp:
+        ip, iq = 1.0 / (gm * ratio ** f), 1.0 / (gm / ratio ** f)
+        big, small = max(ip, iq), min(ip, iq)
+
+        def step(x, big=big, small=small):
+            """(the global step from x, the energy W / sum A at x after its local step)"""
+            Xc = x.reshape(-1, 2)
+            K = (G @ Xc).reshape(-1, 2, 2).transpose(0, 2, 1)  # K[t, j, c] = d X_j / d xi_c
+            R, _ = nearest_stretch(K, big, small)
+            b = G.T @ (W[:, None] * R.transpose(0, 2, 1).reshape(-1, 2))
+            out = Xc.copy()
+            out[keep] = fac.solve(b[keep] - L[keep][:, [0]] @ Xc[[0]])
+            return out.reshape(-1), float(np.sum(A * np.sum((K - R) ** 2, axis=(1, 2))) / A.sum())
+
+        x, used = _anderson(step, X.reshape(-1), max_iter, tol, hist)
+        X = x.reshape(-1, 2)
+        total += used
+    it = total
+    ip, iq = 1.0 / lambda_par, 1.0 / lambda_perp
+    big, small = max(ip, iq), min(ip, iq)
+    K = (G @ X).reshape(-1, 2, 2).transpose(0, 2, 1)
+    _, P = nearest_stretch(K, big, small)
+    col = 0 if ip >= iq else 1                            # n: the left singular vector of 1 / l_par
+    n_vec = P[:, :, col]
+    angle = np.arctan2(n_vec[:, 1], n_vec[:, 0])
+    angle = np.where(angle > np.pi / 2, angle - np.pi, np.where(angle <= -np.pi / 2, angle + np.pi, angle))
+    from morphsim.theory.conformal import pullback_metric
+
+    a = pullback_metric(X, V, F)
+    ap = lce_metric(angle, lambda_par, lambda_perp)
+    err = np.linalg.norm((a - ap).reshape(len(F), -1), axis=1) / np.linalg.norm(ap.reshape(len(F), -1), axis=1)
+    sig = 1.0 / np.linalg.svd(K, compute_uv=False)[:, ::-1]
+    return LCEFit(X=X, angle=angle, error=err, sigma=sig, energy=hist, iterations=it, lambda_par=lambda_par,
+                  lambda_perp=lambda_perp)

@@ -1,0 +1,199 @@
+"""Inverse design of any surface (issue 20): targets, conformal flattening (gel), the LCE local/global fit,
+the adjoint gradient through the Newton equilibrium, and the ``design: surface`` pipeline."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from morphsim.base.errors import DesignError
+from morphsim.geometry.domain import Disc
+from morphsim.geometry.mesh import conforming_mesh
+from morphsim.theory import conformal as cf
+from morphsim.theory import lce_fit as lf
+from morphsim.theory.surface_targets import from_triangles, height_target
+
+
+def _cap(edge, radius=0.8, R=1.5):
+    """A spherical cap of radius R: the flat disc's points at geodesic distance r from the pole."""
+    m = conforming_mesh(Disc(radius, (0.0, 0.0)), edge)
+    r = np.hypot(*m.V.T)
+    th = np.arctan2(m.V[:, 1], m.V[:, 0])
+    Y = np.stack([R * np.sin(r / R) * np.cos(th), R * np.sin(r / R) * np.sin(th), R * np.cos(r / R)], 1)
+    return from_triangles(Y, m.T, "cap")
+
+
+# ----------------------------------------------------------------------------------------------
+# targets
+# ----------------------------------------------------------------------------------------------
+def test_stl_style_duplicated_points_are_merged_and_oriented():
+    m = conforming_mesh(Disc(1.0, (0.0, 0.0)), 0.3)
+    P = np.hstack([m.V, 0.1 * m.V[:, :1] ** 2])
+    soup = P[m.T].reshape(-1, 3)                       # every facet with its own three points (STL)
+    T = np.arange(len(soup)).reshape(-1, 3)
+    T[::2] = T[::2][:, [0, 2, 1]]                      # half of them flipped
+    t = from_triangles(soup, T)
+    assert len(t.V) == len(m.V) and len(t.F) == len(m.T)
+    n = np.cross(t.V[t.F[:, 1]] - t.V[t.F[:, 0]], t.V[t.F[:, 2]] - t.V[t.F[:, 0]])
+    assert np.all(n[:, 2] > 0)                         # oriented consistently, upward
+    assert len(t.boundary) == len(m.boundary_edges)
+
+
+def test_bad_targets_name_the_key():
+    m = conforming_mesh(Disc(1.0, (0.0, 0.0)), 0.3)
+    c = m.V[m.T].mean(1)
+    keep = np.hypot(*c.T) > 0.4                         # an annulus: two boundary loops
+    with pytest.raises(DesignError, match=r"target.mesh: .*boundary loops"):
+        from_triangles(np.hstack([m.V, np.zeros((len(m.V), 1))]), m.T[keep])
+    with pytest.raises(DesignError, match=r"target.height = 'log\(x\)': not finite"):
+        height_target(lambda x, y: np.log(np.where(x > 0, x, np.nan)), Disc(1.0, (0.0, 0.0)), 0.3, "log(x)")
+
+
+# ----------------------------------------------------------------------------------------------
+# conformal flattening
+# ----------------------------------------------------------------------------------------------
+def test_conformal_pullback_is_isotropic_up_to_discretisation():
+    """The target's metric pulled back onto the flattening is s^2 I up to the piecewise-linear error,
+    first order in the edge: measured on the cap (R 1.5, disc 0.8) max |a - s^2 I| / s^2 = 1.40e-2, 7.3e-3
+    at edge 0.08, 0.04 (ratio 0.52)."""
+    e1 = cf.flatten(_cap(0.08)).error.max()
+    e2 = cf.flatten(_cap(0.04)).error.max()
+    assert e2 < 0.011                                  # 1.5 x measured
+    assert e2 / e1 < 0.65                              # first order: 0.5 (measured 0.52)
+
+
+def test_flattening_closes_with_the_turning_angles_of_gauss_bonnet():
+    t = _cap(0.08)
+    L = cf.cotan_laplacian(t.V, t.F)
+    assert abs(L.sum()) < 1e-9 and np.allclose((L - L.T).data, 0)      # symmetric, constants in the kernel
+    X, u = cf.dirichlet_flattening(t.V, t.F, t.boundary)
+    om = cf.angle_defects(t.V, t.F, t.boundary)
+    k = om[t.boundary] + (L @ u)[t.boundary]
+    assert abs(k.sum() - 2 * np.pi) < 1e-9              # discrete Gauss-Bonnet: exact
+    flat = cf.angle_defects(np.hstack([X, np.zeros((len(X), 1))]), t.F, t.boundary)
+    assert np.allclose(flat[t.boundary], k, atol=0.02)  # the layout turns by k~ (harmonic extension: O(h))
+
+
+def test_gel_cap_matches_the_stereographic_design():
+    """The designed gel swelling of a sphere cap (R 1.5 on a disc of radius 0.8) against the existing
+    stereographic design lam(r) = lam0 / (1 + (lam0 r / 2R)^2) (morphsim.design.revolution with a Gel),
+    the scale fitted: within 1e-3 (the issue's bound; measured 5.5e-4 at edge 0.02; LSCM, pinned at two
+    boundary points, 2.7e-3)."""
+    from scipy.optimize import minimize_scalar
+
+    from morphsim.design import revolution
+    from morphsim.theory.patterns import Gel
+
+    fl = cf.flatten(_cap(0.02))
+    r = np.hypot(*fl.X[_cap(0.02).F].mean(1).T)
+    g = revolution({"sphere": {"radius": 1.5}}, Gel(1.0))
+
+    def dev(c):                                          # swelling c s on the sheet X / c
+        return np.max(np.abs(c * fl.s - g.lam(r / c)))
+
+    best = minimize_scalar(dev, bounds=(0.5, 2.0), method="bounded", options={"xatol": 1e-10})
+    assert best.fun < 1e-3
+
+
+# ----------------------------------------------------------------------------------------------
+# LCE local/global fit
+# ----------------------------------------------------------------------------------------------
+def test_lce_fit_recovers_a_reachable_target_and_its_director():
+    """A flat target made by the uniform director at 0.6 rad (the affine map with singular values l_par,
+    l_perp): the fit returns an exact flat sheet and a uniform director.  (A flat target does not fix the
+    angle: any ``X = V S^-1 U^T Y`` with a rotation ``U`` reaches it; a curved one does.)"""
+    lp, lq = 0.85, 0.85 ** -0.5
+    m = conforming_mesh(Disc(1.0, (0.0, 0.0)), 0.15)
+    c, s = np.cos(0.6), np.sin(0.6)
+    Rn = np.array([[c, -s], [s, c]])
+    J = Rn @ np.diag([lp, lq]) @ Rn.T
+    t = from_triangles(np.hstack([m.V @ J.T, np.zeros((len(m.V), 1))]), m.T)
+    fl = cf.flatten(t)
+    fit = lf.fit_lce(t, lp, lq, fl.X)
+    assert fit.error.max() < 1e-9                      # measured 1.3e-13 (Anderson-accelerated, 1,257 iterations)
+    d = np.angle(np.exp(2j * (fit.angle - fit.angle[0]))) / 2
+    assert np.abs(d).max() < 1e-6                      # a uniform director, as the target's
+    lo, hi = np.sort(fit.sigma, axis=1)[:, 0], np.sort(fit.sigma, axis=1)[:, 1]
+    assert np.allclose(lo, lp, atol=1e-9) and np.allclose(hi, lq, atol=1e-9)
+
+
+def test_lce_fit_reports_the_residual_of_a_saddle():
+    """The saddle z = 0.2 (x^2 - y^2) with l_par 0.85: a residual that the fit reports (measured at edge 0.1:
+    rms 2 %, singular values beyond [l_par, l_perp] near the boundary)."""
+    lp, lq = 0.85, 0.85 ** -0.5
+    t = height_target(lambda x, y: 0.2 * (x * x - y * y), Disc(1.0, (0.0, 0.0)), 0.1, "saddle")
+    fl = cf.flatten(t)
+    fit = lf.fit_lce(t, lp, lq, fl.X * np.sqrt(1 / (lp * lq)), max_iter=200)
+    a = cf.pullback_metric(fit.X, t.V, t.F)
+    ap = lf.lce_metric(fit.angle, lp, lq)
+    err = np.linalg.norm((a - ap).reshape(len(a), -1), axis=1) / np.linalg.norm(ap.reshape(len(a), -1), axis=1)
+    assert np.allclose(err, fit.error)
+    assert fit.energy[-1] < fit.energy[0]
+    assert 0.0 < np.sqrt(np.mean(fit.error ** 2)) < 0.05
+
+
+# ----------------------------------------------------------------------------------------------
+# adjoint
+# ----------------------------------------------------------------------------------------------
+def _small(kind):
+    from morphsim.design import adjoint as ad
+
+    m = conforming_mesh(Disc(1.0, (0.0, 0.0)), 0.12)            # 557 triangles
+    X, T = m.V, m.T.astype(np.int64)
+    c = X[T].mean(1)
+    if kind == "gel":
+        return ad.GelProgramme(X, T), 0.05 * np.sum(c * c, 1), np.ones(len(T))
+    rng = np.random.default_rng(0)
+    p = np.arctan2(c[:, 1], c[:, 0]) + np.pi / 2 + 0.1 * rng.standard_normal(len(T))
+    return ad.LCEProgramme(X, T, 0.85, 0.85 ** -0.5), p, None
+
+
+@pytest.mark.parametrize("kind", ["gel", "lce"])
+def test_mixed_derivative_against_finite_differences(kind):
+    """lam . dg/dp analytic against central differences of the assembled gradient (measured 2e-11 gel,
+    5e-9 LCE: the differences' own error)."""
+    from morphsim.design import adjoint as ad
+    from morphsim.sim.terms import assembly
+
+    prog, p, ratio = _small(kind)
+    rng = np.random.default_rng(1)
+    X = prog.X
+    x = np.hstack([X, 0.1 * np.sum(X * X, 1, keepdims=True)]) + 0.01 * rng.standard_normal((len(X), 3))
+    lam = rng.standard_normal(x.shape)
+    v = rng.standard_normal(len(p))
+    an = -np.sum(ad.mixed_rest(ad.model_of(prog, p, 0.02, ratio), x, lam, ratio) * prog.drest(p), axis=1) @ v
+    eps = 1e-6
+    gp = assembly.gradient(ad.model_of(prog, p + eps * v, 0.02, ratio), x, 1.0)
+    gm = assembly.gradient(ad.model_of(prog, p - eps * v, 0.02, ratio), x, 1.0)
+    fd = -np.sum(lam * (gp - gm)) / (2 * eps)
+    assert abs(an - fd) <= 1e-7 * abs(fd)
+
+
+@pytest.mark.parametrize("kind", ["gel", "lce"])
+def test_adjoint_gradient_against_central_differences(kind):
+    """d loss / dp through the Newton equilibrium (557 triangles, h 0.02) against a fourth-order central
+    difference of the loss along a random direction and along one component: relative error <= 1e-5
+    (the issue's bound; measured with second-order differences 1.9e-6 gel, 1.1e-6 LCE)."""
+    from morphsim.design import adjoint as ad
+    from morphsim.solvers.newton import newton
+
+    prog, p, ratio = _small(kind)
+    X = prog.X
+    h = 0.02
+    model = ad.model_of(prog, p, h, ratio)
+    xs = newton(model, np.hstack([X, 0.05 * (1 - np.sum(X * X, 1, keepdims=True))]), tol=1e-12, max_iter=300).x
+    Y = xs + 0.02 * np.stack([np.sin(3 * X[:, 0]), np.cos(2 * X[:, 1]), X[:, 0] * X[:, 1]], 1)
+    _, g, _ = ad.loss_and_gradient(prog, p, xs, Y, 2.0, h, ratio, smooth_weight=1e-3)
+
+    def loss(q):
+        r = newton(ad.model_of(prog, q, h, ratio), xs, tol=1e-13, max_iter=100)
+        return ad.alignment_loss(r.x, Y, 2.0)[0] + 1e-3 * prog.smooth(q)[0]
+
+    rng = np.random.default_rng(2)
+    v = rng.standard_normal(len(p))
+    e1 = np.zeros(len(p))
+    e1[int(np.argmax(np.abs(g)))] = 1.0
+    # steps against truncation (the gel's loss is strongly curved along a rough direction) and the solves'
+    # noise; measured relative errors: gel 4.2e-7 (v), 2.7e-7 (e1); LCE 2.2e-8, 3.1e-8
+    for d, eps in ((v, 3e-5 if kind == "gel" else 1e-4), (e1, 3e-4 if kind == "gel" else 1e-4)):
+        fd = (8 * (loss(p + eps * d) - loss(p - eps * d)) - (loss(p + 2 * eps * d) - loss(p - 2 * eps * d))) / (12 * eps)
+        assert abs(g @ d - fd) <= 1e-5 * abs(fd)
