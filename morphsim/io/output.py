@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import os
-from typing import Dict
+from typing import Any, Dict, Optional
 
 import numpy as np
 from morphsim.base.files import json_clean, write_json
 
-__all__ = ["write_vtu", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
+__all__ = ["write_vtu", "field_arrays", "field_text", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
            "STRAIN_BAR"]
 
 #: the strain bar of the evidence (strain p95 outside the blunted zones): an equilibrium above it is not the
@@ -16,8 +16,11 @@ __all__ = ["write_vtu", "write_summary", "cell_fields", "run_summary", "judge_st
 STRAIN_BAR = 3e-3
 
 
-def write_vtu(path: str, x: np.ndarray, X: np.ndarray, T: np.ndarray, cell_data: Dict[str, np.ndarray]):
-    """Deformed mesh as VTU: points = deformed positions, point data ``reference`` = (X, Y, 0)."""
+def write_vtu(path: str, x: np.ndarray, X: np.ndarray, T: np.ndarray, cell_data: Dict[str, np.ndarray],
+              field_data: Optional[Dict[str, Any]] = None):
+    """Deformed mesh as VTU: points = deformed positions, point data ``reference`` = (X, Y, 0);
+    ``field_data``: values for the whole file (:func:`field_arrays`: text as UTF-8 bytes, numbers as
+    float64), e.g. the provenance (``morphsim_version``, ``scene_sha256``)."""
     import meshio
 
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
@@ -27,6 +30,43 @@ def write_vtu(path: str, x: np.ndarray, X: np.ndarray, T: np.ndarray, cell_data:
     mesh = meshio.Mesh(points=np.asarray(x, dtype=np.float64), cells=cells, point_data={"reference": ref},
                        cell_data={k: [np.asarray(v)] for k, v in cell_data.items()})
     mesh.write(path)
+    if field_data:
+        _add_field_data(path, field_arrays(field_data))
+
+
+def _add_field_data(path: str, arrays: Dict[str, np.ndarray]):
+    """Insert a ``<FieldData>`` block (ASCII arrays) into a VTU meshio wrote: meshio 5.3.5 reads field data
+    but does not write it."""
+    from xml.sax.saxutils import quoteattr
+
+    rows = []
+    for name, a in arrays.items():
+        kind, text = ("UInt8", " ".join(map(str, a.tolist()))) if a.dtype == np.uint8 else \
+            ("Float64", " ".join(repr(float(v)) for v in a))
+        rows.append(f'<DataArray type="{kind}" Name={quoteattr(name)} NumberOfTuples="{len(a)}" '
+                    f'format="ascii">{text}</DataArray>')
+    with open(path, encoding="utf-8") as fh:
+        xml = fh.read()
+    xml = xml.replace("<UnstructuredGrid>", "<UnstructuredGrid>\n<FieldData>\n" + "\n".join(rows) + "\n</FieldData>", 1)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(xml)
+
+
+def field_arrays(values: Dict[str, Any]) -> Dict[str, np.ndarray]:
+    """VTU field data of plain values: a text as its UTF-8 bytes (a uint8 array: VTK's XML field data holds
+    numbers; read it back with :func:`field_text`), a number as a float64 array of one value."""
+    out = {}
+    for k, v in values.items():
+        if isinstance(v, str):
+            out[k] = np.frombuffer(v.encode("utf-8"), dtype=np.uint8).copy()
+        elif v is not None:
+            out[k] = np.atleast_1d(np.asarray(v, dtype=np.float64))
+    return out
+
+
+def field_text(mesh, name: str) -> str:
+    """A text field of a VTU read with meshio (``meshio.read(path)``), as :func:`field_arrays` wrote it."""
+    return bytes(np.asarray(mesh.field_data[name], dtype=np.uint8)).decode("utf-8")
 
 
 

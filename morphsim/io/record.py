@@ -41,7 +41,9 @@ class Recorder:
     """Streams frames into ``path`` (an .rrd file).  Use as an observer: ``rec.log_frame(...)``."""
 
     def __init__(self, path: str, name: str, triangles: np.ndarray, interfaces_3d: Sequence[np.ndarray] = (),
-                 reference: Optional[np.ndarray] = None):
+                 reference: Optional[np.ndarray] = None, properties: Optional[dict] = None):
+        """``properties``: plain values stored as the recording's property ``morphsim`` (the provenance:
+        ``morphsim_version``, ``scene_sha256``); the recording's name is the scene's ``name``."""
         import rerun as rr
         import rerun.blueprint as rrb
 
@@ -62,6 +64,9 @@ class Recorder:
             collapse_panels=True,
         )
         self.rec.save(path, default_blueprint=blueprint)
+        self.rec.send_recording_name(name)
+        if properties:
+            self.rec.send_property("morphsim", rr.AnyValues(**properties))
         if reference is not None:
             self.rec.log("reference/plane", rr.Points2D(np.asarray(reference)[:, :2], radii=0.002), static=True)
         self.set_mesh(triangles)

@@ -81,27 +81,51 @@ def make_backend(model, solver: dict, log: Optional[Callable[[str], None]] = Non
     return be, setup_s
 
 
-def _write_state(asm: Assembly, x: np.ndarray, s: float, path: Optional[str]):
+def _state(asm: Assembly, x: np.ndarray, s: float):
     """``(evaluation, stretch energies, bend energies)`` of the state ``x`` at actuation ``s`` (NaN strains
-    for a state that cannot be evaluated, e.g. crumpled), written to the VTU ``path`` unless None."""
-    from morphsim.io.output import cell_fields, failed_evaluation, write_vtu
+    for a state that cannot be evaluated, e.g. crumpled)."""
+    from morphsim.io.output import failed_evaluation
     from morphsim.sim.terms.assembly import per_triangle_energies
 
-    model = asm.model
     try:
         ev = asm.evaluate(x, s)
     except ValueError:
-        ev = failed_evaluation(model.n_triangles)
-    es, eb = per_triangle_energies(model, x, s)
-    if path is not None:
-        from morphsim.sim.measures import triangle_curvatures
+        ev = failed_evaluation(asm.model.n_triangles)
+    es, eb = per_triangle_energies(asm.model, x, s)
+    return ev, es, eb
 
-        fields = cell_fields(asm, ev, es, eb, s)
-        if np.all(np.isfinite(x)):
-            # mean (1/length, negative towards +z) and Gaussian (angle deficit, 1/length^2) curvature
-            fields["mean_curvature"], fields["gaussian_curvature"] = triangle_curvatures(x, model.T, model.hinges,
-                                                                                       model.hinge_tris)
-        write_vtu(path, x, model.X, model.T, fields)
+
+def _fields(asm: Assembly, x: np.ndarray, s: float, state=None) -> dict:
+    """The cell fields of ``final.vtu`` for the state ``x`` at actuation ``s`` (``state``: its
+    :func:`_state`, when already computed)."""
+    from morphsim.io.output import cell_fields
+    from morphsim.sim.measures import triangle_curvatures
+
+    model = asm.model
+    ev, es, eb = state if state is not None else _state(asm, x, s)
+    fields = cell_fields(asm, ev, es, eb, s)
+    if np.all(np.isfinite(x)):
+        # mean (1/length, negative towards +z) and Gaussian (angle deficit, 1/length^2) curvature
+        fields["mean_curvature"], fields["gaussian_curvature"] = triangle_curvatures(x, model.T, model.hinges,
+                                                                                   model.hinge_tris)
+    return fields
+
+
+def _write_state(asm: Assembly, x: np.ndarray, s: float, path: Optional[str], field_data: Optional[dict] = None,
+                 series=None, last: bool = False, step: Optional[int] = None):
+    """``(evaluation, stretch energies, bend energies)`` of the state ``x`` at actuation ``s`` (:func:`_state`),
+    written to the VTU ``path`` unless None (``field_data``: the provenance) and to the time ``series``
+    (:class:`morphsim.io.series.Series`) unless None (``last``: the final state, which closes it)."""
+    from morphsim.io.output import write_vtu
+
+    model = asm.model
+    ev, es, eb = _state(asm, x, s)
+    if path is not None or series is not None:
+        fields = _fields(asm, x, s, (ev, es, eb))
+        if path is not None:
+            write_vtu(path, x, model.X, model.T, fields, field_data=field_data)
+        if series is not None:
+            (series.close if last else series.add)(s, x, model.X, model.T, fields, step=step)
     return ev, es, eb
 
 
@@ -110,8 +134,9 @@ class _Watch:
     and the strain p95 of each displayed frame (evaluated once when both need it)."""
 
     def __init__(self, asm: Assembly, recorder, progress: Optional[Callable], energies: Optional[Callable],
-                 step0: int = 0, t0: float = 0.0):
+                 step0: int = 0, t0: float = 0.0, series=None):
         self.asm, self.recorder, self._progress, self.energies = asm, recorder, progress, energies
+        self.series = series                          # the ParaView time series (output.vtu_every), or None
         self._last = (None, float("nan"))             # (step, strain p95) of the last evaluated frame
         self.step0, self.t0 = step0, t0               # frames of a later stage go on from the earlier ones
 
@@ -143,9 +168,17 @@ class _Watch:
             -m.slide_k * float(np.sum(m.slide_penetration(fr.x, fr.s) ** 2)))
         return {"slide_force_lower": lo, "slide_force_upper": up, "slide_gap": m.slide_z(fr.s) - m.table_z}
 
+    def series_frame(self, fr):
+        """Every ``output.vtu_every``-th recorded frame into the time series (the final frame is written
+        by the caller, on the scene's mesh)."""
+        if not fr.final and self.series.due(fr.s):
+            self.series.add(fr.s, fr.x, self.asm.model.X, self.asm.model.T, _fields(self.asm, fr.x, fr.s),
+                            step=self.step0 + fr.step)
+
     @property
     def observers(self) -> list:
-        return [self.observe] if self.recorder is not None else []
+        return ([self.observe] if self.recorder is not None else []) + (
+            [self.series_frame] if self.series is not None else [])
 
     @property
     def progress(self) -> Optional[Callable]:
@@ -155,7 +188,7 @@ class _Watch:
         return lambda fr: self._progress(fr, self._p95(fr))
 
 
-def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, log):
+def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, log, series=None):
     """Ramp and Newton on a mesh of edge ``edge_c`` (:mod:`morphsim.pipeline.coarse`), then Newton on ``asm``'s mesh
     from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
     level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
@@ -171,10 +204,10 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     backend, setup_s = make_backend(mc, scene.solver, log)
     if recorder is not None:
         recorder.set_mesh(mc.T)
-    watch = _Watch(asm_c, recorder, progress, backend.energies)
+    watch = _Watch(asm_c, recorder, progress, backend.energies, series=series)
     rc = solve(backend, mc, scene.solver, scene_initial_shape(asm_c), every=scene.output["every"],
                observers=watch.observers, progress=watch.progress)
-    rc = _coarse_retry(scene, asm_c, backend, rc, recorder, progress, log)
+    rc = _coarse_retry(scene, asm_c, backend, rc, recorder, progress, log, series)
     if rc.reason == "interrupted":            # keep what was reached, on the scene's mesh
         rc.x = carry_shape(mc, rc.x, asm.model)[0]
         rc.phases["dynamic"]["mesh"] = "coarse"
@@ -187,7 +220,7 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     if recorder is not None:
         recorder.set_mesh(asm.model.T)
     last = rc.steps + rc.phases.get("newton", {}).get("iterations", 0)
-    watch = _Watch(asm, recorder, progress, None)
+    watch = _Watch(asm, recorder, progress, None, series=series)
     local = dict(scene.solver, finish_max_iter=min(scene.solver["finish_max_iter"], CARRIED_MAX_ITER))
     rf = finish_only(asm.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
                      t0=rc.time)
@@ -206,7 +239,7 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
     return result, backend, setup_s, ""
 
 
-def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress, log):
+def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress, log, series=None):
     """The coarse level's result, or a second one: where the coarse equilibrium's strain p95 exceeds
     ``COARSE_RETRY_P95`` (:mod:`morphsim.pipeline.coarse`), the coarse mesh ramps again over
     ``COARSE_RETRY_RAMP`` times the steps and the lower-energy equilibrium of the two is carried."""
@@ -223,7 +256,7 @@ def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress
     log(f"the coarse equilibrium's strain p95 is {p95:.3g} (> {COARSE_RETRY_P95:g}): the coarse mesh ramps "
         f"again over {ramp} steps")
     step0 = rc.steps + rc.phases["newton"]["iterations"]
-    watch = _Watch(asm_c, recorder, progress, backend.energies, step0=step0, t0=rc.time)
+    watch = _Watch(asm_c, recorder, progress, backend.energies, step0=step0, t0=rc.time, series=series)
     r2 = solve(backend, asm_c.model, dict(scene.solver, ramp_steps=ramp), scene_initial_shape(asm_c),
                every=scene.output["every"], observers=watch.observers, progress=watch.progress)
     e1, e2 = rc.phases["newton"]["energy"], (r2.phases.get("newton") or {}).get("energy", math.inf)
@@ -236,7 +269,8 @@ def _coarse_retry(scene: Scene, asm_c: Assembly, backend, rc, recorder, progress
     return keep
 
 
-def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_dir: str):
+def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_dir: str, series=None,
+            field_data=None):
     """The staged actuation ``scene.actuation = [s_1, s_2, ...]``: ramp from the previous level to the next
     and relax there (dynamics, then the Newton finish at that level), writing ``final_<s>.vtu`` at each.
     Stops at the first stage that does not reach an equilibrium.  Returns ``(last result, backend, set-up
@@ -248,12 +282,12 @@ def _staged(scene: Scene, asm: Assembly, x_start, recorder, progress, log, out_d
     x, s_prev, step0, t0 = x_start, 0.0, 0, 0.0
     stages, result = [], None
     for s_k in scene.actuation:
-        watch = _Watch(asm, recorder, progress, backend.energies, step0=step0, t0=t0)
+        watch = _Watch(asm, recorder, progress, backend.energies, step0=step0, t0=t0, series=series)
         result = solve(backend, model, scene.solver, x, every=scene.output["every"], observers=watch.observers,
                        progress=watch.progress, s_range=(s_prev, s_k))
         x = result.x
         ev, es, eb = _write_state(asm, x, s_k, os.path.join(out_dir, f"final_{s_k:g}.vtu") if scene.output["vtu"]
-                                  else None)
+                                  else None, field_data, series, step=step0 + result.steps)
         nw = result.phases.get("newton") or {}
         stages.append({"s": s_k, "converged": bool(result.converged), "reason": result.reason,
                        "dynamic_steps": result.steps, "newton_iterations": nw.get("iterations", 0),
@@ -288,6 +322,11 @@ def _experiment_summary(summary: dict, model, result, x, s: float):
         summary["slides"] = slide_forces(model, x, s)
 
 
+def _last_step(result) -> Optional[int]:
+    """The step count of a result's last frame: dynamic steps plus Newton iterations (None: no result)."""
+    return None if result is None else result.steps + (result.phases.get("newton") or {}).get("iterations", 0)
+
+
 def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool] = None,
               progress: Optional[Callable] = None, log: Callable[[str], None] = lambda m: None,
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
@@ -297,9 +336,12 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     from morphsim.io.output import run_summary, write_summary
     from morphsim.solvers.relax import solve
 
+    from morphsim.scene.provenance import provenance
+
     out_dir = out_dir or scene.output["dir"]
     record = scene.output["record"] if record is None else record
     t_all = time.perf_counter()
+    prov = provenance(scene)                   # the scene as given (its hash: morphsim/scene/provenance.py)
     if asm is None:
         asm = assemble(scene)
     scene = asm.scene                          # as run: model.stretch: auto resolved
@@ -317,7 +359,12 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     if record:
         from morphsim.io.record import Recorder
 
-        recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T)
+        recorder = Recorder(os.path.join(out_dir, "recording.rrd"), scene.name, model.T, properties=prov)
+    series = None
+    if scene.output.get("vtu_every"):
+        from morphsim.io.series import Series
+
+        series = Series(out_dir, scene.output["vtu_every"], field_data=prov)
     x_start = scene_initial_shape(asm) if x0 is None else x0
     # a staged actuation ramps on the scene's mesh (the coarse start ends at s = 1)
     edge_c = coarse_edge(scene, model.n_triangles) if x0 is None and len(scene.actuation) == 1 else None
@@ -328,18 +375,21 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
     compile_s, note, stages = 0.0, "", None
     try:
         if edge_c is not None:
-            result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log)
+            result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log, series)
             if note:
                 log(note)
                 if recorder is not None:
                     recorder.set_mesh(model.T)
+                if series is not None:
+                    series.restart()
         if result is None and len(scene.actuation) > 1:
-            result, backend, compile_s, stages = _staged(scene, asm, x_start, recorder, progress, log, out_dir)
+            result, backend, compile_s, stages = _staged(scene, asm, x_start, recorder, progress, log, out_dir,
+                                                         series, prov)
             fine_backend = backend
         elif result is None:
             backend, compile_s = make_backend(model, scene.solver, log)
             fine_backend = backend
-            watch = _Watch(asm, recorder, progress, backend.energies)
+            watch = _Watch(asm, recorder, progress, backend.energies, series=series)
             result = solve(backend, model, scene.solver, x_start, every=scene.output["every"],
                            observers=watch.observers, progress=watch.progress)
             if note:
@@ -348,9 +398,13 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         x = result.x if result is not None else fine_backend.get_state()[0] if fine_backend is not None else x_start
         # written even when the run stopped early (a crumpled state gets NaN strains)
         ev, es, eb = _write_state(asm, x, scene.actuation[-1],
-                                  os.path.join(out_dir, "final.vtu") if scene.output["vtu"] else None)
+                                  os.path.join(out_dir, "final.vtu") if scene.output["vtu"] else None, prov, series,
+                                  last=True, step=_last_step(result))
         summary = run_summary(scene, asm, backend, result, ev, np.sum(es), np.sum(eb), time.perf_counter() - t_all,
                               compile_s)
+        summary.update(prov)
+        if series is not None:
+            summary["series"] = {"pvd": "series.pvd", "frames": len(series.frames)}
         if stages is not None:
             summary["stages"] = stages
         if model.free is not None or model.f_ext is not None or model.has_contact:

@@ -89,7 +89,9 @@ METRICS = ("edge", "centroid")
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
              "regions", "actuation", "constraints", "loads", "contact", "solver", "output")
 #: the allowed keys by their public names (the JSON Schema reads them: morphsim/scene/schema.py)
-TOP_KEYS, SHEET_KEYS, MATERIAL_KEYS = _TOP_KEYS, _SHEET_KEYS, _MATERIAL_KEYS
+TOP_KEYS = _TOP_KEYS
+SHEET_KEYS = _SHEET_KEYS
+MATERIAL_KEYS = _MATERIAL_KEYS
 
 
 # ----------------------------------------------------------------------------------------------

@@ -55,7 +55,8 @@ _TOP = ("name", "description", "base", "set", "vary", "collect", "timeout_s", "r
 _SPACES = ("linspace", "logspace")
 #: the sweep file's keys and the spaced-value forms by their public names (the JSON Schema reads them:
 #: morphsim/sweep/schema.py)
-SWEEP_KEYS, SPACES = _TOP, _SPACES
+SWEEP_KEYS = _TOP
+SPACES = _SPACES
 
 
 
