@@ -1,9 +1,10 @@
-# Constraints and loads (issue 19): a passive plate 2 x 0.6 clamped along its left side (the side's row of
-# vertices and the next, so that the slope is held) sags under its own weight (loads.gravity, the lumped
-# masses density h area / 3).  Euler-Bernoulli with the plate modulus D = mu h^3 / 3 gives the tip
-# deflection 3 rho g L^4 / (8 mu h^2) = 0.0156 for the free length 1.98; expect 1.18 times that (measured:
-# 0.0184; the relaxed hinge model is softer than its cylinder calibration, README "Constraints and loads"),
-# and summary.json's clamp_reaction equal to minus total_load (measured to 5e-7).
+# Constraints and loads (issue 19): a passive plate 2 x 0.6 clamped along its left side (the side's vertices
+# and those of the triangles touching them, so that the slope is held) sags under its own weight
+# (loads.gravity, the lumped masses density h area / 3).  Euler-Bernoulli for the free length 1.98 gives the tip
+# deflection 3 rho g L^4 / (8 mu h^2) = 0.0156 with the plate modulus D = mu h^3 / 3 and 0.0209 with the beam
+# modulus mu h^3 / 4 (a strip this narrow bends with free anticlastic curvature); expect between (measured:
+# 0.0181; the hinges' Poisson coupling is weaker than nu = 1/2: tools/cantilever.py, README "Constraints and
+# loads"), and summary.json's clamp_reaction equal to minus total_load (measured to 3e-7).
 name: cantilever_plate
 material: {lambda_par: 1.0, lambda_perp: 1.0, thickness: 0.01}
 domain: {rectangle: {width: 2.0, height: 0.6}}

@@ -2,11 +2,10 @@
 clamped coordinates stay put in the dynamics and the Newton finish, the reaction at the clamp balances the
 load, a small load deflects the clamped strip in proportion to it, and bad keys are named.
 
-The tip deflection against Euler-Bernoulli with the plate modulus (``delta = 3 rho g L^4 / (8 mu h^2)``,
-D = mu h^3 / 3) is a measurement, not asserted here: the relaxed hinge model is 1.22-1.28 times softer
-(strip widths 0.1-0.4, edges 0.02 and 0.01), while an imposed cylinder has the plate energy within 1 %
-(tests/test_model.py): the calibration's Delaunay-irregularity factor (HINGE_C = 1/3 / 2.29) does not hold
-once the vertices relax (README, "Constraints and loads").
+The tip deflection against beam theory is a measurement, not asserted here (tools/cantilever.py,
+docs/cantilever.md): a wide plate's fitted bending stiffness is 0.93-0.97 of the plate modulus (the
+relaxed hinge model), a narrow strip bends as a beam with free anticlastic curvature (README, "Constraints
+and loads").
 """
 import numpy as np
 import pytest

@@ -1,7 +1,7 @@
 """The model's constraint mask and external forces from the scene's ``constraints`` and ``loads``
 (:mod:`morphsim.scene.experiment`), on a given mesh.
 
-* A side of a rectangle takes the vertices within ``CLAMP_BAND`` edge lengths of that side; a point the
+* A side of a rectangle takes its vertices and those of every triangle touching them (:data:`SIDE_TOL`); a point the
   nearest vertex; a box every vertex inside (boundary included).  A selection that takes no vertex is an
   error naming the constraint.
 * Gravity ``g`` gives each vertex ``m_i g`` (``model.mass``: density x thickness x reference area / 3 per
@@ -16,16 +16,22 @@ import numpy as np
 from morphsim.base.errors import SceneError
 
 __all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_penalty", "table_reaction", "contact_fields",
-           "slide_forces", "CLAMP_BAND"]
+           "slide_forces", "SIDE_TOL"]
 
-#: a named side holds the vertices within this many mesh edges of it: the side's row and the next one, so
-#: that the clamp holds the slope too (one row of held vertices is a line of pins about which the hinges
-#: let the sheet turn: measured, a strip "clamped" by its end row alone swung down under gravity)
-CLAMP_BAND = 1.0
+#: a named side holds its own vertices (within ``SIDE_TOL`` edge lengths of the side) and every vertex of a
+#: triangle that touches them: the triangles along the side are held whole, so the clamp holds the slope
+#: too along one unbroken line (one row of held vertices is a line of pins about which the hinges let the
+#: sheet turn: measured, a strip "clamped" by its end row alone swung down under gravity).  The former
+#: rule, every vertex within one edge of the side, left the irregular second row with holes: a wide
+#: cantilever's shape then fitted Euler-Bernoulli clamped 0.01 (2 % of its length) beyond the held band
+#: (tools/cantilever.py)
+SIDE_TOL = 1e-6
 
 
-def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str) -> np.ndarray:
-    """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes."""
+def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str,
+                    T: Optional[np.ndarray] = None) -> np.ndarray:
+    """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes; a side needs the
+    triangles ``T`` (m, 3) for the ring of triangles along it."""
     kind, v = select
     if kind == "point":
         return np.array([int(np.argmin(np.sum((X - np.asarray(v)) ** 2, axis=1)))])
@@ -35,7 +41,12 @@ def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str) -> np.
     else:
         lo, hi = X.min(axis=0), X.max(axis=0)
         axis, end = {"left": (0, lo), "right": (0, hi), "bottom": (1, lo), "top": (1, hi)}[v]
-        idx = np.nonzero(np.abs(X[:, axis] - end[axis]) <= CLAMP_BAND * edge)[0]
+        on = np.abs(X[:, axis] - end[axis]) <= SIDE_TOL * edge
+        if T is not None:
+            T = np.asarray(T)
+            on = on.copy()
+            on[np.unique(T[np.any(on[T], axis=1)])] = True
+        idx = np.nonzero(on)[0]
     if not len(idx):
         raise SceneError(f"{path}: selects no vertex of the mesh")
     return idx
@@ -48,7 +59,7 @@ def experiment_arrays(scene, mesh, model) -> Tuple[Optional[np.ndarray], Optiona
     if scene.constraints:
         free = np.ones((len(X), 3))
         for i, c in enumerate(scene.constraints):
-            idx = select_vertices(c.select, X, scene.edge, f"constraints[{i}].clamp")
+            idx = select_vertices(c.select, X, scene.edge, f"constraints[{i}].clamp", np.asarray(mesh.T))
             if c.fix == "all":
                 free[idx] = 0.0
             else:
