@@ -237,3 +237,31 @@ def test_a_table_and_slides_are_one_or_the_other():
     raw["contact"]["table"] = {}
     with pytest.raises(SceneError, match=r"contact = .*: one of table or slides"):
         parse_scene(raw)
+
+
+def test_the_cantilever_elastica_of_the_benchmark():
+    """tools/cantilever.py's elastica (solve_bvp on D theta'' = -q (L - s) cos theta) against an independent
+    shooting integration (solve_ivp from the clamp, theta'(0) found so that the free end carries no moment),
+    and its small-load limit against Euler-Bernoulli, q L^4 / (8 D)."""
+    import importlib.util
+    import os
+
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    spec = importlib.util.spec_from_file_location("cantilever", os.path.join("tools", "cantilever.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    L, D = 0.5, 1e-6 / 3
+    q_small = 1e-3 * 8 * D / L ** 3                 # tip 1e-3 L in the linear theory
+    assert mod.elastica_tip(L, q_small, D) == pytest.approx(q_small * L ** 4 / (8 * D), rel=2e-3)  # O(theta^2)
+    q = 0.45 * 8 * D / L ** 3
+
+    def shoot(k0, dense=False):
+        f = lambda s, y: [y[1], -q * (L - s) * np.cos(y[0]) / D, np.sin(y[0])]
+        return solve_ivp(f, (0.0, L), [0.0, k0, 0.0], rtol=1e-12, atol=1e-14)
+
+    k0 = brentq(lambda k: shoot(k).y[1, -1], 0.01 * q * L ** 2 / D, q * L ** 2 / D, xtol=1e-14)
+    tip = shoot(k0).y[2, -1]
+    assert 0.3 * L < tip < 0.45 * L                 # large deflection: well off the linear 0.45 L
+    assert mod.elastica_tip(L, q, D) == pytest.approx(tip, rel=1e-6)
