@@ -216,7 +216,8 @@ def _print_summary(s, out_dir, scene, no_record):
           f"max {st['outside']['max']:.2e}  (all triangles: rms {st['all']['rms']:.2e}, max {st['all']['max']:.2e})")
     print(f"  outputs in {out_dir}/: " + ", ".join(
         f for f, on in (("recording.rrd", s.get("recorded", True) and not no_record and scene.output['record']),
-                        ("final.vtu", scene.output["vtu"]), ("summary.json", True)) if on))
+                        ("final.vtu", scene.output["vtu"]), ("series.pvd", scene.output.get("vtu_every")),
+                        ("summary.json", True)) if on))
     if s["message"]:
         print(f"  {s['message']}")
 
