@@ -265,3 +265,51 @@ def test_the_cantilever_elastica_of_the_benchmark():
     tip = shoot(k0).y[2, -1]
     assert 0.3 * L < tip < 0.45 * L                 # large deflection: well off the linear 0.45 L
     assert mod.elastica_tip(L, q, D) == pytest.approx(tip, rel=1e-6)
+
+
+# ----------------------------------------------------------------------------------------------
+# stress per triangle (final.vtu: stress, stress_max, stress_min)
+# ----------------------------------------------------------------------------------------------
+def _flat_sheet(stretch):
+    from morphsim.pipeline.assemble import assemble
+
+    raw = {"name": "flat", "material": {"kind": "passive", "thickness": 0.01, "mu": 2.0},
+           "domain": {"rectangle": {"width": 1.0, "height": 0.5}}, "mesh": {"edge": 0.1},
+           "model": {"stretch": stretch}, "patterns": {"P": {"kind": "passive"}},
+           "output": {"record": False}}
+    return assemble(parse_scene(raw)).model
+
+
+@pytest.mark.parametrize("lam", [1.1, 0.95])
+def test_the_neo_hookean_stress_of_an_equibiaxial_stretch(lam):
+    """The incompressible neo-Hookean membrane (plane stress, W = mu/2 (l1^2 + l2^2 + 1/(l1 l2)^2 - 3)) under
+    l1 = l2 = lambda has the Cauchy stress sigma = l dW/dl = mu (lambda^2 - lambda^-4) in the plane, zero
+    across; rotated, the stress rotates with it."""
+    from morphsim.sim.measures import triangle_stress
+
+    m = _flat_sheet("neo_hookean")
+    x = np.c_[lam * m.X, np.zeros(len(m.X))]
+    sig, prin = triangle_stress(m, x, 1.0)
+    want = 2.0 * (lam ** 2 - lam ** -4)
+    assert np.allclose(prin, want, rtol=1e-12)
+    assert np.allclose(sig[:, :2, :2], want * np.eye(2), rtol=1e-12, atol=1e-12 * abs(want))
+    assert np.abs(sig[:, 2, :]).max() <= 1e-12 * abs(want)
+    # a rigid rotation of the stretched sheet rotates the stress: sigma' = R sigma R^T
+    c, s_ = np.cos(0.7), np.sin(0.7)
+    R = np.array([[1, 0, 0], [0, c, -s_], [0, s_, c]])
+    sig_r, prin_r = triangle_stress(m, x @ R.T, 1.0)
+    assert np.allclose(sig_r, R @ sig @ R.T, atol=1e-12 * abs(want)) and np.allclose(prin_r, prin, rtol=1e-12)
+
+
+def test_the_springs_stress_is_the_membranes_at_small_strain():
+    """SPRING_C makes the springs' small-strain areal energy the incompressible membrane's under an isotropic
+    stretch (morphsim/sim/model.py): the stress too, 6 mu eps to first order in eps (measured O(eps^2))."""
+    from morphsim.sim.measures import triangle_stress
+
+    m = _flat_sheet("springs")
+    eps = 1e-5
+    x = np.c_[(1 + eps) * m.X, np.zeros(len(m.X))]
+    _, prin = triangle_stress(m, x, 1.0)
+    # the mean over the triangles (measured 1e-5 off: the O(eps) term); per triangle the springs' stress
+    # scatters 0.42-1.58 times it (a triangle of springs is isotropic only when equilateral)
+    assert prin.mean() == pytest.approx(6 * 2.0 * eps, rel=1e-4)

@@ -99,7 +99,7 @@ def _fields(asm: Assembly, x: np.ndarray, s: float, state=None) -> dict:
     """The cell fields of ``final.vtu`` for the state ``x`` at actuation ``s`` (``state``: its
     :func:`_state`, when already computed)."""
     from morphsim.io.output import cell_fields
-    from morphsim.sim.measures import triangle_curvatures
+    from morphsim.sim.measures import triangle_curvatures, triangle_stress
 
     model = asm.model
     ev, es, eb = state if state is not None else _state(asm, x, s)
@@ -108,6 +108,10 @@ def _fields(asm: Assembly, x: np.ndarray, s: float, state=None) -> dict:
         # mean (1/length, negative towards +z) and Gaussian (angle deficit, 1/length^2) curvature
         fields["mean_curvature"], fields["gaussian_curvature"] = triangle_curvatures(x, model.T, model.hinges,
                                                                                    model.hinge_tris)
+        # the membrane Cauchy stress (units of mu; 9 components, row by row) and its principal values
+        sig, prin = triangle_stress(model, x, s)
+        fields["stress"] = sig.reshape(-1, 9)
+        fields["stress_max"], fields["stress_min"] = prin[:, 0], prin[:, 1]
     return fields
 
 

@@ -27,7 +27,8 @@ from morphsim.base.checks import check_array as _array
 from morphsim.geometry.polyline import as_polyline as as_polyline, closest_on_polyline
 
 __all__ = ["triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary",
-           "interior_vertices", "vertex_angle_deficits", "triangle_curvatures", "length_angle_deficits", "profile_along_curve",
+           "interior_vertices", "vertex_angle_deficits", "triangle_curvatures", "triangle_stress", "length_angle_deficits",
+           "profile_along_curve",
            "crease_curvature_profile"]
 
 
@@ -352,3 +353,37 @@ def crease_curvature_profile(V_ref, x3d, T, curve, strip, bins, interior_mask=No
     if len(dfc) != len(V):
         raise ValueError(f"V_ref and x3d: expected the same number of vertices, got {len(V)} and {len(dfc)}")
     return profile_along_curve(V, dfc, curve, strip, bins, closed=closed)
+
+
+def triangle_stress(model, x3d, s: float = 1.0) -> tuple:
+    """``(stress (m, 3, 3), principal (m, 2))``: each triangle's membrane Cauchy stress (units of ``mu``;
+    global coordinates, in the deformed tangent plane) and its two principal values (larger first).
+
+    From the stretch term's corner gradients ``G_i = dE_t / dx_i``, whatever the term (springs or a
+    continuum membrane): a constant-strain triangle has ``G_i = V sigma grad N_i`` (the shape functions'
+    deformed gradients) and ``sum_i x_i (x) grad N_i`` is the tangent projector, so
+    ``sigma = (1 / V) sum_i G_i (x) x_i`` (symmetric for a rotation-invariant energy).  ``V``: the triangle's
+    volume, ``h area_ref`` (the membrane conserves it; ``tri_thickness`` where regions differ; a gel's
+    swelling is not counted: its stress is per reference volume).  ``tests/test_experiment.py``: the
+    incompressible neo-Hookean membrane under an equibiaxial stretch has ``mu (lambda^2 - lambda^-4)``."""
+    from morphsim.sim.terms import active
+
+    x = np.asarray(x3d, dtype=np.float64)
+    sig = np.zeros((model.n_triangles, 3, 3))
+    for t in active(model):
+        if t.ROLE != "stretch":
+            continue
+        G = t.gradient(model, x, s)                           # (m, 3 corners, 3)
+        sig += np.einsum("tka,tkb->tab", G, x[np.asarray(t.elements(model))])
+    h = model.thickness if model.tri_thickness is None else model.tri_thickness
+    sig /= (h * model.area_ref)[:, None, None]
+    sig = 0.5 * (sig + np.swapaxes(sig, 1, 2))
+    # principal values in the tangent plane: sigma in an orthonormal frame (t1 along edge 0, t2 = n x t1)
+    T = np.asarray(model.T)
+    e1, e2 = x[T[:, 1]] - x[T[:, 0]], x[T[:, 2]] - x[T[:, 0]]
+    t1 = e1 / np.linalg.norm(e1, axis=1, keepdims=True)
+    nrm = np.cross(e1, e2)
+    nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+    Q = np.stack([t1, np.cross(nrm, t1)], axis=1)             # (m, 2, 3)
+    w = np.linalg.eigvalsh(Q @ sig @ np.swapaxes(Q, 1, 2))    # ascending
+    return sig, w[:, ::-1]
