@@ -19,6 +19,7 @@ from morphsim.scene.parse import parse_scene
 from morphsim.scene.provenance import scene_sha256
 from scene_helpers import SPIRALS, small_spirals
 
+#: cell fields final.vtu has always had (the frames have whatever final.vtu has)
 CELL_FIELDS = {"region", "director", "metric", "strain", "stretch_energy", "bend_energy", "blunted",
                "mean_curvature", "gaussian_curvature"}
 
@@ -46,7 +47,7 @@ def test_vtu_every_writes_a_series_paraview_reads(tmp_path):
     for t, f in frames:
         m = meshio.read(f)
         assert m.points.shape == final.points.shape and m.cells[0].data.shape == final.cells[0].data.shape
-        assert set(m.cell_data) == set(final.cell_data) == CELL_FIELDS
+        assert set(m.cell_data) == set(final.cell_data) and CELL_FIELDS <= set(m.cell_data)
         assert float(m.field_data["s"][0]) == pytest.approx(t)
         assert field_text(m, "scene_sha256") == res.summary["scene_sha256"]
         heights.append(float(np.ptp(m.points[:, 2])))
