@@ -104,8 +104,9 @@ class TaichiBackend:
         self.table_z, self.table_k = float(model.table_z), float(model.table_k)   # compile-time constants
         # the upper slide: its heights at s = 0 and 1 and its penalty (compile-time; its height per call from s)
         self.slide_z0, self.slide_z1, self.slide_k = float(model.slide_z0), float(model.slide_z1), float(model.slide_k)
+        self.pressure = float(model.pressure)                 # compile-time: the pressure's gather branch
         self.experiment = (model.f_ext is not None or model.free is not None or bool(model.table_k)
-                           or bool(model.slide_k))
+                           or bool(model.slide_k) or bool(model.pressure))
         self.free.from_numpy(np.ascontiguousarray(model.free_dofs(), dtype=F))
         self.tri_ptr.from_numpy(model.tri_ptr.astype(np.int32))
         self.tri_idx.from_numpy(model.tri_idx.astype(np.int32))
@@ -159,7 +160,13 @@ class TaichiBackend:
             u = ti.max(self.x[i][2] - zs, 0.0)
             acc = self.f_ext[i] + ti.Vector([0.0, 0.0, self.table_k * d * d - self.slide_k * u * u], dt=self.fp)
         for k in range(self.tri_ptr[i], self.tri_ptr[i + 1]):
-            acc += self.tri_f[self.tri_idx[k]]
+            c = self.tri_idx[k]
+            acc += self.tri_f[c]
+            if ti.static(self.pressure != 0.0):
+                # the pressure's p/6 x_a x x_b (corner j of triangle t: a, b the next two corners)
+                t = c // 3
+                j = c - 3 * t
+                acc += (self.pressure / 6.0) * self.x[self.T[t][(j + 1) % 3]].cross(self.x[self.T[t][(j + 2) % 3]])
         for k in range(self.hinge_ptr[i], self.hinge_ptr[i + 1]):
             acc += self.hinge_f[self.hinge_idx[k]]
         if ti.static(self.experiment):

@@ -102,7 +102,7 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     terms = {name: (mod, mod.build(types)) for name, mod in term_modules().items()}
 
     # ------------------------------------------------------------------ per-vertex gather and update
-    def vertex_kernels(experiment: bool):
+    def vertex_kernels(experiment: bool, pressure: bool = False):
         """``(gather_forces, step_update)``; with ``experiment`` (a model with loads, constraints or a table)
         the gather adds the external forces and the table's and masks the held coordinates, without it
         (every other model) it reads none of those arrays (compile-time ``wp.static``).  Measured on the cone
@@ -115,7 +115,8 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                    tri_f: wp.array(dtype=vec3), hinge_ptr: wp.array(dtype=wp.int32),
                    hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                    f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
-                   table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar) -> vec3:
+                   table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar,
+                   T: wp.array(dtype=wp.vec3i), p: scalar) -> vec3:
             # the elements' corner forces (plus, in an experiment, the external force, the table's k d^2
             # upwards at penetration d = max(0, table_z - z) and the upper slide's k u^2 downwards at
             # u = max(0, z - slide_z), times the free-dof mask: 0 for a constraint)
@@ -125,7 +126,13 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                 u = wp.max(x[i][2] - slide_z, scalar(0.0))
                 f = f_ext[i] + vec3(scalar(0.0), scalar(0.0), table_k * d * d - slide_k * u * u)
             for j in range(tri_ptr[i], tri_ptr[i + 1]):
-                f += tri_f[tri_idx[j]]
+                c = tri_idx[j]
+                f += tri_f[c]
+                if wp.static(pressure):
+                    # the pressure's p/6 x_a x x_b (corner k of triangle t: a, b the next two corners)
+                    t = c // 3
+                    k = c - 3 * t
+                    f += (p / scalar(6.0)) * wp.cross(x[T[t][(k + 1) % 3]], x[T[t][(k + 2) % 3]])
             for j in range(hinge_ptr[i], hinge_ptr[i + 1]):
                 f += hinge_f[hinge_idx[j]]
             if wp.static(experiment):
@@ -138,10 +145,10 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                           hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                           f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), x: wp.array(dtype=vec3),
                           table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar,
-                          f: wp.array(dtype=vec3)):
+                          T: wp.array(dtype=wp.vec3i), p: scalar, f: wp.array(dtype=vec3)):
             i = wp.tid()
             f[i] = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, x, table_z, table_k,
-                          slide_z, slide_k)
+                          slide_z, slide_k, T, p)
 
         @kernel
         def step_update(tri_ptr: wp.array(dtype=wp.int32), tri_idx: wp.array(dtype=wp.int32),
@@ -149,12 +156,12 @@ def build_kernels(precision: str = "f64") -> _Kernels:
                         hinge_idx: wp.array(dtype=wp.int32), hinge_f: wp.array(dtype=vec3),
                         f_ext: wp.array(dtype=vec3), free: wp.array(dtype=vec3), xg: wp.array(dtype=vec3),
                         table_z: scalar, table_k: scalar, slide_z: scalar, slide_k: scalar,
-                        mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
+                        T: wp.array(dtype=wp.vec3i), p: scalar, mass: wp.array(dtype=scalar), dt: scalar, gamma: scalar,
                         x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), f: wp.array(dtype=vec3),
                         partial: wp.array2d(dtype=wp.float64)):
             i = wp.tid()
             fi = gather(i, tri_ptr, tri_idx, tri_f, hinge_ptr, hinge_idx, hinge_f, f_ext, free, xg, table_z, table_k,
-                        slide_z, slide_k)
+                        slide_z, slide_k, T, p)
             m = mass[i]
             # kick of the drift-kick step: v <- (v + dt f(x) / m) / (1 + gamma dt), f at the drifted x
             vi = (v[i] + dt * fi / m) / (scalar(1.0) + gamma * dt)
@@ -172,7 +179,9 @@ def build_kernels(precision: str = "f64") -> _Kernels:
 
         return gather_forces, step_update
 
-    vertex = {e: vertex_kernels(e) for e in (False, True)}
+    # (experiment, pressure) -> kernels; a pressure is an experiment
+    vertex = {(False, False): vertex_kernels(False), (True, False): vertex_kernels(True),
+              (True, True): vertex_kernels(True, True)}
 
     @kernel
     def drift(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), dt: scalar):
@@ -206,7 +215,7 @@ def build_kernels(precision: str = "f64") -> _Kernels:
     K.scalar, K.np_dtype, K.module = scalar, _PRECISIONS[precision][1], module
     K.vec3, K.mat22, K.mat33 = vec3, mat22, mat33
     K.terms = terms                   # name -> (term kernel module, (forces kernel, energy kernel))
-    K.vertex = vertex                 # experiment? -> (gather_forces, step_update)
+    K.vertex = vertex                 # (experiment?, pressure?) -> (gather_forces, step_update)
     for k in (drift, stats_finalize, mix):
         setattr(K, k.func.__name__, k)
     _KERNELS[precision] = K
@@ -293,7 +302,7 @@ class WarpBackend:
         hinge_f, hinge_e = self.bend_kernels
         gather_args = [self.tri_ptr, self.tri_idx, self.tri_f, self.hinge_ptr, self.hinge_idx, self.hinge_f,
                        self.f_ext, self.free, self.x, float(self.model.table_z), float(self.model.table_k),
-                       float(self.model.slide_z(0.0)), float(self.model.slide_k)]
+                       float(self.model.slide_z(0.0)), float(self.model.slide_k), self.T, float(self.model.pressure)]
         # corner-force launches, parameter "s"
         self._corner_cmds = [record(tri_f, self.m, tri_args + [self.tri_f])]
         self._energy_cmds = [record(tri_e, self.m, tri_args + [self.tri_e])]
@@ -301,8 +310,9 @@ class WarpBackend:
             self._corner_cmds.append(record(hinge_f, self.nh, hinge_args + [self.hinge_f]))
             self._energy_cmds.append(record(hinge_e, self.nh, hinge_args + [self.hinge_e]))
         m = self.model
-        gather_forces, step_update = K.vertex[m.f_ext is not None or m.free is not None or bool(m.table_k)
-                                              or bool(m.slide_k)]
+        pressure = bool(m.pressure)
+        gather_forces, step_update = K.vertex[(m.f_ext is not None or m.free is not None or bool(m.table_k)
+                                               or bool(m.slide_k) or pressure, pressure)]
         self._gather_cmd = record(gather_forces, self.n, gather_args + [self.f_eval])
         self._update_cmd = record(step_update, self.n,
                                   gather_args + [self.mass, 0.0, 0.0, self.x, self.v, self.f, self.partial])

@@ -76,7 +76,7 @@ def test_z_only_pins_let_the_sheet_slide(tmp_path):
 
 
 @pytest.mark.parametrize("change,match", [
-    ({"constraints": [{"clamp": "front"}]}, r"constraints\[0\].clamp = 'front': a side of the rectangle"),
+    ({"constraints": [{"clamp": "front"}]}, r"constraints\[0\].clamp = 'front': boundary, a side of the rectangle"),
     ({"constraints": [{"clamp": "left", "fix": "xy"}]}, r"constraints\[0\].fix = 'xy': allowed: all, z"),
     ({"constraints": [{"clamp": {"box": [[0.6, 0.0], [0.7, 0.1]]}}]}, r"constraints\[0\].clamp: selects no vertex"),
     ({"constraints": [{"fix": "z"}]}, r"constraints\[0\].clamp: missing"),
@@ -313,3 +313,95 @@ def test_the_springs_stress_is_the_membranes_at_small_strain():
     # the mean over the triangles (measured 1e-5 off: the O(eps) term); per triangle the springs' stress
     # scatters 0.42-1.58 times it (a triangle of springs is isotropic only when equilateral)
     assert prin.mean() == pytest.approx(6 * 2.0 * eps, rel=1e-4)
+
+
+# ----------------------------------------------------------------------------------------------
+# a uniform pressure (loads.pressure) and the whole-boundary clamp (clamp: boundary)
+# ----------------------------------------------------------------------------------------------
+def _blister(p=1.0e-8, edge=0.04, **extra):
+    raw = {"name": "blister", "material": {"kind": "passive", "thickness": 0.01},
+           "domain": {"disc": {"radius": 1.0}}, "mesh": {"edge": edge},
+           "patterns": {"P": {"kind": "passive", "buckle": "none"}}, "model": {"stretch": "neo_hookean"},
+           "constraints": [{"clamp": "boundary"}], "loads": {"pressure": p},
+           "output": {"every": 500, "record": False}}
+    raw.update(extra)
+    return raw
+
+
+def test_the_pressure_gradient_and_hessian_agree_with_differences():
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.sim.terms.assembly import HessianPattern
+    from morphsim.solvers.newton import NumpyEnergy
+
+    m = assemble(parse_scene(_blister(p=0.3, edge=0.2))).model
+    rng = np.random.default_rng(4)
+    x = np.c_[m.X, 0.2 * rng.standard_normal(len(m.X))] + 0.05 * rng.standard_normal((len(m.X), 3))
+    g = m.pressure_gradient(x)
+    h = 1e-6
+    for i in rng.choice(len(x), 6, replace=False):
+        for d in range(3):
+            xp, xm = x.copy(), x.copy()
+            xp[i, d] += h
+            xm[i, d] -= h
+            fd = (m.pressure_energy(xp) - m.pressure_energy(xm)) / (2 * h)
+            assert fd == pytest.approx(g[i, d], abs=1e-9 * np.abs(g).max())   # V is cubic: FD error ~h^2
+    # the Hessian blocks, assembled, against differences of the gradient
+    pat = HessianPattern(m)
+    H = np.zeros(len(pat.indices))
+    pat.add_triangle_blocks(H, m.pressure_hessian_blocks(x))
+    Hm = pat.matrix(H).toarray()
+    assert np.allclose(Hm, Hm.T, atol=1e-14)                # -p V is a potential: a symmetric Hessian
+    v = rng.standard_normal(x.shape)
+    fd = (m.pressure_gradient(x + h * v) - m.pressure_gradient(x - h * v)).reshape(-1) / (2 * h)
+    assert np.allclose(Hm @ v.reshape(-1), fd, atol=1e-8 * np.abs(fd).max())
+    # on a closed ring the force is the follower load p/3 sum A n (origin-free); on the rim it is not
+    from morphsim.pipeline.loads import boundary_vertices
+    inner = np.setdiff1d(np.arange(len(x)), boundary_vertices(m.T))
+    assert np.allclose(-g[inner], m.pressure_follower(x)[inner], atol=1e-12 * np.abs(g).max())
+
+
+@pytest.mark.parametrize("backend", ["warp", "taichi"])
+def test_the_kernels_press_as_the_terms(backend):
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.pipeline.run import make_backend
+    from morphsim.solvers.newton import NumpyEnergy
+
+    scene = parse_scene(_blister(p=0.3, edge=0.1))
+    m = assemble(scene).model
+    be, _ = make_backend(m, dict(scene.solver, backend=backend, precision="f64"))
+    rng = np.random.default_rng(5)
+    x = np.c_[m.X, 0.1 * rng.standard_normal(len(m.X))]
+    be.set_state(x, np.zeros_like(x))
+    f = be.forces(1.0)
+    g = NumpyEnergy(m).gradient(x, 1.0)
+    assert np.abs(m.pressure_gradient(x)).max() > 0.1 * np.abs(g).max()   # the pressure is a good part of it
+    # f64 kernels against the NumPy terms and the pressure's gradient (measured ~1e-16 relative)
+    assert np.abs(f + g).max() <= 1e-10 * np.abs(g).max()
+
+
+def test_a_clamped_plate_under_a_small_pressure_is_kirchhoffs(tmp_path):
+    """The clamped circular plate of radius a under a small uniform pressure: w(0) = p a^4 / (64 D),
+    D = mu h^3 / 3 (Kirchhoff, w << h: here w/h = 0.05, the membrane's correction ~ (w/h)^2).  The discrete
+    clamp line lies between the held ring's inner vertices and the rim (a = 0.967 and 1 at edge 0.04):
+    measured 1.14 times Kirchhoff at the ring's radius and 0.996 at the rim's (edges 0.08 / 0.04 / 0.02:
+    0.88 / 1.00 / 1.03 at the rim's, the hinge model 3-7 % soft on relaxed meshes, tools/cantilever.py).
+    Bound: within 10 % of the range the two radii give."""
+    res = run_scene(parse_scene(_blister()), out_dir=str(tmp_path))
+    m, x, s = res.assembly.model, res.x, res.summary
+    assert s["converged"] and s["residual"] <= 1e-8
+    held = m.free[:, 2] == 0
+    r = np.hypot(*m.X.T)
+    a = float(np.mean(r[held & (r < r.max() - 1e-9)]))
+    w0 = float(x[np.argmin(r), 2])
+    kirchhoff = 1.0e-8 / (64 * 0.01 ** 3 / 3)
+    assert 0.9 * kirchhoff * a ** 4 <= w0 <= 1.1 * kirchhoff
+    # the rim carries the pressure on the sheet: p times its area vector, balanced to the residual
+    assert s["pressure"]["force"][2] == pytest.approx(1.0e-8 * np.pi, rel=1e-3)
+    assert s["clamp_reaction"][2] == pytest.approx(-s["pressure"]["force"][2], rel=1e-6)
+
+
+def test_a_pressure_on_a_free_rim_is_warned_of():
+    from morphsim.pipeline.assemble import assemble
+
+    asm = assemble(parse_scene(_blister(constraints=[{"clamp": {"point": [0.0, 0.0]}}])))
+    assert any("loads.pressure:" in w and "free in z" in w for w in asm.warnings)

@@ -274,6 +274,8 @@ def assemble(scene: Scene) -> Assembly:
         model = replace(model, f_ext=f_ext, free=free)
         if scene.contact is not None:
             model = replace(model, **contact_fields(scene, mesh, model, f_ext))
+        if scene.loads is not None and scene.loads.pressure:
+            model = replace(model, pressure=float(scene.loads.pressure))
     timings["model_s"] = time.perf_counter() - t
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
@@ -481,6 +483,16 @@ def assembly_warnings(scene: Scene, model) -> List[str]:
     if scene.model["stretch"] == "springs" and ratio < SPRINGS_MIN_RATIO:
         out.append(f"programmed edges shrink to {ratio:.2f} of their reference length (< {SPRINGS_MIN_RATIO}); "
                    "spring stretching tends to crumple at such contraction, consider model.stretch: neo_hookean")
+    if model.pressure:
+        from morphsim.pipeline.loads import boundary_vertices
+
+        rim = boundary_vertices(np.asarray(model.T))
+        loose = int(np.sum(model.free_dofs()[rim, 2] != 0.0))
+        if loose:
+            out.append(f"loads.pressure: {loose} of the {len(rim)} boundary vertices are free in z; there the load "
+                       "is the enclosed volume's gradient, not the pressure on the sheet (it closes the volume "
+                       "through the origin); hold the rim in z (constraints: [{clamp: boundary, fix: z}] or all) for "
+                       "a blister or a pouch")
     return out
 
 

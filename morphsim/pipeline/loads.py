@@ -16,7 +16,7 @@ import numpy as np
 from morphsim.base.errors import SceneError
 
 __all__ = ["experiment_arrays", "select_vertices", "clamp_reaction", "table_penalty", "table_reaction", "contact_fields",
-           "slide_forces", "SIDE_TOL"]
+           "slide_forces", "boundary_vertices", "SIDE_TOL"]
 
 #: a named side holds its own vertices (within ``SIDE_TOL`` edge lengths of the side) and every vertex of a
 #: triangle that touches them: the triangles along the side are held whole, so the clamp holds the slope
@@ -30,8 +30,9 @@ SIDE_TOL = 1e-6
 
 def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str,
                     T: Optional[np.ndarray] = None) -> np.ndarray:
-    """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes; a side needs the
-    triangles ``T`` (m, 3) for the ring of triangles along it."""
+    """Indices of the vertices (reference positions ``X`` (n, 2)) a selection takes; a side or the boundary
+    needs the triangles ``T`` (m, 3): the boundary's vertices, and the ring of triangles along a side or the
+    boundary (held whole, so a clamp holds the slope)."""
     kind, v = select
     if kind == "point":
         return np.array([int(np.argmin(np.sum((X - np.asarray(v)) ** 2, axis=1)))])
@@ -39,9 +40,13 @@ def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str,
         (x0, y0), (x1, y1) = v
         idx = np.nonzero((X[:, 0] >= x0) & (X[:, 0] <= x1) & (X[:, 1] >= y0) & (X[:, 1] <= y1))[0]
     else:
-        lo, hi = X.min(axis=0), X.max(axis=0)
-        axis, end = {"left": (0, lo), "right": (0, hi), "bottom": (1, lo), "top": (1, hi)}[v]
-        on = np.abs(X[:, axis] - end[axis]) <= SIDE_TOL * edge
+        if v == "boundary":
+            on = np.zeros(len(X), bool)
+            on[boundary_vertices(np.asarray(T))] = True
+        else:
+            lo, hi = X.min(axis=0), X.max(axis=0)
+            axis, end = {"left": (0, lo), "right": (0, hi), "bottom": (1, lo), "top": (1, hi)}[v]
+            on = np.abs(X[:, axis] - end[axis]) <= SIDE_TOL * edge
         if T is not None:
             T = np.asarray(T)
             on = on.copy()
@@ -50,6 +55,13 @@ def select_vertices(select: Tuple, X: np.ndarray, edge: float, path: str,
     if not len(idx):
         raise SceneError(f"{path}: selects no vertex of the mesh")
     return idx
+
+
+def boundary_vertices(T: np.ndarray) -> np.ndarray:
+    """The vertices on edges that only one triangle of ``T`` (m, 3) has."""
+    e = np.sort(np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]]), axis=1)
+    u, c = np.unique(e, axis=0, return_counts=True)
+    return np.unique(u[c == 1])
 
 
 def experiment_arrays(scene, mesh, model) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]:
@@ -86,6 +98,8 @@ def clamp_reaction(model, x: np.ndarray, s: float = 1.0) -> Optional[list]:
     g = gradient(model, x, s) - model.external_forces()
     if model.has_contact:
         g[:, 2] -= model.contact_force_z(x, s)
+    if model.pressure:
+        g -= model.pressure_follower(x)      # a held rim carries the pressure on the sheet, not the volume's gradient
     r = g * (1.0 - model.free)
     return [float(v) for v in r.sum(axis=0)]
 

@@ -324,6 +324,11 @@ def _experiment_summary(summary: dict, model, result, x, s: float):
         summary["table_penetration_max"] = float(np.max(model.table_penetration(x)))
     if model.slide_k:
         summary["slides"] = slide_forces(model, x, s)
+    if model.pressure:
+        # the volume between the sheet and the origin's cones, and the pressure's total force on the sheet
+        # (p times its area vector)
+        summary["pressure"] = {"p": model.pressure, "volume": model.enclosed_volume(x),
+                               "force": [float(v) for v in model.pressure_follower(x).sum(axis=0)]}
 
 
 def _last_step(result) -> Optional[int]:
@@ -411,7 +416,7 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
             summary["series"] = {"pvd": "series.pvd", "frames": len(series.frames)}
         if stages is not None:
             summary["stages"] = stages
-        if model.free is not None or model.f_ext is not None or model.has_contact:
+        if model.free is not None or model.f_ext is not None or model.has_contact or model.pressure:
             _experiment_summary(summary, model, result, x, scene.actuation[-1])
         write_summary(os.path.join(out_dir, "summary.json"), summary)
         if recorder is not None:

@@ -2,12 +2,13 @@
 forces), validated into plain specs.  Which vertices a selection takes is decided on the mesh
 (:mod:`morphsim.pipeline.loads`).
 
-``constraints``: a list of ``{clamp: SELECTION, fix: all | z}``; SELECTION is a side of a rectangle domain
-(``left``, ``right``, ``bottom``, ``top``), ``{point: [x, y]}`` (the nearest vertex) or ``{box: [[x0, y0],
+``constraints``: a list of ``{clamp: SELECTION, fix: all | z}``; SELECTION is ``boundary`` (the whole outer
+boundary of any domain), a side of a rectangle domain (``left``, ``right``, ``bottom``, ``top``), ``{point: [x, y]}`` (the nearest vertex) or ``{box: [[x0, y0],
 [x1, y1]]}`` (every vertex inside).  ``fix: all`` (default) holds the three coordinates, ``z`` only the
 height (the vertex slides in the plane).  ``loads``: ``{gravity: [gx, gy, gz]}`` (an acceleration; each
 vertex carries its lumped mass ``density h area / 3`` per triangle), ``forces: [{point: [x, y], force:
-[fx, fy, fz]}]`` (on the nearest vertex).  ``contact: {table: {z, penetration}}``: a rigid plane the sheet
+[fx, fy, fz]}]`` (on the nearest vertex), ``pressure: p`` (a uniform pressure on the sheet's side the
+reference normal +z points away from: it pushes along +n; :meth:`morphsim.sim.model.Model.pressure_energy`).  ``contact: {table: {z, penetration}}``: a rigid plane the sheet
 rests on, a penalty ``k/3 max(0, z - z_i)^3`` per vertex with ``k`` set so that the total load on one
 vertex would sink it by ``penetration`` times the domain's size (:mod:`morphsim.pipeline.loads`).
 ``contact: {slides: {gap, z, start, penetration}}``: two parallel glass slides, the lower one the plane
@@ -25,14 +26,16 @@ from typing import Optional, Tuple
 from morphsim.base.errors import SceneError
 from morphsim.scene.values import as_mapping, as_number, as_point, check_keys, fail
 
-__all__ = ["ConstraintSpec", "LoadSpec", "TableSpec", "SlidesSpec", "CONTACTS", "parse_constraints", "parse_loads", "parse_contact", "SIDES",
+__all__ = ["ConstraintSpec", "LoadSpec", "TableSpec", "SlidesSpec", "CONTACTS", "BOUNDARY", "parse_constraints", "parse_loads", "parse_contact", "SIDES",
            "FIXES", "PENETRATION"]
 
 #: the table's default maximum penetration, a fraction of the domain's size (issue 19's bar: 1e-6)
 PENETRATION = 1e-6
 
-#: the named sides of a rectangle domain, and what a constraint holds
+#: the named sides of a rectangle domain (and ``boundary``: the whole outer boundary of any domain), and
+#: what a constraint holds
 SIDES = ("left", "right", "bottom", "top")
+BOUNDARY = "boundary"
 FIXES = ("all", "z")
 
 
@@ -46,6 +49,7 @@ class ConstraintSpec:
 class LoadSpec:
     gravity: Optional[Tuple[float, float, float]] = None
     forces: Tuple = ()                 # ((x, y), (fx, fy, fz)), ...
+    pressure: Optional[float] = None   # a uniform pressure on the sheet's +normal side (mu units), or None
 
 
 @dataclass(frozen=True)
@@ -107,8 +111,11 @@ def _vector3(v, path):
 
 def _selection(v, path: str, domain_kind: str) -> Tuple:
     if isinstance(v, str):
+        if v == BOUNDARY:
+            return ("side", v)
         if v not in SIDES:
-            fail(path, v, f"a side of the rectangle ({', '.join(SIDES)}), {{point: [x, y]}} or {{box: [[x0, y0], [x1, y1]]}}")
+            fail(path, v, f"boundary, a side of the rectangle ({', '.join(SIDES)}), {{point: [x, y]}} or "
+                          "{box: [[x0, y0], [x1, y1]]}")
         if domain_kind != "rectangle":
             raise SceneError(f"{path} = {v!r}: a named side needs domain: rectangle (this domain is {domain_kind}); "
                              "give {point: [x, y]} or {box: [[x0, y0], [x1, y1]]}")
@@ -151,12 +158,13 @@ def parse_loads(v) -> Optional[LoadSpec]:
     if v is None:
         return None
     as_mapping(v, "loads")
-    check_keys(v, "loads", ("gravity", "forces"))
+    check_keys(v, "loads", ("gravity", "forces", "pressure"))
     gravity = _vector3(v["gravity"], "loads.gravity") if "gravity" in v else None
+    pressure = as_number(v["pressure"], "loads.pressure") if v.get("pressure") is not None else None
     forces = []
     for i, f in enumerate(v.get("forces") or []):
         path = f"loads.forces[{i}]"
         as_mapping(f, path)
         check_keys(f, path, ("point", "force"), required=("point", "force"))
         forces.append((as_point(f["point"], f"{path}.point"), _vector3(f["force"], f"{path}.force")))
-    return LoadSpec(gravity=gravity, forces=tuple(forces))
+    return LoadSpec(gravity=gravity, forces=tuple(forces), pressure=pressure)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import copy
 from typing import Any, Dict
 
-from morphsim.scene.experiment import FIXES, PENETRATION, SIDES
+from morphsim.scene.experiment import BOUNDARY, FIXES, PENETRATION, SIDES
 from morphsim.scene.parse import (BACKENDS, BUCKLES, DAMPINGS, DEFAULTS, DEVICES, DOMAINS, FAMILIES, FINISHES,
                                   MATERIAL_KEYS, MATERIAL_KINDS, METRICS, PATTERN_KINDS, PRECISIONS, SHEET_KEYS,
                                   STRETCHES, TOP_KEYS)
@@ -321,9 +321,9 @@ SELECTION_KEYS: Dict[str, dict] = {
               "every vertex inside [[x0, y0], [x1, y1]]"),
 }
 CONSTRAINT_KEYS: Dict[str, dict] = {
-    "clamp": {"description": f"which vertices: a side of a rectangle ({', '.join(SIDES)}), {{point: [x, y]}} or "
-                             "{box: [[x0, y0], [x1, y1]]}",
-              "anyOf": [{"enum": list(SIDES)}, _object(SELECTION_KEYS, minProperties=1, maxProperties=1)]},
+    "clamp": {"description": f"which vertices: {BOUNDARY} (the whole outer boundary), a side of a rectangle "
+                             f"({', '.join(SIDES)}), {{point: [x, y]}} or {{box: [[x0, y0], [x1, y1]]}}",
+              "anyOf": [{"enum": [BOUNDARY] + list(SIDES)}, _object(SELECTION_KEYS, minProperties=1, maxProperties=1)]},
     "fix": _enum(FIXES, "what is held: all (three coordinates, the default) or z (the height only)"),
 }
 FORCE_KEYS: Dict[str, dict] = {
@@ -335,6 +335,8 @@ LOAD_KEYS: Dict[str, dict] = {
                   "lumped mass"),
     "forces": _d({"type": "array", "items": _object(FORCE_KEYS, required=("point", "force"))},
                  "point forces [{point: [x, y], force: [fx, fy, fz]}]"),
+    "pressure": _d(NUMBER, "a uniform pressure (units of mu) pushing the sheet along its normal (+z in the "
+                   "reference plane); hold the rim in z for a blister or a pouch"),
 }
 TABLE_KEYS: Dict[str, dict] = {
     "z": _d(NUMBER, "the table's height (scene length; default 0; the sheet stays above it)"),

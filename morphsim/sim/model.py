@@ -84,6 +84,9 @@ class Model:
     f_ext: Optional[np.ndarray] = None
     #: (n, 3) 1.0 for a free degree of freedom, 0.0 for a constrained one (clamps), or None: all free
     free: Optional[np.ndarray] = None
+    #: a uniform pressure (mu units) pushing the sheet along its normal n (anticlockwise triangles: +z in the
+    #: reference plane); potential ``-pressure V``, V the enclosed volume (:meth:`pressure_energy`); 0: none
+    pressure: float = 0.0
 
     #: a rigid table z = table_z below the sheet: penalty ``table_k / 3 max(0, table_z - z)^3`` per vertex
     #: (force ``table_k d^2`` upwards at penetration d); table_k 0: no table.  Two slides are this table (the
@@ -143,6 +146,64 @@ class Model:
         h = self.thickness if self.tri_thickness is None else self.tri_thickness
         mu = self.mu if self.tri_mu is None else self.tri_mu
         return np.broadcast_to(np.asarray(mu * h, dtype=np.float64), (len(self.T),))
+
+    def enclosed_volume(self, x: np.ndarray) -> float:
+        """``V = sum_t x_0 . (x_1 x x_2) / 6``: the signed volume of the cones from the origin to the
+        triangles (positive below a sheet whose normal n points up, away from the origin's side)."""
+        x = np.asarray(x)
+        a, b, c = x[self.T[:, 0]], x[self.T[:, 1]], x[self.T[:, 2]]
+        return float(np.sum(np.einsum("ti,ti->t", a, np.cross(b, c)))) / 6.0
+
+    def pressure_energy(self, x: np.ndarray) -> float:
+        """The pressure's potential ``-p V`` (:meth:`enclosed_volume`).  Its force on a vertex whose triangles
+        close around it is the follower load ``p/3 sum A_t n_t`` whatever the origin; on a boundary vertex it
+        adds ``p/6 x_i x (x_a - x_b)`` (its two boundary neighbours), along z for a boundary in the plane z = 0:
+        a rim held in z (a blister, a pouch) takes it; a free rim does not (``assembly_warnings`` says so)."""
+        return -self.pressure * self.enclosed_volume(x) if self.pressure else 0.0
+
+    def pressure_gradient(self, x: np.ndarray) -> np.ndarray:
+        """(n, 3) ``d(-p V)/dx``: ``-p/6`` times ``x_1 x x_2`` at corner 0 (and cyclically)."""
+        x = np.asarray(x)
+        g = np.zeros((len(self.X), 3))
+        if not self.pressure:
+            return g
+        for k in range(3):
+            c = np.cross(x[self.T[:, (k + 1) % 3]], x[self.T[:, (k + 2) % 3]])
+            for d in range(3):
+                g[:, d] += np.bincount(self.T[:, k], weights=c[:, d], minlength=len(self.X))
+        return -self.pressure / 6.0 * g
+
+    def pressure_follower(self, x: np.ndarray) -> np.ndarray:
+        """(n, 3) the pressure on the sheet itself, ``p/3 sum_t A_t n_t`` per vertex (``A_t n_t`` the triangle's
+        area vector): the force where :meth:`pressure_gradient` is exact (interior vertices), and what a held
+        rim carries (the reaction)."""
+        x = np.asarray(x)
+        an = 0.5 * np.cross(x[self.T[:, 1]] - x[self.T[:, 0]], x[self.T[:, 2]] - x[self.T[:, 0]])
+        f = np.zeros((len(self.X), 3))
+        for d in range(3):
+            f[:, d] = np.bincount(self.T.reshape(-1), weights=np.repeat(an[:, d], 3), minlength=len(self.X))
+        return self.pressure / 3.0 * f
+
+    def pressure_hessian_blocks(self, x: np.ndarray) -> np.ndarray:
+        """(m, 3, 3, 3, 3) ``d^2(-p V) / dx_a[d] dx_b[e]`` per triangle, in (corner a, d, corner b, e) order:
+        ``d/dx_b (x_b' x x_b'')`` is ``-[x_b'']_x`` for ``b = a + 1`` and ``[x_b']_x`` for ``b = a + 2``
+        (``[v]_x w = v x w``), so the block (a, b) is ``-p/6`` times ``-[x_c]_x`` (b = a + 1, c = a + 2) or
+        ``[x_c]_x`` (b = a + 2, c = a + 1); zero on the diagonal."""
+        x = np.asarray(x)
+        m = len(self.T)
+        H = np.zeros((m, 3, 3, 3, 3))
+
+        def skew(v):
+            z = np.zeros(len(v))
+            return np.stack([np.stack([z, -v[:, 2], v[:, 1]], -1), np.stack([v[:, 2], z, -v[:, 0]], -1),
+                             np.stack([-v[:, 1], v[:, 0], z], -1)], -2)
+
+        for a in range(3):
+            b1, b2 = (a + 1) % 3, (a + 2) % 3
+            # d(x_b1 x x_b2)/dx_b1 = -[x_b2]_x ; d(x_b1 x x_b2)/dx_b2 = [x_b1]_x
+            H[:, a, :, b1, :] = -skew(x[self.T[:, b2]])
+            H[:, a, :, b2, :] = skew(x[self.T[:, b1]])
+        return -self.pressure / 6.0 * H
 
     def external_forces(self) -> np.ndarray:
         """(n, 3) the constant external forces (zeros without loads)."""

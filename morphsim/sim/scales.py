@@ -70,12 +70,17 @@ LOAD_SCALE = 1e3
 
 def scales(model: Model) -> dict:
     """Force and energy scales used by the convergence test: ``force = mu h edge`` (the force a unit strain
-    gives an element), or ``LOAD_SCALE`` times the largest external force on a vertex where that is less."""
+    gives an element), or ``LOAD_SCALE`` times the largest external force (or pressure load) on a vertex
+    where that is less."""
     edge = float(np.mean(model.rest0))
     area = float(np.sum(model.area_ref))
     f0 = model.mu * model.thickness * edge
     if model.f_ext is not None and np.any(model.f_ext != 0):
         f0 = min(f0, LOAD_SCALE * float(np.max(np.linalg.norm(model.f_ext, axis=1))))
+    if model.pressure:
+        # the largest pressure load on a vertex, |p| times a third of its triangles' reference area
+        va = np.bincount(model.T.reshape(-1), weights=np.repeat(model.area_ref / 3.0, 3), minlength=len(model.X))
+        f0 = min(f0, LOAD_SCALE * abs(model.pressure) * float(np.max(va)))
     e0 = model.mu * model.thickness * area
     return {"edge": edge, "area": area, "force": f0, "energy": e0}
 

@@ -144,10 +144,13 @@ def force_residual(g: np.ndarray, force_scale: float) -> float:
 
 def load_energy(model, x, s: float = 1.0) -> float:
     """The potential of the constant external forces, ``-sum f_ext . x``, plus the contact planes' penalty
-    (``Model.contact_energy``: the table's and the upper slide's ``k/3 sum d^3``; 0 without loads and contact)."""
+    (``Model.contact_energy``: the table's and the upper slide's ``k/3 sum d^3``) and the pressure's ``-p V``
+    (``Model.pressure_energy``); 0 without loads and contact."""
     e = 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
     if model.has_contact:
         e += model.contact_energy(x, s)
+    if model.pressure:
+        e += model.pressure_energy(x)
     return e
 
 
@@ -169,6 +172,8 @@ class NumpyEnergy:
         if self.model.has_contact:
             g = g.copy()
             g[:, 2] -= self.model.contact_force_z(x, s)
+        if self.model.pressure:
+            g = g + self.model.pressure_gradient(x)
         return g if self.model.free is None else g * self.model.free
 
     def parts(self, x, s):
@@ -252,6 +257,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 H = timed("hessian", pattern.data, x, s, False, compiled)
                 if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
                     H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
+                if model.pressure:                       # -p V: blocks between a triangle's corners
+                    pattern.add_triangle_blocks(H, model.pressure_hessian_blocks(x))
                 if fixed_entries is not None:           # constrained coordinates: identity rows and columns
                     H[fixed_entries] = 0.0
                     H[pattern.diag[fixed]] = 1.0

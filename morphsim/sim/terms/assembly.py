@@ -122,5 +122,13 @@ class HessianPattern:
                 out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
         return out
 
+    def add_triangle_blocks(self, out: np.ndarray, blocks: np.ndarray):
+        """Add per-triangle blocks (m, 3, 3, 3, 3) in (corner a, d, corner b, e) order, on the model's
+        triangles, into the CSR values ``out`` (the stretch term's slots: its elements are the triangles)."""
+        t = next(t for t in self.terms if t.ROLE == "stretch")
+        a = self.offsets[_name(t)]
+        vals = np.asarray(blocks).reshape(-1)
+        out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+
     def matrix(self, data) -> sp.csr_matrix:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n3, self.n3))
