@@ -220,3 +220,40 @@ def test_a_curvature_expression_is_evaluated_on_the_sheet(tmp_path):
     assert np.abs(th_e[right]).mean() > 1.7 * np.abs(th_c[right]).mean()               # 0.5 + 0.5 x ~ 0.95 there
     with pytest.raises(SceneError, match=r"patterns.A.curvature\[0\] = 'z \+ 1'"):
         parse_scene(dict(base, patterns={"A": {"kind": "uniform", "angle": 0.0, "curvature": ["z + 1", 0.0, 0.0]}}))
+
+
+def test_curvature_cells_of_a_data_file_curl_the_strip(tmp_path):
+    """The same strip read from a mesh file whose cells carry the metric (a11, a12, a22) = (1, 0, 1) and the
+    curvature (b11, b12, b22) = (kappa, 0, 0) (morphsim/io/data.py; MorphoShell's per-triangle abar and bbar):
+    the cylinder of radius 1 / kappa, on the side the sign gives (buckle: auto, the data kind's default)."""
+    import meshio
+
+    kappa = -1.0
+    X, T = _strip_mesh(0.04, L=2.0, W=0.4)
+    m = len(T)
+    path = tmp_path / "curl.vtu"
+    meshio.write(str(path), meshio.Mesh(np.c_[X, np.zeros(len(X))], [("triangle", T)], cell_data={
+        "metric": [np.tile([1.0, 0.0, 1.0], (m, 1))], "curvature": [np.tile([kappa, 0.0, 0.0], (m, 1))]}))
+    raw = {"name": "curl_data", "material": {"kind": "passive", "thickness": 0.01},
+           "mesh": {"file": str(path)}, "patterns": {"A": {"kind": "data", "file": str(path)}},
+           "output": {"every": 500, "record": False}}
+    res = run_scene(parse_scene(raw), out_dir=str(tmp_path / "out"))
+    s = res.summary
+    assert s["converged"] and s["strain"]["outside"]["p95"] <= 3e-3
+    R, zc = _fit_circle_xz(res.x)
+    assert abs(R * abs(kappa) - 1.0) <= 0.01                    # the issue's 1 %
+    assert zc < 0                                               # negative curvature bends towards -z
+
+
+def test_partial_curvature_cells_are_named(tmp_path):
+    import meshio
+
+    from morphsim.base.errors import DataError
+    from morphsim.io.data import read_cell_data
+
+    X, T = _strip_mesh(0.2)
+    path = tmp_path / "bad.vtu"
+    meshio.write(str(path), meshio.Mesh(np.c_[X, np.zeros(len(X))], [("triangle", T)], cell_data={
+        "director_angle": [np.zeros(len(T))], "b11": [np.ones(len(T))]}))
+    with pytest.raises(DataError, match=r"cell data b11 without b12, b22; allowed: all three"):
+        read_cell_data(str(path), "mesh.file")

@@ -11,7 +11,10 @@ Cells: triangles (other cell blocks of dimension 0 or 1, e.g. vertices or lines,
   optionally ``lambda_par`` and ``lambda_perp`` per cell (else the region's LCE material gives them);
 * or the programmed metric ``a = U^T U`` in reference coordinates (dimensionless): ``a11``, ``a12``,
   ``a22``, or one three-component array ``metric`` ``(a11, a12, a22)``.  The metric wins when both are
-  present.
+  present;
+* optionally the programmed curvature, the second fundamental form ``bbar`` in reference coordinates
+  (1 / length; positive curves the sheet towards +z, as ``patterns.<P>.curvature``): ``b11``, ``b12``,
+  ``b22``, or one three-component array ``curvature`` ``(b11, b12, b22)`` (MorphoShell's per-triangle bbar).
 
 A point's programmed metric is that of the cell holding it (:func:`morphsim.geometry.locate.locate_triangles`):
 piecewise constant, as in MorphoShell's input files.  On the file's own mesh (``mesh: {file: ...}``) each
@@ -41,7 +44,10 @@ from morphsim.base.errors import DataError
 
 __all__ = ["CellData", "CellPattern", "read_cell_data", "read_mesh", "grid_angle", "CELL_NAMES"]
 
-CELL_NAMES = ("director_angle", "lambda_par", "lambda_perp", "a11", "a12", "a22", "metric")
+CELL_NAMES = ("director_angle", "lambda_par", "lambda_perp", "a11", "a12", "a22", "metric",
+              "b11", "b12", "b22", "curvature")
+#: the three-component cell arrays: (a11, a12, a22) and (b11, b12, b22)
+_TRIPLES = ("metric", "curvature")
 PLANAR_TOL = 1e-9          # |z| / size below which a point lies in the reference plane
 OUTSIDE_TOL = 1e-6         # a point whose barycentric coordinates in the nearest cells are below -this is outside
 
@@ -63,6 +69,17 @@ class CellData:
 
     def has_metric(self) -> bool:
         return "metric" in self.cells or all(k in self.cells for k in ("a11", "a12", "a22"))
+
+    def has_curvature(self) -> bool:
+        return "curvature" in self.cells or all(k in self.cells for k in ("b11", "b12", "b22"))
+
+    def curvature(self, points) -> np.ndarray:
+        """Programmed curvature ``bbar (N, 2, 2)`` (1 / length) at ``points``: the holding cell's."""
+        t = self.cell_of(points)
+        c = self.cells
+        b11, b12, b22 = ((c["curvature"][t, k] for k in range(3)) if "curvature" in c
+                         else (c["b11"][t], c["b12"][t], c["b22"][t]))
+        return np.stack([np.stack([b11, b12], -1), np.stack([b12, b22], -1)], -2)
 
     def cell_of(self, points) -> np.ndarray:
         """The cell holding each point (N,); DataError where a point lies outside the mesh."""
@@ -200,12 +217,13 @@ def read_cell_data(path: str, key: str) -> CellData:
         if name not in m.cell_data:
             continue
         vals = np.concatenate([np.asarray(m.cell_data[name][i], dtype=np.float64) for i in rows])
-        want = (len(T), 3) if name == "metric" else (len(T),)
-        if vals.shape == (len(T), 1) and name != "metric":
+        want = (len(T), 3) if name in _TRIPLES else (len(T),)
+        if vals.shape == (len(T), 1) and name not in _TRIPLES:
             vals = vals[:, 0]
         if vals.shape != want:
+            triple = {"metric": "(a11, a12, a22) triple", "curvature": "(b11, b12, b22) triple"}.get(name, "value")
             raise DataError(f"{key} = {path!r}: cell data {name!r} has shape {vals.shape}; allowed: {want} (one "
-                            f"{'(a11, a12, a22) triple' if name == 'metric' else 'value'} per triangle)")
+                            f"{triple} per triangle)")
         if not np.all(np.isfinite(vals)):
             raise DataError(f"{key} = {path!r}: cell data {name!r} holds NaN or Inf; allowed: finite values")
         cells[name] = vals
@@ -214,6 +232,11 @@ def read_cell_data(path: str, key: str) -> CellData:
         have = ", ".join(sorted(m.cell_data)) or "none"
         raise DataError(f"{key} = {path!r}: no programmed data among its cell data (it has: {have}); allowed: "
                         "director_angle [with lambda_par, lambda_perp], or a11, a12, a22, or metric")
+    partial = [k for k in ("b11", "b12", "b22") if k in cells]
+    if partial and len(partial) < 3 and "curvature" not in cells:
+        raise DataError(f"{key} = {path!r}: cell data {', '.join(partial)} without "
+                        f"{', '.join(k for k in ('b11', 'b12', 'b22') if k not in cells)}; allowed: all three of "
+                        "b11, b12, b22, or one curvature array")
     for name in ("lambda_par", "lambda_perp"):
         if name in cells and np.any(cells[name] <= 0):
             raise DataError(f"{key} = {path!r}: cell data {name!r} must be > 0 (min {cells[name].min():.4g})")

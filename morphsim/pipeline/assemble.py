@@ -260,7 +260,7 @@ def assemble(scene: Scene) -> Assembly:
                         density=scene.material.density, stretch=stretch,
                         thickness_ratio=gel_thickness_ratio(mesh, [materials[n] for n in names]),
                         regions=region_properties(scene, mesh, names))
-    bbar = programmed_curvature(scene, mesh, names, programmed.abar,
+    bbar = programmed_curvature(scene, mesh, names, programmed.abar, patterns,
                                 {n: (patterns[n], b, materials[n]) for n, b in bottoms.items()})
     if bbar is not None:
         from morphsim.sim.rest_angles import rest_angles
@@ -291,7 +291,8 @@ def _metric_mode(scene: Scene) -> str:
     return "cells" if scene.mesh_file is not None and mode == "edge" else mode
 
 
-def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, bilayers=None) -> Optional[np.ndarray]:
+def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, patterns=None,
+                         bilayers=None) -> Optional[np.ndarray]:
     """The programmed second fundamental form per triangle, ``(m, 2, 2)`` in 1 / length (reference
     coordinates), from each region's ``patterns.<P>.curvature`` (``K``: ``K abar`` with ``abar`` the
     triangle's programmed metric; a tensor: itself; none: 0) or its bilayer (``bilayers``: name -> (top
@@ -301,13 +302,19 @@ def programmed_curvature(scene: Scene, mesh, names, abar: np.ndarray, bilayers=N
 
     bilayers = bilayers or {}
     specs = [scene.patterns[n].curvature for n in names]
-    if all(c is None for c in specs) and not bilayers:
+    # a data pattern whose file carries curvature cells (b11, b12, b22): each triangle takes its cell's
+    data = {n: patterns[n].data for n in names if patterns is not None and hasattr(patterns[n], "data")
+            and patterns[n].data.has_curvature()}
+    if all(c is None for c in specs) and not bilayers and not data:
         return None
     region = np.asarray(mesh.region)
     bbar = np.zeros((len(region), 2, 2))
     cents = np.asarray(mesh.V)[np.asarray(mesh.T)].mean(axis=1)
     for r, c in enumerate(specs):
         sel = region == r
+        if names[r] in data and np.any(sel):
+            bbar[sel] = data[names[r]].curvature(cents[sel])
+            continue
         if names[r] in bilayers and np.any(sel):
             top, bot, mat = bilayers[names[r]]
             a_t, a_b = metric(top, mat, cents[sel]), metric(bot, mat, cents[sel])
