@@ -197,3 +197,91 @@ def test_adjoint_gradient_against_central_differences(kind):
     for d, eps in ((v, 3e-5 if kind == "gel" else 1e-4), (e1, 3e-4 if kind == "gel" else 1e-4)):
         fd = (8 * (loss(p + eps * d) - loss(p - eps * d)) - (loss(p + 2 * eps * d) - loss(p - 2 * eps * d))) / (12 * eps)
         assert abs(g @ d - fd) <= 1e-5 * abs(fd)
+
+
+# ----------------------------------------------------------------------------------------------
+# the pipeline and the command line
+# ----------------------------------------------------------------------------------------------
+SADDLE = ("design: surface\nname: small_saddle\nmaterial: {kind: gel, thickness: 0.01}\n"
+          "target: {height: '0.2*(x**2 - y**2)', domain: {disc: {radius: 1.0}}}\nmesh: {edge: 0.15}\n"
+          "refine: {max_iter: 12}\n")
+
+
+def _write(tmp_path, text, name="d.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+def test_design_cli_gel_saddle_writes_pattern_scene_and_refines(tmp_path, capsys):
+    """A coarse gel saddle (edge 0.15, 350 triangles): exit 0; the pattern file and the scene reading it, the
+    refined ones, distance.vtu, design.png, design.json written; the pipeline's model is the adjoint's
+    model (rest lengths and hinge weights to round-off); refinement lowers the tracked branch's distance
+    (measured: point rms 4.3e-2 -> 6.4e-3 in 12 evaluations)."""
+    import json
+
+    import meshio
+
+    from morphsim.cli import main
+    from morphsim.design import adjoint as ad
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.scene.parse import load_scene
+
+    out = tmp_path / "o"
+    assert main(["design", _write(tmp_path, SADDLE), "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "refined (" in text and "time per phase" in text
+    rep = json.loads((out / "design.json").read_text())
+    for f in ("pattern.vtu", "small_saddle.yaml", "refined/pattern.vtu", "refined/small_saddle_refined.yaml",
+              "distance.vtu", "design.png", "target.vtu", "final.vtu"):
+        assert (out / f).exists(), f
+    d0, d1 = rep["distance_direct"]["tracked"], rep["distance_refined"]["tracked"]
+    assert d1["point_rms"] < 0.5 * d0["point_rms"]
+    m = meshio.read(str(out / "refined" / "pattern.vtu"))
+    asm = assemble(load_scene(str(out / "refined" / "small_saddle_refined.yaml")))
+    prog = ad.GelProgramme(asm.model.X, asm.model.T.astype(np.int64))
+    mine = ad.model_of(prog, np.log(m.cell_data["swelling"][0]), 0.01, np.ones(len(asm.model.T)))
+    assert np.allclose(mine.rest1, asm.model.rest1, rtol=1e-12)
+    assert np.allclose(mine.hinge_w1, asm.model.hinge_w1, rtol=1e-12)
+
+
+@pytest.mark.parametrize("text, match", [
+    (SADDLE.replace("thickness: 0.01}", "thickness: 0.01, range: [0.99, 1.01]}"),
+     r"material.range = \[0.99, 1.01\]: the conformal swelling of the target spans 0.9.* \(at \(.*\)\) to .* a ratio "
+     r"1.0\d+ beyond hi / lo = 1.02 by .* %"),
+    (SADDLE.replace("kind: gel,", "kind: lce, lambda_par: 0.97,").replace("0.2*(x**2 - y**2)", "0.6*(x**2 - y**2)"),
+     r"target: not reachable with lambda_par 0.97, lambda_perp 1.015: the nearest flat sheet needs stretches from "
+     r".* beyond \[0.97, 1.015\] at \(.*\) \(\d+ of \d+ triangles"),
+    (SADDLE.replace("{height: '0.2*(x**2 - y**2)', domain: {disc: {radius: 1.0}}}", "{mesh: nothere.stl}"),
+     r"target.mesh = 'nothere.stl': file not found"),
+    (SADDLE.replace("kind: gel,", "kind: lce,"), r"material.lambda_par = None: allowed a number > 0"),
+    (SADDLE.replace("'0.2*(x**2 - y**2)'", "'0.2*q'"), r"target.height = '0.2\*q': unknown name 'q'"),
+    (SADDLE + "colour: red\n", r"colour: unknown key; allowed keys: design, name"),
+])
+def test_surface_design_bad_or_unreachable_input_exits_2(tmp_path, capsys, text, match):
+    import re
+
+    from morphsim.cli import main
+
+    assert main(["design", _write(tmp_path, text), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert re.search(match, err), err
+    assert "Traceback" not in err
+
+
+def test_sculpted_stl_target_reads_as_a_disc():
+    """scenes/design/sculpted.stl (tools/make_sculpted_target.py): a facet soup that merges into a disc."""
+    import os
+
+    from morphsim.design.surface_design import parse_target
+
+    t = parse_target({"mesh": "sculpted.stl"}, base_dir=os.path.join(os.path.dirname(__file__), "..", "scenes",
+                                                                     "design"))
+    assert len(t.F) == 2400 and len(t.V) - len(np.unique(np.sort(np.concatenate(
+        [t.F[:, [0, 1]], t.F[:, [1, 2]], t.F[:, [2, 0]]]), axis=1), axis=0)) + len(t.F) == 1
+
+
+def test_facade_exports_surface():
+    import morphsim.design as d
+
+    assert callable(d.surface) and d.surface.__module__ == "morphsim.design.surface_design"

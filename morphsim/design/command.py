@@ -185,6 +185,9 @@ def run_design(path: str, out_dir: Optional[str] = None, edge: Optional[float] =
     from morphsim.pipeline.run import run_scene
     from morphsim.scene.parse import load_scene
 
+    any_surface = _any_surface(path, out_dir, edge, log, picture)   # design: surface of a mesh or height target
+    if any_surface is not None:
+        return any_surface
     kind, scene_raw, crease_d, raw = load_design(path)
     name = scene_raw["name"]
     out_dir = out_dir or os.path.join("out", name)
@@ -219,6 +222,26 @@ def run_design(path: str, out_dir: Optional[str] = None, edge: Optional[float] =
 
     write_json(os.path.join(out_dir, "design.json"), report_json(report))
     return report
+
+
+def _any_surface(path, out_dir, edge, log, picture):
+    """The report of a ``design: surface`` file with a ``{mesh: FILE}`` or ``{height: EXPR}`` target
+    (:func:`morphsim.design.surface_design.run_file`, issue 20), or None for any other file."""
+    from morphsim.base.errors import DesignError, SceneError
+    from morphsim.base.files import read_yaml
+    from morphsim.design.surface_design import is_surface_file, run_file
+
+    raw = read_yaml(path, "design file", SceneError)
+    if not is_surface_file(raw):
+        return None
+    try:
+        des = run_file(path, out_dir, edge, log, picture, raw)
+    except DesignError as exc:
+        raise SceneError(str(exc)) from None
+    rep = des.report()
+    runs = [r.summary for r in des.results.values()]
+    rep.update(kind="any_surface", file=path, converged=all(r["converged"] for r in runs))
+    return rep
 
 
 def report_json(report):
@@ -343,7 +366,26 @@ def add_arguments(p):
     p.add_argument("--no-picture", action="store_true", help="do not draw design.png")
 
 
+def _print_any_surface(r):
+    def line(label, d):
+        print(f"  {label}: distance to the target surface max {d['surface_max']:.3e} ({100 * d['surface_max_fraction']:.3f} % "
+              f"of the diameter {d['diameter']:.4g}), rms {d['surface_rms']:.3e} ({100 * d['surface_rms_fraction']:.3f} %); "
+              f"point-to-point max {d['point_max']:.3e}, rms {d['point_rms']:.3e}")
+
+    print(f"{r['name']}: {r['material']['kind']} pattern for {r['target']} ({r['triangles']} triangles): "
+          f"{'converged' if r['converged'] else 'NOT converged'}")
+    print(f"  direct method: {', '.join(f'{k} {v:.4g}' if isinstance(v, float) else f'{k} {v}' for k, v in r['direct'].items())}")
+    for b, d in r["distance_direct"].items():
+        line(f"direct, from {b}", d)
+    for b, d in r.get("distance_refined", {}).items():
+        line(f"refined ({r['refinement_evaluations']} adjoint evaluations), from {b}", d)
+    print("  time per phase: " + ", ".join(f"{k} {v:.2f} s" for k, v in r["timings_s"].items()))
+    print(f"  outputs: {', '.join(str(v) for v in r['files'].values())}")
+
+
 def _print_report(r):
+    if r.get("kind") == "any_surface":
+        return _print_any_surface(r)
     print(f"{r['name']}: {'converged' if r['converged'] else 'NOT converged'} in {r['wall_s']:.1f} s, "
           f"{r['triangles']} triangles (edge {r['edge']:g}, h {r['thickness']:g}); strain p95 outside the blunted "
           f"zones {r['strain_p95_outside']:.2e}")

@@ -28,13 +28,15 @@ Lengths in the target's unit, angles in radians.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
 RAMP = (0.1, 0.2, 0.4, 0.7, 1.0)   # anisotropy continuation (fit_lce)
 ANDERSON = 5                        # Anderson acceleration window (fit_lce)
+SMOOTH_BETA = 1e-4                  # director smoothness weight of smooth_fit
 
-__all__ = ["LCEFit", "fit_lce", "lce_metric", "gradient_operator", "nearest_stretch"]
+__all__ = ["LCEFit", "fit_lce", "smooth_fit", "metric_mismatch", "lce_metric", "gradient_operator", "nearest_stretch"]
 
 
 @dataclass(eq=False)
@@ -174,3 +176,71 @@ def fit_lce(target, lambda_par: float, lambda_perp: float, X0: np.ndarray, max_i
     sig = 1.0 / np.linalg.svd(K, compute_uv=False)[:, ::-1]
     return LCEFit(X=X, angle=angle, error=err, sigma=sig, energy=hist, iterations=it, lambda_par=lambda_par,
                   lambda_perp=lambda_perp)
+
+
+def metric_mismatch(X: np.ndarray, angle: np.ndarray, Gram: np.ndarray, A: np.ndarray, F: np.ndarray, lp: float,
+                    lq: float, beta: float = 0.0, pairs: Optional[np.ndarray] = None):
+    """``(Phi, dPhi/dX (n, 2), dPhi/dangle (m,))`` of ``Phi = sum_t A_t |a_t(X) - b_t|_F^2 / sum A + beta sum_pairs
+    (1 - cos 2 (angle_a - angle_b)) / 2`` with ``a = M^T Gram M``, ``M = D^-1`` (the target's metric on the
+    flat sheet, ``Gram``: the target edges' Gram matrices) and ``b = lce_metric(angle)``.  With
+    ``dM = -M dD M``: ``dPhi_t / dD = -4 A_t a (a - b) M^T`` (``a``, ``a - b`` symmetric)."""
+    D = np.stack([X[F[:, 1]] - X[F[:, 0]], X[F[:, 2]] - X[F[:, 0]]], -1)
+    M = np.linalg.inv(D)
+    a = np.einsum("mki,mkl,mlj->mij", M, Gram, M)
+    b = lce_metric(angle, lp, lq)
+    r = a - b
+    W = A / A.sum()
+    phi = float(np.sum(W * np.sum(r * r, axis=(1, 2))))
+    gD = -4.0 * W[:, None, None] * np.einsum("mij,mjk,mlk->mil", a, r, M)
+    gX = np.zeros_like(X)
+    for k in range(2):
+        np.add.at(gX, F[:, k + 1], gD[:, :, k])
+        np.add.at(gX, F[:, 0], -gD[:, :, k])
+    d = lp ** 2 - lq ** 2
+    s2, c2 = np.sin(2 * angle), np.cos(2 * angle)
+    db = d * np.stack([np.stack([-s2, c2], -1), np.stack([c2, s2], -1)], -2)
+    ga = -2.0 * W * np.sum(r * db, axis=(1, 2))
+    if beta and pairs is not None:
+        dd = angle[pairs[:, 0]] - angle[pairs[:, 1]]
+        phi += beta * float(np.sum(0.5 * (1 - np.cos(2 * dd))))
+        np.add.at(ga, pairs[:, 0], beta * np.sin(2 * dd))
+        np.add.at(ga, pairs[:, 1], -beta * np.sin(2 * dd))
+    return phi, gX, ga
+
+
+def smooth_fit(target, fit: LCEFit, beta: float = SMOOTH_BETA, max_iter: int = 3000) -> LCEFit:
+    """The fit made smooth: L-BFGS over the flat sheet and the director angles of :func:`metric_mismatch`
+    from ``fit`` (the local/global step's director may alternate from triangle to triangle, a laminate that
+    averages to the target's metric but that bending does not follow)."""
+    from scipy.optimize import minimize
+
+    from morphsim.theory.conformal import pullback_metric
+
+    V, F = target.V, target.F
+    e = np.stack([V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]], -1)
+    Gram = np.einsum("mki,mkj->mij", e, e)
+    A = target.areas
+    a_ = F.reshape(-1)
+    b_ = np.roll(F, -1, axis=1).reshape(-1)
+    n = len(V)
+    key = np.minimum(a_, b_).astype(np.int64) * n + np.maximum(a_, b_)
+    order = np.argsort(key, kind="stable")
+    same = np.nonzero(key[order][1:] == key[order][:-1])[0]
+    pairs = np.stack([order[same] // 3, order[same + 1] // 3], 1)
+    nx = 2 * n
+    lp, lq = fit.lambda_par, fit.lambda_perp
+
+    def fun(z):
+        phi, gX, ga = metric_mismatch(z[:nx].reshape(-1, 2), z[nx:], Gram, A, F, lp, lq, beta, pairs)
+        return phi, np.concatenate([gX.reshape(-1), ga])
+
+    z0 = np.concatenate([fit.X.reshape(-1), fit.angle])
+    res = minimize(fun, z0, jac=True, method="L-BFGS-B", options={"maxiter": max_iter, "maxcor": 20})
+    X, angle = res.x[:nx].reshape(-1, 2), res.x[nx:]
+    angle = np.angle(np.exp(2j * angle)) / 2
+    a = pullback_metric(X, V, F)
+    ap = lce_metric(angle, lp, lq)
+    err = np.linalg.norm((a - ap).reshape(len(F), -1), axis=1) / np.linalg.norm(ap.reshape(len(F), -1), axis=1)
+    K_sig = np.linalg.svd(a, compute_uv=False) ** 0.5
+    return LCEFit(X=X, angle=angle, error=err, sigma=K_sig, energy=fit.energy + [float(res.fun)],
+                  iterations=fit.iterations + int(res.nit), lambda_par=lp, lambda_perp=lq)
