@@ -76,8 +76,8 @@ def test_flattening_closes_with_the_turning_angles_of_gauss_bonnet():
 def test_gel_cap_matches_the_stereographic_design():
     """The designed gel swelling of a sphere cap (R 1.5 on a disc of radius 0.8) against the existing
     stereographic design lam(r) = lam0 / (1 + (lam0 r / 2R)^2) (morphsim.design.revolution with a Gel),
-    the scale fitted: within 1e-3 (the issue's bound; measured 5.5e-4 at edge 0.02; LSCM, pinned at two
-    boundary points, 2.7e-3)."""
+    the scale fitted: within 1e-3 (the issue's bound; measured 5.0e-4 at edge 0.02; LSCM, pinned at two
+    boundary points, 2.1e-3: tools/design_surface.py cap)."""
     from scipy.optimize import minimize_scalar
 
     from morphsim.design import revolution
@@ -129,6 +129,34 @@ def test_lce_fit_reports_the_residual_of_a_saddle():
     assert np.allclose(err, fit.error)
     assert fit.energy[-1] < fit.energy[0]
     assert 0.0 < np.sqrt(np.mean(fit.error ** 2)) < 0.05
+
+
+def test_smooth_fit_gradient_and_improvement():
+    """metric_mismatch's gradient (dPhi/dD = -4 A a (a - b) M^T, d b / d angle) against central differences
+    (measured 4.8e-7 relative), and the smoothed fit lowers its objective and the director's roughness
+    (measured on the saddle at edge 0.1, 300 iterations: roughness 94 -> 59, metric error rms 2.7 % -> 3.4 %:
+    the smoothness weight trades metric for smoothness here)."""
+    lp, lq = 0.85, 0.85 ** -0.5
+    t = height_target(lambda x, y: 0.2 * (x * x - y * y), Disc(1.0, (0.0, 0.0)), 0.1, "saddle")
+    fit = lf.fit_lce(t, lp, lq, cf.flatten(t).X * np.sqrt(1 / (lp * lq)), max_iter=100)
+    V, F = t.V, t.F
+    e = np.stack([V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]], -1)
+    G = np.einsum("mki,mkj->mij", e, e)
+    rng = np.random.default_rng(0)
+    dX, da = rng.standard_normal(fit.X.shape), rng.standard_normal(len(F))
+    _, gX, ga = lf.metric_mismatch(fit.X, fit.angle, G, t.areas, F, lp, lq)
+    eps = 1e-6
+    fd = (lf.metric_mismatch(fit.X + eps * dX, fit.angle + eps * da, G, t.areas, F, lp, lq)[0]
+          - lf.metric_mismatch(fit.X - eps * dX, fit.angle - eps * da, G, t.areas, F, lp, lq)[0]) / (2 * eps)
+    assert abs(np.sum(gX * dX) + ga @ da - fd) <= 1e-5 * abs(fd)
+    from morphsim.design.adjoint import cell_pairs
+
+    pairs = cell_pairs(F)
+    sf = lf.smooth_fit(t, fit, max_iter=300)
+    phi = [lf.metric_mismatch(f.X, f.angle, G, t.areas, F, lp, lq, lf.SMOOTH_BETA, pairs)[0] for f in (fit, sf)]
+    assert phi[1] < phi[0]
+    rough = [np.sum(1 - np.cos(2 * (f.angle[pairs[:, 0]] - f.angle[pairs[:, 1]]))) for f in (fit, sf)]
+    assert rough[1] < 0.75 * rough[0]
 
 
 # ----------------------------------------------------------------------------------------------

@@ -34,7 +34,7 @@ from typing import Optional
 
 import numpy as np
 
-__all__ = ["mixed_rest", "hinge_weight_pullback", "solve_adjoint", "alignment_loss", "GelProgramme",
+__all__ = ["mixed_rest", "hinge_weight_pullback", "cell_pairs", "solve_adjoint", "alignment_loss", "GelProgramme",
            "LCEProgramme", "model_of", "loss_and_gradient"]
 
 
@@ -145,7 +145,7 @@ def alignment_loss(x: np.ndarray, Y: np.ndarray, scale: float):
     return float(np.sum(r * r) / (n * scale ** 2)), 2.0 * (r @ R) / (n * scale ** 2), xa
 
 
-def _cell_pairs(T):
+def cell_pairs(T):
     """(P, 2) the pairs of triangles sharing an edge."""
     a = T.reshape(-1)
     b = np.roll(T, -1, axis=1).reshape(-1)
@@ -168,7 +168,7 @@ class GelProgramme:
 
     def __post_init__(self):
         self.rest0 = np.linalg.norm(self.X[np.roll(self.T, -1, axis=1)] - self.X[self.T], axis=-1)
-        self.pairs = _cell_pairs(self.T)
+        self.pairs = cell_pairs(self.T)
 
     def rest(self, p):
         return np.exp(p)[:, None] * self.rest0
@@ -199,7 +199,7 @@ class LCEProgramme:
 
     def __post_init__(self):
         self.e = self.X[np.roll(self.T, -1, axis=1)] - self.X[self.T]
-        self.pairs = _cell_pairs(self.T)
+        self.pairs = cell_pairs(self.T)
 
     def _q(self, p, deriv=False):
         from morphsim.theory.lce_fit import lce_metric

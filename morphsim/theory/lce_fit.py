@@ -235,7 +235,8 @@ def smooth_fit(target, fit: LCEFit, beta: float = SMOOTH_BETA, max_iter: int = 3
         return phi, np.concatenate([gX.reshape(-1), ga])
 
     z0 = np.concatenate([fit.X.reshape(-1), fit.angle])
-    res = minimize(fun, z0, jac=True, method="L-BFGS-B", options={"maxiter": max_iter, "maxcor": 20})
+    res = minimize(fun, z0, jac=True, method="L-BFGS-B",
+                   options={"maxiter": max_iter, "maxcor": 20, "ftol": 1e-15, "gtol": 1e-12})   # Phi ~ 1e-4: no absolute stop
     X, angle = res.x[:nx].reshape(-1, 2), res.x[nx:]
     angle = np.angle(np.exp(2j * angle)) / 2
     a = pullback_metric(X, V, F)
