@@ -35,6 +35,7 @@ class Assembly:
     warnings: List[str] = field(default_factory=list)   # set-up advice (logged and in summary.json)
     materials: Dict[str, object] = field(default_factory=dict)   # pattern name -> its region's material
     stretch_note: Optional[str] = None    # what model.stretch: auto chose and why (None: the scene named it)
+    fit_note: str = ""                    # what mesh.fit did ("" where the mesh is as meshed)
 
     def material_of(self, name: str):
         """The material of pattern ``name``'s region (its own, or the sheet's)."""
@@ -243,13 +244,14 @@ def assemble(scene: Scene) -> Assembly:
         mesh = mesh_from_triangles(data.V, data.T)
     else:
         mesh = _mesh_with_region_seeds(scene, domain, curves, centers, names, warnings)
-    timings["mesh_s"] = time.perf_counter() - t
-
-    t = time.perf_counter()
     bottoms = {n: make_pattern(spec.bottom, materials[n]) for n, spec in scene.patterns.items() if spec.bottom}
     region_metric = [(lambda p, pat=patterns[n], mat=materials[n]: metric(pat, mat, p)) if n not in bottoms else
                      (lambda p, pat=patterns[n], bot=bottoms[n], mat=materials[n]:
                       bilayer_forms(metric(pat, mat, p), metric(bot, mat, p), 1.0)[0]) for n in names]
+    mesh, fit_note = fit_mesh(mesh, region_metric, scene.mesh_fit)
+    timings["mesh_s"] = time.perf_counter() - t
+
+    t = time.perf_counter()
     programmed = programmed_lengths(mesh, region_metric,
                                     mode=_metric_mode(scene),
                                     n_gauss=scene.model["gauss_points"])
@@ -280,7 +282,8 @@ def assemble(scene: Scene) -> Assembly:
 
     return Assembly(warnings=warnings + assembly_warnings(scene, model), scene=scene, domain=domain, material=material,
                     patterns=patterns, names=names, interfaces=interfaces, mesh=mesh, programmed=programmed,
-                    model=model, centers=centers, timings=timings, materials=materials, stretch_note=stretch_note)
+                    model=model, centers=centers, timings=timings, materials=materials, stretch_note=stretch_note,
+                    fit_note=fit_note)
 
 
 def _metric_mode(scene: Scene) -> str:
@@ -340,6 +343,36 @@ def _curvature_values(v, points, center, path) -> np.ndarray:
 
         return field_function(v, path, center)(points)
     return np.full(len(points), float(v))
+
+
+#: mesh.fit auto flips the mesh's edges where the programmed metric makes triangles this many times thinner
+#: (longest edge / height) than the flat mesh's thinnest: measured on tools/extreme.py's ellipse (edge
+#: 0.04), lambda_par 0.3 made 1350 (of 3.3 flat; the stable step 6e-7, a ramp of 4.2e7 steps) and 0.45 made
+#: 18; every shipped scene stays below 1.2 (the mildest contraction, lambda_par 0.9, 3.7 of 3.3)
+FIT_ASPECT_RATIO = 3.0
+
+
+def fit_mesh(mesh, region_metric, fit: str):
+    """``(mesh, note)``: ``mesh``, or for ``mesh.fit: programmed`` (and ``auto`` where the programmed metric
+    makes its triangles more than :data:`FIT_ASPECT_RATIO` times thinner than the flat ones) the mesh with its
+    edges flipped to the programmed metric (:func:`morphsim.geometry.metric_flips.flip_to_metric`);
+    ``note`` says what was done (empty where nothing)."""
+    if fit == "reference":
+        return mesh, ""
+    from morphsim.geometry.metric_flips import flip_to_metric, programmed_aspects
+
+    flat = [lambda p: np.broadcast_to(np.eye(2), (len(p), 2, 2))] * len(region_metric)
+    a_prog = programmed_aspects(mesh.V, mesh.T, mesh.region, region_metric)
+    a_flat = float(np.max(programmed_aspects(mesh.V, mesh.T, mesh.region, flat)))
+    worst = float(np.max(a_prog[np.isfinite(a_prog)], initial=0.0))
+    if fit == "auto" and not worst > FIT_ASPECT_RATIO * a_flat:
+        return mesh, ""
+    fitted, flips = flip_to_metric(mesh, region_metric)
+    b = programmed_aspects(fitted.V, fitted.T, fitted.region, region_metric)
+    return fitted, (f"mesh.fit: {flips} edges flipped to the programmed metric (thinnest programmed triangle "
+                    f"{worst:.3g} -> {float(np.max(b[np.isfinite(b)], initial=0.0)):.3g}, edge / height; flat mesh "
+                    f"{a_flat:.3g} -> {float(np.max(programmed_aspects(fitted.V, fitted.T, fitted.region, flat))):.3g})")
+
 
 
 #: the sheet properties a pattern's own material may set for its region

@@ -360,6 +360,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         f"model {asm.timings['model_s']:.2f} s)")
     if asm.stretch_note:
         log(asm.stretch_note)
+    if asm.fit_note:
+        log(asm.fit_note)
     for w in asm.warnings:
         log(f"warning: {w}")
 

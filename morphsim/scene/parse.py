@@ -28,7 +28,7 @@ from morphsim.scene.values import as_bool, as_choice, fail, check_keys, as_mappi
 
 __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "MATERIAL_KINDS", "FAMILIES",
            "DOMAINS", "BACKENDS", "DEVICES", "PRECISIONS", "DAMPINGS", "FINISHES", "METRICS", "STRETCHES",
-           "STRETCH_AUTO", "BUCKLES", "TOP_KEYS", "SHEET_KEYS", "MATERIAL_KEYS"]
+           "STRETCH_AUTO", "BUCKLES", "TOP_KEYS", "SHEET_KEYS", "MATERIAL_KEYS", "MESH_FITS"]
 
 
 
@@ -38,7 +38,9 @@ __all__ = ["Scene", "load_scene", "parse_scene", "DEFAULTS", "PATTERN_KINDS", "M
 # ----------------------------------------------------------------------------------------------
 DEFAULTS: Dict[str, Dict[str, Any]] = {
     "material": {"lambda_perp": None, "mu": 1.0, "density": 1.0},
-    "mesh": {"min_angle": 30.0},
+    # fit auto: the mesh's edges flipped to the programmed metric where it makes slivers
+    # (morphsim.pipeline.assemble.fit_mesh, morphsim.geometry.metric_flips)
+    "mesh": {"min_angle": 30.0, "fit": "auto"},
     # stretch auto: springs, or neo_hookean under strong programmed contraction (morphsim.pipeline.assemble.choose_stretch)
     "model": {"metric": "edge", "stretch": "auto", "gauss_points": 3},
     "solver": {
@@ -85,6 +87,8 @@ PRECISIONS = ("f64", "f32")
 DAMPINGS = ("fire", "viscous", "kinetic")
 FINISHES = ("newton", "dynamic")
 METRICS = ("edge", "centroid")
+#: ``mesh.fit``: auto (flip where the programmed metric makes slivers), programmed (always), reference (never)
+MESH_FITS = ("auto", "programmed", "reference")
 
 _TOP_KEYS = ("name", "description", "material", "domain", "mesh", "model", "patterns", "interfaces",
              "regions", "actuation", "constraints", "loads", "contact", "solver", "output")
@@ -170,6 +174,7 @@ class Scene:
     constraints: Tuple = ()                 # ConstraintSpec, ... (morphsim.scene.experiment)
     loads: Optional[Any] = None             # LoadSpec or None
     contact: Optional[Any] = None           # TableSpec, SlidesSpec or None (morphsim.scene.experiment)
+    mesh_fit: str = "auto"                  # mesh.fit (MESH_FITS): edges flipped to the programmed metric?
 
     def with_overrides(self, changes: Optional[Dict[str, Any]] = None, solver: Optional[dict] = None,
                        output: Optional[dict] = None) -> "Scene":
@@ -337,7 +342,7 @@ def _parse_domain(raw) -> tuple:
 def _parse_mesh(raw, size: float) -> tuple:
     """``(edge, min_angle)``."""
     mesh = as_mapping(raw["mesh"], "mesh")
-    check_keys(mesh, "mesh", ("edge", "min_angle"), required=("edge",))
+    check_keys(mesh, "mesh", ("edge", "min_angle", "fit"), required=("edge",))
     edge = as_number(mesh["edge"], "mesh.edge", lo=0, lo_open=True)
     if edge > size / 4:
         fail("mesh.edge", mesh["edge"], f"must be well below the domain size ({size:.3g}): at most {size / 4:.3g}")
@@ -595,7 +600,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         fail("name", name, "expected a non-empty name without spaces or slashes")
     base_dir = os.path.dirname(os.path.abspath(path)) if path else os.getcwd()
     material = _parse_material(raw["material"])
-    mesh_file = None
+    mesh_file, mesh_fit = None, "reference"        # a file's mesh carries its data cell by cell: never flipped
     if isinstance(raw["mesh"], dict) and "file" in raw["mesh"]:
         mesh_file, domain, edge, min_angle = _parse_mesh_file(raw, base_dir)
         dom = make_domain(domain)
@@ -605,6 +610,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
         domain = _parse_domain(raw)
         dom = make_domain(domain)
         edge, min_angle = _parse_mesh(raw, dom.bbox_diag())
+        mesh_fit = as_choice(raw["mesh"].get("fit", DEFAULTS["mesh"]["fit"]), "mesh.fit", MESH_FITS)
     patterns = _parse_patterns(raw, material, mesh_file, base_dir)
     if mesh_file is not None and len(patterns) > 1:
         fail("patterns", list(patterns), "a sheet from mesh.file holds one pattern (its cells carry the data); "
@@ -654,7 +660,7 @@ def parse_scene(raw: Any, path: Optional[str] = None) -> Scene:
                  patterns=patterns, interfaces=interfaces, regions=regions, model=model,
                  solver=solver, output=output, description=desc, path=path, raw=copy.deepcopy(raw),
                  actuation=actuation, mesh_file=mesh_file, constraints=constraints, loads=loads,
-                 contact=contact)
+                 contact=contact, mesh_fit=mesh_fit)
 
 
 def _set_path(raw: dict, key: str, value) -> None:

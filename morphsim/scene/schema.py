@@ -29,7 +29,7 @@ from typing import Any, Dict
 
 from morphsim.scene.experiment import BOUNDARY, FIXES, PENETRATION, SIDES
 from morphsim.scene.parse import (BACKENDS, BUCKLES, DAMPINGS, DEFAULTS, DEVICES, DOMAINS, FAMILIES, FINISHES,
-                                  MATERIAL_KEYS, MATERIAL_KINDS, METRICS, PATTERN_KINDS, PRECISIONS, SHEET_KEYS,
+                                  MATERIAL_KEYS, MATERIAL_KINDS, MESH_FITS, METRICS, PATTERN_KINDS, PRECISIONS, SHEET_KEYS,
                                   STRETCHES, TOP_KEYS)
 from morphsim.scene.designed import SWELLING_KEYS
 from morphsim.theory.targets import TARGET_KINDS
@@ -293,6 +293,8 @@ MESH_KEYS: Dict[str, dict] = {
                "domain's size)"),
     "min_angle": _d({"type": "number", "minimum": 0, "maximum": 34.0},
                     f"minimum triangle angle (degrees; default {DEFAULTS['mesh']['min_angle']:g})"),
+    "fit": _enum(MESH_FITS, "flip the mesh's edges to the programmed metric: auto (where it makes slivers, "
+                 "the default), programmed (always) or reference (never)"),
     "file": _d({"type": "string", "minLength": 1}, "a mesh file whose triangles are the sheet (relative to the "
                "scene file's folder); alone: no edge, no min_angle, no domain"),
 }
