@@ -81,6 +81,7 @@ nav:
   - Inverse design:
       - Overview: inverse_design.md
       - Derivation and checks: design.md
+      - Any surface: design_surface.md
       - Results: design_results.md
   - Sweeps:
       - Overview: sweeps.md
@@ -92,6 +93,7 @@ nav:
   - Evidence:
       - Summary: evidence.md
       - Stability: stability.md
+      - The clamped plate against beam theory: cantilever.md
       - "finish: dynamic against newton": finish_benchmark.md
       - Error against run time: error_vs_runtime.md
       - Thin sheets: thin_sheets.md
