@@ -162,6 +162,8 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 5.9e-3, "count": 10}}}
     judge_strain(summ, scene)
     assert summ["strain_ok"] is False and "0.003" in summ["message"] and "mesh.edge" in summ["message"]
+    # the edge the message suggests: 0.9 x 0.04 x (0.003 / 0.0059)^(1/1.4) = 0.022
+    assert "about 0.022 should meet the bar" in summ["message"]
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}
     judge_strain(summ, scene)
     assert summ["strain_ok"] is True and summ["message"] == ""
@@ -178,8 +180,10 @@ def test_a_ramp_longer_than_the_step_limit_stops_at_once_and_says_why(tmp_path):
     raw["material"] = {"lambda_par": 0.3, "thickness": 0.01}
     raw["model"] = {"stretch": "springs"}
     raw["output"] = {"every": 500, "record": False, "vtu": False}
+    raw["mesh"]["fit"] = "reference"             # the mesh as meshed (mesh.fit: auto flips the slivers away)
     res = run_scene(parse_scene(raw), out_dir=str(tmp_path), record=False)
     s = res.summary
     assert not s["converged"] and s["reason"] == "ramp_too_long" and s["steps"] == 0
+    assert "mesh.fit: programmed" in s["message"]
     assert s["ramp_steps"] > s["steps"] and "solver.max_steps" in s["message"] and "slivers" in s["message"]
     assert "solver.ramp_steps" in s["message"]

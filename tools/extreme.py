@@ -29,7 +29,9 @@ def main(argv=None):
     ap.add_argument("--lam", type=float, nargs="*", default=[0.45, 0.3])
     ap.add_argument("--h", type=float, nargs="*", default=[0.002, 0.005, 0.01])
     ap.add_argument("--stretch", nargs="*", default=["springs", "neo_hookean"])
-    ap.add_argument("--edge", type=float, default=0.04)
+    ap.add_argument("--edge", type=float, nargs="*", default=[0.04],
+                    help="mesh edges (several: a refinement study; the table says at which edge each case "
+                         "first meets the strain bar)")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--tag", default="", help="suffix of the output names (docs/extreme<tag>.md)")
     args = ap.parse_args(argv)
@@ -37,14 +39,15 @@ def main(argv=None):
 
     base = yaml.safe_load(open(BASE))
     rows = []
-    for stretch in args.stretch:
-        for lam in args.lam:
-            for h in args.h:
-                name = f"{stretch}_lam{lam:g}_h{h:g}_e{args.edge:g}"
+    for stretch, lam, h, edge in [(st, la, hh, e) for st in args.stretch for la in args.lam for hh in args.h
+                                  for e in args.edge]:
+        if True:
+            if True:
+                name = f"{stretch}_lam{lam:g}_h{h:g}_e{edge:g}"
                 raw = json.loads(json.dumps(base))
                 raw["name"] = "extreme_" + name.replace(".", "p")
                 raw["material"] = {"lambda_par": lam, "thickness": h}
-                raw["mesh"]["edge"] = args.edge
+                raw["mesh"]["edge"] = edge
                 raw["model"] = {"stretch": stretch}
                 raw["output"] = {"every": 500, "record": False}
                 d = os.path.join(ROOT, "out", "extreme", name)
@@ -54,7 +57,8 @@ def main(argv=None):
                 res = scene_job(path, d, ["--no-record", "--threads", str(args.threads)], cwd=ROOT)
                 wall, s = res["wall_s"], res["summary"] or {"message": res["stderr"][-500:]}
                 nw = (s.get("phases") or {}).get("newton") or {}
-                row = {"case": name, "stretch": stretch, "lambda_par": lam, "thickness": h, "rc": res["rc"],
+                row = {"case": name, "stretch": stretch, "lambda_par": lam, "thickness": h, "edge": edge,
+                       "rc": res["rc"],
                        "wall_s": wall, "converged": s.get("converged"), "reason": s.get("reason"),
                        "steps": s.get("steps"), "newton_iterations": nw.get("iterations"),
                        "residual": s.get("residual"), "triangles": s.get("triangles"),
@@ -65,10 +69,12 @@ def main(argv=None):
                       f"{wall:.1f} s", flush=True)
     out = os.path.join(ROOT, "docs", "extreme" + args.tag)
     json.dump({"rows": rows}, open(out + ".json", "w"), indent=1)
+    from morphsim.base.machine import cpu_name
+
     lines = ["# Extreme contraction with the default solver", "",
-             "Written by `python tools/extreme.py`: an off-centre log-spiral (alpha 1) in an ellipse, mesh edge "
-             f"{args.edge:g}.  Passes when it converges with strain p95 <= 0.003, or exits non-zero with a "
-             "message saying what to change.", "",
+             "Written by `python tools/extreme.py`: an off-centre log-spiral (alpha 1) in an ellipse, mesh edges "
+             f"{', '.join(f'{e:g}' for e in args.edge)} ({cpu_name()}, {os.cpu_count()} cores, shared).  Passes when it "
+             "converges with strain p95 <= 0.003, or exits non-zero with a message saying what to change.", "",
              "| case | exit | outcome | steps + Newton it | wall s | residual | strain p95 | strain ok | passes | message |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -77,6 +83,17 @@ def main(argv=None):
         lines.append(f"| {r['case']} | {r['rc']} | {r['reason']} | {r['steps']} + {r['newton_iterations']} | "
                      f"{r['wall_s']:.1f} | {(r['residual'] or math.nan):.1e} | {(r['p95'] or math.nan):.2e} | "
                      f"{r['strain_ok']} | {'yes' if good else 'NO'} | {msg[:300]} |")
+    if len(args.edge) > 1:
+        lines += ["", "## The refinement study: the edge at which each case meets the bar", "",
+                  "| stretch | lambda_par | h | strain p95 by edge | first edge within the bar |", "|---|---|---|---|---|"]
+        for st in args.stretch:
+            for la in args.lam:
+                for hh in args.h:
+                    rs = [r for r in rows if (r["stretch"], r["lambda_par"], r["thickness"]) == (st, la, hh)]
+                    rs.sort(key=lambda r: -r["edge"])
+                    ok = [r["edge"] for r in rs if r["converged"] and r["strain_ok"]]
+                    p95s = ", ".join(f"{r['edge']:g}: {(r['p95'] or math.nan):.2e}" for r in rs)
+                    lines.append(f"| {st} | {la:g} | {hh:g} | {p95s} | {ok[0] if ok else 'none'} |")
     open(out + ".md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -9,11 +9,16 @@ import numpy as np
 from morphsim.base.files import json_clean, write_json
 
 __all__ = ["write_vtu", "field_arrays", "field_text", "write_summary", "cell_fields", "run_summary", "judge_strain", "failed_evaluation",
-           "STRAIN_BAR"]
+           "STRAIN_BAR", "STRAIN_EDGE_EXPONENT"]
 
 #: the strain bar of the evidence (strain p95 outside the blunted zones): an equilibrium above it is not the
 #: programmed surface (crumpled at the mesh scale, or a mesh too coarse for the thickness)
 STRAIN_BAR = 3e-3
+#: under mesh refinement the strain p95 of a strongly contracting sheet falls about as edge^this (the
+#: refinement study of docs/extreme_auto.md, edges 0.04 / 0.02 / 0.01: lambda_par 0.3 h 0.002 1.76e-2 /
+#: 6.1e-3 / 2.3e-3, exponents 1.5 and 1.4; lambda_par 0.45 h 0.002 3.8e-3 / 1.5e-3 / 7.9e-4, 1.4 and 0.9);
+#: the strain-bar message suggests the edge this predicts, less 10 %
+STRAIN_EDGE_EXPONENT = 1.4
 
 
 def write_vtu(path: str, x: np.ndarray, X: np.ndarray, T: np.ndarray, cell_data: Dict[str, np.ndarray],
@@ -161,7 +166,10 @@ def judge_strain(summary: dict, scene) -> None:
         h = scene.material.thickness
         membrane = ("" if scene.model["stretch"] == "neo_hookean"       # the advice only where it is not taken
                     else "use model.stretch: neo_hookean for strong contraction, ")
+        # the strain falls about as edge^STRAIN_EDGE_EXPONENT under refinement: the edge that should meet the bar
+        guess = 0.9 * scene.edge * (STRAIN_BAR / p95) ** (1.0 / STRAIN_EDGE_EXPONENT)
         note = (f"equilibrium reached, but the strain p95 outside the blunted zones is {p95:.3g} > {STRAIN_BAR:g}: "
                 f"the sheet did not take its programmed metric (crumpled or frustrated); refine mesh.edge (now "
-                f"{scene.edge:g}; thickness {h:g}), {membrane}or lengthen solver.ramp_steps")
+                f"{scene.edge:g}; thickness {h:g}; about {guess:.2g} should meet the bar where the strain is the "
+                f"mesh's), {membrane}or lengthen solver.ramp_steps")
         summary["message"] = f"{summary['message']} {note}".strip()

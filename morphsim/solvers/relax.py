@@ -177,8 +177,9 @@ def ramp_too_long_message(model: Model, ramp: int, dt: float, max_steps: int, as
     return (f"the automatic ramp needs {ramp} steps at the stable step {dt:.3g}, more than solver.max_steps "
             f"({max_steps}): the programmed metric makes slivers of some triangles (longest edge / height up to "
             f"{a1:.3g}, against {a0:.3g} in the flat mesh), and their bending stiffness sets the step.  This "
-            "mesh cannot carry such a contraction: use a milder one (lambda_par closer to 1), or set "
-            "solver.ramp_steps and raise solver.max_steps to run it anyway")
+            "mesh cannot carry such a contraction: fit it to the programmed metric (mesh.fit: programmed, or "
+            "auto, the default), use a milder contraction (lambda_par closer to 1), or set solver.ramp_steps "
+            "and raise solver.max_steps to run it anyway")
 
 
 def max_steps_message(history, max_steps, residual, kinetic, tol_f, tol_k, ramp=None) -> str:
