@@ -172,23 +172,26 @@ def _small(kind):
         return ad.GelProgramme(X, T), 0.05 * np.sum(c * c, 1), np.ones(len(T))
     rng = np.random.default_rng(0)
     p = np.arctan2(c[:, 1], c[:, 0]) + np.pi / 2 + 0.1 * rng.standard_normal(len(T))
+    if kind == "lce_shape":                                      # the director and the flat sheet
+        prog = ad.LCEShapeProgramme(X, T, 0.85, 0.85 ** -0.5, 0.12)
+        return prog, prog.start(p), None
     return ad.LCEProgramme(X, T, 0.85, 0.85 ** -0.5), p, None
 
 
-@pytest.mark.parametrize("kind", ["gel", "lce"])
+@pytest.mark.parametrize("kind", ["gel", "lce", "lce_shape"])
 def test_mixed_derivative_against_finite_differences(kind):
     """lam . dg/dp analytic against central differences of the assembled gradient (measured 2e-11 gel,
-    5e-9 LCE: the differences' own error)."""
+    5e-9 LCE, 4e-10 LCE with the flat sheet: the differences' own error)."""
     from morphsim.design import adjoint as ad
     from morphsim.sim.terms import assembly
 
     prog, p, ratio = _small(kind)
     rng = np.random.default_rng(1)
-    X = prog.X
+    X = prog.flat(p)
     x = np.hstack([X, 0.1 * np.sum(X * X, 1, keepdims=True)]) + 0.01 * rng.standard_normal((len(X), 3))
     lam = rng.standard_normal(x.shape)
     v = rng.standard_normal(len(p))
-    an = -np.sum(ad.mixed_rest(ad.model_of(prog, p, 0.02, ratio), x, lam, ratio) * prog.drest(p), axis=1) @ v
+    an = -prog.pullback(p, ad.model_of(prog, p, 0.02, ratio), x, lam, ratio) @ v
     eps = 1e-6
     gp = assembly.gradient(ad.model_of(prog, p + eps * v, 0.02, ratio), x, 1.0)
     gm = assembly.gradient(ad.model_of(prog, p - eps * v, 0.02, ratio), x, 1.0)
@@ -196,16 +199,17 @@ def test_mixed_derivative_against_finite_differences(kind):
     assert abs(an - fd) <= 1e-7 * abs(fd)
 
 
-@pytest.mark.parametrize("kind", ["gel", "lce"])
+@pytest.mark.parametrize("kind", ["gel", "lce", "lce_shape"])
 def test_adjoint_gradient_against_central_differences(kind):
     """d loss / dp through the Newton equilibrium (557 triangles, h 0.02) against a fourth-order central
     difference of the loss along a random direction and along one component: relative error <= 1e-5
-    (the issue's bound; measured with second-order differences 1.9e-6 gel, 1.1e-6 LCE)."""
+    (the issue's bound; measured with second-order differences 1.9e-6 gel, 1.1e-6 LCE; LCE with the flat sheet,
+    fourth order: 9e-10 random, 3.4e-8 along the largest flat-sheet component)."""
     from morphsim.design import adjoint as ad
     from morphsim.solvers.newton import newton
 
     prog, p, ratio = _small(kind)
-    X = prog.X
+    X = prog.flat(p)
     h = 0.02
     model = ad.model_of(prog, p, h, ratio)
     xs = newton(model, np.hstack([X, 0.05 * (1 - np.sum(X * X, 1, keepdims=True))]), tol=1e-12, max_iter=300).x
@@ -219,7 +223,8 @@ def test_adjoint_gradient_against_central_differences(kind):
     rng = np.random.default_rng(2)
     v = rng.standard_normal(len(p))
     e1 = np.zeros(len(p))
-    e1[int(np.argmax(np.abs(g)))] = 1.0
+    off = len(prog.T) if kind == "lce_shape" else 0              # the largest flat-sheet component
+    e1[off + int(np.argmax(np.abs(g[off:])))] = 1.0
     # steps against truncation (the gel's loss is strongly curved along a rough direction) and the solves'
     # noise; measured relative errors: gel 4.2e-7 (v), 2.7e-7 (e1); LCE 2.2e-8, 3.1e-8
     for d, eps in ((v, 3e-5 if kind == "gel" else 1e-4), (e1, 3e-4 if kind == "gel" else 1e-4)):
@@ -313,3 +318,21 @@ def test_facade_exports_surface():
     import morphsim.design as d
 
     assert callable(d.surface) and d.surface.__module__ == "morphsim.design.surface_design"
+
+
+def test_gel_range_fits_by_scale_or_clips_with_its_metric_error():
+    """The conformal factor is free up to scale: a range wide enough holds it (centred in the logarithm); a
+    narrower one with clip: true bounds it and reports |s_clip^2 - s^2| / s^2 (max, where)."""
+    from morphsim.design.surface_design import direct_gel, parse_material
+
+    t = height_target(lambda x, y: 0.2 * np.exp(-(x * x + y * y) / 0.18), Disc(1.0, (0.0, 0.0)), 0.1, "bump")
+    X, s, rep = direct_gel(t, parse_material({"kind": "gel", "range": [0.9, 1.2]}, 2.0))
+    assert 0.9 <= s.min() and s.max() <= 1.2
+    assert np.isclose(s.min() * s.max(), 0.9 * 1.2)
+    X2, s2, rep2 = direct_gel(t, parse_material({"kind": "gel", "range": [0.98, 1.02], "clip": True}, 2.0))
+    assert s2.min() >= 0.98 - 1e-12 and s2.max() <= 1.02 + 1e-12
+    su = cf.flatten(t).s                                        # recomputed: scale, clip, metric error
+    su = su * np.sqrt(0.98 * 1.02 / (su.min() * su.max()))
+    err = np.abs(np.clip(su, 0.98, 1.02) ** 2 - su ** 2) / su ** 2
+    assert rep2["clipped_triangles"] == int(np.sum((su < 0.98) | (su > 1.02)))
+    assert np.isclose(rep2["clip_error_max"], err.max(), rtol=1e-12) and err.max() > 0

@@ -34,7 +34,7 @@ from typing import Optional
 
 import numpy as np
 
-__all__ = ["mixed_rest", "hinge_weight_pullback", "cell_pairs", "solve_adjoint", "alignment_loss", "GelProgramme",
+__all__ = ["mixed_rest", "mixed_reference", "LCEShapeProgramme", "hinge_weight_pullback", "cell_pairs", "solve_adjoint", "alignment_loss", "GelProgramme",
            "LCEProgramme", "model_of", "loss_and_gradient"]
 
 
@@ -90,6 +90,35 @@ def mixed_rest(model, x: np.ndarray, lam: np.ndarray, ratio: Optional[np.ndarray
         dW = 2.0 * (th - model.hinge_rest_angles(1.0)) * dth
         out = out + hinge_weight_pullback(model, dW, ratio)
     return out
+
+
+def mixed_reference(model, x: np.ndarray, lam: np.ndarray, ratio: Optional[np.ndarray] = None):
+    """``(d(lam . g)/d spring_c (m,), d(lam . g)/d area_ref (m,))`` at actuation 1, the latter through the
+    hinge weights' volume-conserving thickness ``hA_i = h area_ref_i / A_i`` (``dw/d area_ref_i = 3 w /
+    (2 hA) h / A_i``; 0 for a gel's ratio): what a change of the flat sheet adds to :func:`mixed_rest`."""
+    from morphsim.sim.model import HINGE_C
+    from morphsim.sim.reference import hinge_angle_gradient
+
+    T, L = model.T, model.rest1
+    nxt = np.roll(T, -1, axis=1)
+    e = x[nxt] - x[T]
+    l = np.linalg.norm(e, axis=-1)
+    dl = np.sum(e * (lam[nxt] - lam[T]), axis=-1) / l
+    Mc = np.sum((l / L - 1.0) / L * dl, axis=1)
+    Ma = np.zeros(len(T))
+    if len(model.hinges):
+        th, gth = hinge_angle_gradient(x, model.hinges)
+        dW = 2.0 * (th - model.hinge_rest_angles(1.0)) * np.sum(gth * lam[model.hinges], axis=(1, 2))
+        A, _ = _heron(L)
+        h = model.thickness
+        vol = np.ones(len(L), bool) if ratio is None else np.isnan(ratio)
+        hA = np.where(vol, h * model.area_ref / A, h * (np.nan_to_num(ratio) if ratio is not None else 0.0))
+        t0, t1 = model.hinge_tris[:, 0], model.hinge_tris[:, 1]
+        hAe = 0.5 * (hA[t0] + hA[t1])
+        w = HINGE_C * model.mu * hAe ** 3 * L[t0, model.hinge_k0] ** 2 / (A[t0] + A[t1])
+        for t in (t0, t1):
+            np.add.at(Ma, t, np.where(vol[t], dW * 1.5 * w / hAe * h / A[t], 0.0))
+    return Mc, Ma
 
 
 def solve_adjoint(model, x: np.ndarray, b: np.ndarray, sweeps: int = 30, rtol: float = 1e-12) -> np.ndarray:
@@ -173,6 +202,13 @@ class GelProgramme:
     def rest(self, p):
         return np.exp(p)[:, None] * self.rest0
 
+    def flat(self, p):
+        return self.X
+
+    def pullback(self, p, model, x, lam, ratio=None):
+        """(m,) ``d(lam . g)/dp``."""
+        return np.sum(mixed_rest(model, x, lam, ratio) * self.drest(p), axis=1)
+
     def drest(self, p):
         """(m, 3) ``d rest1[t, k] / d p[t]`` (each triangle's lengths depend on its own ``p`` only)."""
         return self.rest(p)
@@ -215,6 +251,13 @@ class LCEProgramme:
     def rest(self, p):
         return np.sqrt(self._q(p))
 
+    def flat(self, p):
+        return self.X
+
+    def pullback(self, p, model, x, lam, ratio=None):
+        """(m,) ``d(lam . g)/dp``."""
+        return np.sum(mixed_rest(model, x, lam, ratio) * self.drest(p), axis=1)
+
     def drest(self, p):
         return self._q(p, True) / (2.0 * self.rest(p))
 
@@ -226,12 +269,86 @@ class LCEProgramme:
         return float(np.sum(0.5 * (1 - np.cos(2 * d)))), g
 
 
+@dataclass(eq=False)
+class LCEShapeProgramme:
+    """An LCE's director angle per triangle *and* its flat sheet: ``p = [angle (m), xi (2 n)]`` with
+    ``X = X0 + sigma xi`` (``sigma``: a length, e.g. the median edge, so that ``xi`` is in edges);
+    ``rest1[t, k] = sqrt(e_k(X) . a(angle_t) e_k(X))``.  Besides the rest lengths, ``X`` changes the
+    springs' ``spring_c = 4 mu h area_ref`` and the hinges' ``area_ref`` (:func:`mixed_reference`).
+    Smoothness on the angles only."""
+
+    X0: np.ndarray
+    T: np.ndarray
+    lp: float
+    lq: float
+    sigma: float
+
+    def __post_init__(self):
+        self.m = len(self.T)
+        self.pairs = cell_pairs(self.T)
+
+    def split(self, p):
+        return p[:self.m], self.X0 + self.sigma * p[self.m:].reshape(-1, 2)
+
+    def flat(self, p):
+        return self.split(p)[1]
+
+    def start(self, angle):
+        return np.concatenate([angle, np.zeros(2 * len(self.X0))])
+
+    def _edges(self, X):
+        return X[np.roll(self.T, -1, axis=1)] - X[self.T]
+
+    def rest(self, p):
+        from morphsim.theory.lce_fit import lce_metric
+
+        ang, X = self.split(p)
+        e = self._edges(X)
+        return np.sqrt(np.einsum("mki,mij,mkj->mk", e, lce_metric(ang, self.lp, self.lq), e))
+
+    def pullback(self, p, model, x, lam, ratio=None):
+        """(m + 2 n,) ``d(lam . g)/dp``: through the rest lengths (angle and edges), ``spring_c`` and
+        ``area_ref``."""
+        from morphsim.theory.lce_fit import lce_metric
+
+        ang, X = self.split(p)
+        ML = mixed_rest(model, x, lam, ratio)
+        Mc, Ma = mixed_reference(model, x, lam, ratio)
+        e = self._edges(X)
+        L = model.rest1
+        d = self.lp ** 2 - self.lq ** 2
+        s2, c2 = np.sin(2 * ang), np.cos(2 * ang)
+        da = d * np.stack([np.stack([-s2, c2], -1), np.stack([c2, s2], -1)], -2)
+        g_ang = np.sum(ML * np.einsum("mki,mij,mkj->mk", e, da, e) / (2 * L), axis=1)
+        ge = (ML / L)[..., None] * np.einsum("mij,mkj->mki", lce_metric(ang, self.lp, self.lq), e)   # dL/de
+        gX = np.zeros_like(X)
+        for k in range(3):
+            np.add.at(gX, self.T[:, (k + 1) % 3], ge[:, k])
+            np.add.at(gX, self.T[:, k], -ge[:, k])
+        cA = 4.0 * model.mu * model.thickness * Mc + Ma       # spring_c = SPRING_C mu h area_ref
+        d1, d2 = X[self.T[:, 1]] - X[self.T[:, 0]], X[self.T[:, 2]] - X[self.T[:, 0]]
+        g1 = 0.5 * np.stack([d2[:, 1], -d2[:, 0]], 1) * cA[:, None]   # d area / d X1
+        g2 = 0.5 * np.stack([-d1[:, 1], d1[:, 0]], 1) * cA[:, None]   # d area / d X2
+        np.add.at(gX, self.T[:, 1], g1)
+        np.add.at(gX, self.T[:, 2], g2)
+        np.add.at(gX, self.T[:, 0], -(g1 + g2))
+        return np.concatenate([g_ang, self.sigma * gX.reshape(-1)])
+
+    def smooth(self, p):
+        ang = p[:self.m]
+        dd = ang[self.pairs[:, 0]] - ang[self.pairs[:, 1]]
+        g = np.zeros_like(p)
+        np.add.at(g, self.pairs[:, 0], np.sin(2 * dd))
+        np.add.at(g, self.pairs[:, 1], -np.sin(2 * dd))
+        return float(np.sum(0.5 * (1 - np.cos(2 * dd)))), g
+
+
 def model_of(prog, p, thickness: float, ratio=None, mu: float = 1.0, density: float = 1.0):
     """The spring model of programme ``prog`` at ``p`` (as :func:`morphsim.pipeline.assemble.assemble` builds
     it for the designed scene: ``model.stretch: springs``, ``model.metric: centroid``)."""
     from morphsim.sim.model import build_model
 
-    return build_model(prog.X, prog.T, prog.rest(p), thickness, mu=mu, density=density, stretch="springs",
+    return build_model(prog.flat(p), prog.T, prog.rest(p), thickness, mu=mu, density=density, stretch="springs",
                        thickness_ratio=ratio)
 
 
@@ -242,6 +359,6 @@ def loss_and_gradient(prog, p, x, Y, scale, thickness, ratio=None, smooth_weight
     model = model_of(prog, p, thickness, ratio)
     Lx, dLx, _ = alignment_loss(x, Y, scale)
     lam = solve_adjoint(model, x, dLx)
-    grad = -np.sum(mixed_rest(model, x, lam, ratio) * prog.drest(p), axis=1)
+    grad = -prog.pullback(p, model, x, lam, ratio)
     S, dS = prog.smooth(p)
     return Lx + smooth_weight * S, grad + smooth_weight * dS, {"shape": Lx, "smooth": S, "lam": lam}

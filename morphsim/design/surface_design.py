@@ -38,7 +38,7 @@ __all__ = ["surface", "run_file", "parse_target", "parse_material", "target_dist
            "direct_gel", "direct_lce", "refine", "SURFACE_KEYS", "REACH_TOL", "is_surface_file"]
 
 SURFACE_KEYS = ("design", "name", "description", "material", "target", "mesh", "solver", "refine")
-MATERIAL_KEYS = ("kind", "lambda_par", "lambda_perp", "thickness", "range", "clip", "method")
+MATERIAL_KEYS = ("kind", "lambda_par", "lambda_perp", "thickness", "range", "clip", "method", "flat")
 #: an LCE fit whose stretches leave [l_par, l_perp] by more than this fraction is refused (unreachable)
 REACH_TOL = 0.1
 #: the default smoothness weight of the refinement per material (the loss is a squared distance over the
@@ -134,7 +134,11 @@ def parse_material(spec, diameter: float, path: str = "material") -> dict:
         if k not in MATERIAL_KEYS:
             raise DesignError(f"{path}.{k}: unknown key; allowed keys: {', '.join(MATERIAL_KEYS)}")
     m = {"kind": spec["kind"], "thickness": spec.get("thickness", THICKNESS * diameter),
-         "range": spec.get("range"), "clip": bool(spec.get("clip", False)), "method": spec.get("method", "dirichlet")}
+         "range": spec.get("range"), "clip": bool(spec.get("clip", False)), "method": spec.get("method", "dirichlet"),
+         "flat": spec.get("flat", "free")}
+    if m["flat"] not in ("free", "fixed"):
+        raise DesignError(f"{path}.flat = {m['flat']!r}: allowed free (an LCE's refinement moves the flat sheet "
+                          "too, the default) or fixed")
     if m["kind"] == "lce":
         lp = spec.get("lambda_par")
         if isinstance(lp, bool) or not isinstance(lp, (int, float)) or not lp > 0 or lp == 1:
@@ -195,17 +199,22 @@ def direct_gel(target, mat: dict, path: str = "material"):
 
 def direct_lce(target, mat: dict, max_iter: int = 200, path: str = "target"):
     """``(X (n, 2), angle (m,), report)``: the local/global fit (:func:`morphsim.theory.lce_fit.fit_lce`) from
-    the conformal flattening scaled to the LCE's area ratio, made smooth (:func:`~morphsim.theory.lce_fit.smooth_fit`:
-    measured on the saddle z = 0.2 (x^2 - y^2), edge 0.08, l_par 0.85: metric error max / rms 14 % / 2.1 %
-    after local/global, 1.4 % / 0.32 % after smoothing); DesignError where the fit's stretches leave
+    the conformal flattening scaled to the LCE's area ratio, made smooth (:func:`~morphsim.theory.lce_fit.smooth_fit`),
+    from two starts (the flattening scaled to the target's area over ``l_par l_perp``, and as it is over
+    ``sqrt(l_par l_perp)``), the lower rms metric error kept: the smoothing's landscape has many minima
+    (measured on the saddle z = 0.2 (x^2 - y^2), edge 0.08, l_par 0.85: local/global 15 % / 2.3 % and 14 % /
+    2.1 % max / rms, smoothed 12 % / 1.8 % and 1.4 % / 0.32 %); DesignError where the fit's stretches leave
     ``[l_par, l_perp]`` by more than :data:`REACH_TOL` (where and by how much)."""
     from morphsim.theory.conformal import flatten
     from morphsim.theory.lce_fit import fit_lce, smooth_fit
 
     lp, lq = mat["lambda_par"], mat["lambda_perp"]
     fl = flatten(target, mat["method"])
-    X0 = fl.X * np.sqrt(np.sum(target.areas) / np.sum(_flat_areas(fl.X, target.F)) / (lp * lq))
-    fit = smooth_fit(target, fit_lce(target, lp, lq, X0, max_iter=max_iter))
+    fits = []
+    for scale in (np.sqrt(np.sum(target.areas) / np.sum(_flat_areas(fl.X, target.F))), 1.0):
+        f = smooth_fit(target, fit_lce(target, lp, lq, fl.X * scale / np.sqrt(lp * lq), max_iter=max_iter))
+        fits.append((float(np.sqrt(np.mean(f.error ** 2))), f))
+    fit = min(fits, key=lambda v: v[0])[1]
     lo, hi = min(lp, lq), max(lp, lq)
     over = np.maximum(fit.sigma[:, 0] / hi - 1.0, 1.0 - fit.sigma[:, 1] / lo)
     t = int(np.argmax(over))
@@ -313,7 +322,7 @@ def refine(prog, p0, x0, target, thickness: float, ratio=None, bounds=None, smoo
     ``smooth`` x the programme's smoothness over ``p`` with L-BFGS-B and the adjoint gradient
     (:func:`morphsim.design.adjoint.loss_and_gradient`), in rounds of ``round_iter`` iterations inside a box
     of half-width ``trust`` about the best point (doubled after a round that gains over 30 % of the loss,
-    quartered after one that gains nothing), each equilibrium started from the best one so far, until
+    quartered after one that gains under 1 %), each equilibrium started from the best one so far, until
     ``max_iter`` evaluations.  Returns ``(p, x, history)`` of the best point met."""
     from scipy.optimize import minimize
 
@@ -354,10 +363,10 @@ def refine(prog, p0, x0, target, thickness: float, ratio=None, bounds=None, smoo
                  options={"maxiter": round_iter, "maxfun": max(2, min(round_iter + 5, max_iter - evals)),
                           "ftol": 1e-13, "gtol": 1e-13})
         evals += len(hist) - n0
-        gain = before - state["best"][0] if state["best"] else 0.0
+        gain = before - state["best"][0] if state["best"] and np.isfinite(before) else 0.0
         p_best = state["best"][1]
-        step = step * 2.0 if gain > 0.3 * max(before - 0.0, 0) and np.isfinite(before) else (
-            step if gain > 0 else step / 4.0)
+        if np.isfinite(before):                             # (the first round has nothing to compare)
+            step = step * 2.0 if gain > 0.3 * before else step if gain > 0.01 * before else step / 4.0
         log(f"refine: trust step {step:.3g}, best loss {state['best'][0]:.4e}")
     _, p, x = state["best"]
     return p, x, hist
@@ -368,8 +377,8 @@ def refine(prog, p0, x0, target, thickness: float, ratio=None, bounds=None, smoo
 # ----------------------------------------------------------------------------------------------
 @dataclass
 class SurfaceDesign:
-    """A designed surface: the ``target``, the material mapping, the flat sheet ``X`` and the programmed
-    field ``p`` (ln s per triangle for a gel, the director angle for an LCE) before (``p_direct``) and after
+    """A designed surface: the ``target``, the material mapping, the flat sheet ``X`` (the refined one for an
+    LCE whose refinement moves it) and the programmed field ``p`` (ln s per triangle for a gel, the director angle for an LCE) before (``p_direct``) and after
     refinement, the ``direct`` method's report, the distances (``distance_direct``, ``distance_refined``:
     :class:`Distance` of the pipeline's runs), the refinement ``history``, the written ``files`` and
     ``timings`` (seconds per phase)."""
@@ -426,12 +435,18 @@ def _both_branches(scene_path, tgt, log, label, x_start):
     return res, r.x, d
 
 
-def _programme(kind, X, F, mat):
-    from morphsim.design.adjoint import GelProgramme, LCEProgramme
+def _programme(kind, X, F, mat, p0):
+    """``(programme, thickness ratio, its start)``: a gel's ``ln s`` per triangle; an LCE's director angle
+    and flat sheet (``material.flat: fixed`` keeps the sheet; the median edge is the sheet's unit)."""
+    from morphsim.design.adjoint import GelProgramme, LCEProgramme, LCEShapeProgramme
 
     if kind == "gel":
-        return GelProgramme(X, F), np.ones(len(F))
-    return LCEProgramme(X, F, mat["lambda_par"], mat["lambda_perp"]), None
+        return GelProgramme(X, F), np.ones(len(F)), p0
+    if mat.get("flat") == "fixed":
+        return LCEProgramme(X, F, mat["lambda_par"], mat["lambda_perp"]), None, p0
+    edge = float(np.median(np.linalg.norm(X[np.roll(F, -1, axis=1)] - X[F], axis=-1)))
+    prog = LCEShapeProgramme(X, F, mat["lambda_par"], mat["lambda_perp"], edge)
+    return prog, None, prog.start(p0)
 
 
 def surface(target, material, name: str = "designed_surface", out_dir: Optional[str] = None, edge: float = 0.05,
@@ -465,13 +480,14 @@ def surface(target, material, name: str = "designed_surface", out_dir: Optional[
     d2, hist, p, results = None, [], p0, {"direct": res1}
     if opts:
         t = time.perf_counter()
-        prog, ratio = _programme(kind, X, tgt.F, mat)
+        prog, ratio, z0 = _programme(kind, X, tgt.F, mat, p0)
         bounds = None
         if kind == "gel" and mat["range"] is not None:
             bounds = [tuple(np.log(mat["range"]))] * len(p0)
         start = x1 if d1["tracked"].rms <= d1["flat"].rms else res1.x
-        p, x_ref, hist = refine(prog, p0, start, tgt, mat["thickness"], ratio, bounds,
-                            opts.get("smooth", SMOOTH[kind]), opts.get("max_iter", 40), log)
+        z, x_ref, hist = refine(prog, z0, start, tgt, mat["thickness"], ratio, bounds,
+                                opts.get("smooth", SMOOTH[kind]), opts.get("max_iter", 40), log)
+        X, p = prog.flat(z), z[:len(p0)]
         timings["refine"] = time.perf_counter() - t
         t = time.perf_counter()
         rdir = os.path.join(out_dir, "refined")
