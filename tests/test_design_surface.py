@@ -270,6 +270,7 @@ def test_design_cli_gel_saddle_writes_pattern_scene_and_refines(tmp_path, capsys
         assert (out / f).exists(), f
     d0, d1 = rep["distance_direct"]["tracked"], rep["distance_refined"]["tracked"]
     assert d1["point_rms"] < 0.5 * d0["point_rms"]
+    assert np.all(meshio.read(str(out / "pattern.vtu")).cell_data["metric_error"][0] < 0.05)   # per triangle
     m = meshio.read(str(out / "refined" / "pattern.vtu"))
     asm = assemble(load_scene(str(out / "refined" / "small_saddle_refined.yaml")))
     prog = ad.GelProgramme(asm.model.X, asm.model.T.astype(np.int64))

@@ -18,7 +18,9 @@ onto their own target points (the target mesh's vertices: the flat sheet shares 
 point and point to the target surface (exact closest points on the target's triangles), in the target's
 unit and as fractions of its diameter (the largest distance between two of its points).
 
-Outputs in ``out_dir``: ``pattern.vtu`` / ``<name>.yaml`` (the direct pattern), ``refined/pattern.vtu`` /
+Outputs in ``out_dir``: ``pattern.vtu`` / ``<name>.yaml`` (the direct pattern; ``pattern.vtu`` also holds the
+direct method's ``metric_error`` per triangle, and for an LCE ``beyond_range``: how far the fit's stretches
+leave ``[l_par, l_perp]``), ``refined/pattern.vtu`` /
 ``refined/<name>_refined.yaml``, each run's ``final.vtu`` and ``summary.json``, ``distance.vtu`` (the
 refined simulation with the per-vertex distances and the target's points), ``target.vtu``, ``design.png`` and
 ``design.json``.
@@ -181,7 +183,8 @@ def direct_gel(target, mat: dict, path: str = "material"):
     X, s = fl.X / c, fl.s * c
     rep = {"method": fl.method, "scale": how, "s_min": float(s.min()), "s_max": float(s.max()),
            "s_min_at": _where(target, int(np.argmin(s))), "s_max_at": _where(target, int(np.argmax(s))),
-           "conformal_error_max": float(fl.error.max()), "conformal_error_rms": float(np.sqrt(np.mean(fl.error ** 2)))}
+           "conformal_error_max": float(fl.error.max()), "conformal_error_rms": float(np.sqrt(np.mean(fl.error ** 2))),
+           "_cells": {"metric_error": fl.error}}
     if lo is not None and (s.min() < lo * (1 - 1e-12) or s.max() > hi * (1 + 1e-12)):
         if not mat["clip"]:
             raise DesignError(
@@ -193,6 +196,7 @@ def direct_gel(target, mat: dict, path: str = "material"):
         err = np.abs(sc ** 2 - s ** 2) / s ** 2
         rep.update(clipped_triangles=int(np.sum(sc != s)), clip_error_max=float(err.max()),
                    clip_error_at=_where(target, int(np.argmax(err))))
+        rep["_cells"]["clip_error"] = err
         s = sc
     return X, s, rep
 
@@ -222,7 +226,8 @@ def direct_lce(target, mat: dict, max_iter: int = 200, path: str = "target"):
            "metric_error_rms": float(np.sqrt(np.mean(fit.error ** 2))),
            "metric_error_at": _where(target, int(np.argmax(fit.error))), "stretch_min": float(fit.sigma[:, 1].min()),
            "stretch_max": float(fit.sigma[:, 0].max()), "beyond_range_max": float(max(over.max(), 0.0)),
-           "beyond_range_at": _where(target, t), "triangles_beyond_range": int(np.sum(over > 1e-3))}
+           "beyond_range_at": _where(target, t), "triangles_beyond_range": int(np.sum(over > 1e-3)),
+           "_cells": {"metric_error": fit.error, "beyond_range": np.maximum(over, 0.0)}}
     if over[t] > REACH_TOL:
         raise DesignError(
             f"{path}: not reachable with lambda_par {lp:g}, lambda_perp {lq:.4g}: the nearest flat sheet needs "
@@ -237,9 +242,10 @@ def direct_lce(target, mat: dict, max_iter: int = 200, path: str = "target"):
 # pattern file, scene, simulation, distance
 # ----------------------------------------------------------------------------------------------
 def write_pattern(out_dir: str, name: str, X, F, kind: str, values, mat: dict, solver=None,
-                  description: str = "") -> str:
+                  description: str = "", extra=None) -> str:
     """Write ``pattern.vtu`` (the flat sheet; cell data ``metric`` = ``(s^2, 0, s^2)`` and ``swelling`` for a
-    gel, ``director_angle`` for an LCE) and the scene ``<name>.yaml`` reading it (``kind: data``,
+    gel, ``director_angle`` for an LCE; ``extra``: more cell data, e.g. the direct method's ``metric_error``
+    and ``beyond_range`` per triangle, which the reader ignores) and the scene ``<name>.yaml`` reading it (``kind: data``,
     ``model: {metric: centroid, stretch: springs}``: each triangle its own cell's metric); returns the
     scene's path."""
     import meshio
@@ -254,6 +260,7 @@ def write_pattern(out_dir: str, name: str, X, F, kind: str, values, mat: dict, s
         cells = {"director_angle": [np.asarray(values)]}
         material = {"lambda_par": mat["lambda_par"], "lambda_perp": mat["lambda_perp"],
                     "thickness": float(mat["thickness"])}
+    cells.update({k: [np.asarray(v, float)] for k, v in (extra or {}).items()})
     meshio.write(os.path.join(out_dir, "pattern.vtu"),
                  meshio.Mesh(np.hstack([X, np.zeros((len(X), 1))]), [("triangle", np.asarray(F))], cell_data=cells))
     scene = {"name": name, "description": description or f"designed {kind} pattern for a target surface",
@@ -469,10 +476,12 @@ def surface(target, material, name: str = "designed_surface", out_dir: Optional[
     else:
         X, p0, rep = direct_lce(tgt, mat)
     timings["direct"] = time.perf_counter() - t
+    cells = rep.pop("_cells")
     log(f"direct {kind} pattern: {rep}")
     t = time.perf_counter()
     field_of = (lambda p: np.exp(p)) if kind == "gel" else (lambda p: p)
-    scene1 = write_pattern(out_dir, name, X, tgt.F, kind, field_of(p0), mat, solver, f"direct {kind} design: {tgt.text}")
+    scene1 = write_pattern(out_dir, name, X, tgt.F, kind, field_of(p0), mat, solver, f"direct {kind} design: {tgt.text}",
+                           cells)
     res1, x1, d1 = _both_branches(scene1, tgt, log, "direct", tgt.V)
     timings["simulate_direct"] = time.perf_counter() - t
     files = {"pattern": os.path.join(out_dir, "pattern.vtu"), "scene": scene1}
