@@ -61,6 +61,16 @@ def test_conformal_pullback_is_isotropic_up_to_discretisation():
     assert e2 / e1 < 0.65                              # first order: 0.5 (measured 0.52)
 
 
+def test_lscm_is_conformal_up_to_discretisation_too():
+    """LSCM (two boundary vertices pinned) on the same cap: the same first-order error (measured max 7.4e-3
+    at edge 0.04), its pins where they were put."""
+    t = _cap(0.04)
+    fl = cf.flatten(t, "lscm")
+    assert fl.error.max() < 0.011
+    X = cf.lscm(t.V, t.F, t.boundary, pins=(int(t.boundary[0]), int(t.boundary[10])))
+    assert np.allclose(X[t.boundary[0]], 0.0) and np.isclose(X[t.boundary[10], 1], 0.0)
+
+
 def test_flattening_closes_with_the_turning_angles_of_gauss_bonnet():
     t = _cap(0.08)
     L = cf.cotan_laplacian(t.V, t.F)
