@@ -125,6 +125,9 @@ def _rename(d, old, new):
      ["target", "sphere"]),
     ("design", "scenes/designed_sphere.yaml", lambda r: r["patterns"]["A"].update(targt={}), "targt",
      ["patterns", "A"]),
+    ("design", "scenes/design/saddle_gel.yaml", lambda r: _rename(r, "refine", "refien"), "refien", []),
+    ("design", "scenes/design/sculpted_lce.yaml", lambda r: r["material"].update(lamda_par=0.8), "lamda_par",
+     ["material"]),
 ])
 def test_a_misspelled_key_fails_naming_it(kind, path, edit, key, where):
     """The best error (``jsonschema.exceptions.best_match``) names the misspelled key and the mapping it is in."""

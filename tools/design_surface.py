@@ -5,7 +5,7 @@ case by case) and the tables of docs/design_surface.md between its BEGIN/END mar
     python tools/design_surface.py saddle_gel bumps_lce  # some
     python tools/design_surface.py cap unreachable       # the consistency check and the refusals
 
-Cases: the design files of tools/design_surface/ (saddle, two bumps, the sculpted STL; gel and LCE at
+Cases: the design files of scenes/design/ (saddle, two bumps, the sculpted STL; gel and LCE at
 lambda_par 0.85), run by ``morphsim.design.surface_design.run_file`` (direct pattern -> pipeline ->
 adjoint refinement -> pipeline); ``cap``: the designed gel swelling of a sphere cap against the stereographic
 design; ``unreachable``: the messages of a gel range and an LCE contrast too small for their targets.
@@ -21,7 +21,7 @@ import numpy as np
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
-FILES = os.path.join(ROOT, "tools", "design_surface")
+FILES = os.path.join(ROOT, "scenes", "design")
 JSON = os.path.join(ROOT, "docs", "design_surface.json")
 MD = os.path.join(ROOT, "docs", "design_surface.md")
 CASES = ("saddle_gel", "saddle_lce", "bumps_gel", "bumps_lce", "sculpted_gel", "sculpted_lce")

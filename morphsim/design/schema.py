@@ -12,7 +12,8 @@ import copy
 from typing import Dict
 
 from morphsim.design.command import DESIGN_KEYS
-from morphsim.scene.schema import (SCHEMA_DRAFT, material_schema, mesh_schema, scene_schema, section_schema,
+from morphsim.scene.schema import (NUMBER, POINT, POSITIVE, RANGE, SCHEMA_DRAFT, VECTOR3, material_schema,
+                                   mesh_schema, object_schema as _object, scene_schema, section_schema,
                                    target_schema)
 
 __all__ = ["design_schema", "DESIGN_PROPS", "CREASE_TARGET_KEYS", "DESIGNS"]
@@ -30,7 +31,6 @@ CREASE_TARGET_KEYS: Dict[str, dict] = {
                     "description": "the span |y| <= half_length the target is for (scene length; default 0.6)"},
 }
 
-POINT = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
 
 #: the design file's keys (``DESIGN_KEYS``): schema and meaning (material, target, mesh, solver filled in by
 #: :func:`design_schema`)
@@ -74,6 +74,51 @@ def _design_file() -> dict:
             "else": {"properties": {"target": target_schema()}}}
 
 
+def _domain_schema() -> dict:
+    disc = _object({"radius": dict(POSITIVE, description="scene length (default 1)"),
+                    "center": dict(POINT, description="[x, y]")}, description="a disc")
+    rect = _object({"width": dict(POSITIVE, description="scene length"),
+                    "height": dict(POSITIVE, description="scene length"), "center": dict(POINT, description="[x, y]")},
+                   required=("width", "height"), description="a rectangle")
+    return _object({"disc": disc, "rectangle": rect}, minProperties=1, maxProperties=1,
+                   description="the height field's domain: {disc: {radius, center}} or {rectangle: {width, height, "
+                               "center}} (default the unit disc)")
+
+
+def _surface_any() -> dict:
+    """A design file of a target surface of any shape (``design: surface`` with ``target: {height}`` or
+    ``{mesh}``; :mod:`morphsim.design.surface_design`, its keys :data:`~morphsim.design.surface_design.SURFACE_KEYS`
+    and :data:`~morphsim.design.surface_design.MATERIAL_KEYS`)."""
+    target = _object({
+        "height": {"type": "string", "description": "z = f(x, y), an expression in x and y (scene length)"},
+        "domain": _domain_schema(),
+        "mesh": {"type": "string", "description": "a disc-topology surface mesh (STL, OBJ, PLY, VTU, ...; relative "
+                                                  "to the design file's folder)"},
+        "scale": dict(POSITIVE, description="the target's scale (default 1)"),
+        "offset": dict(VECTOR3, description="[x, y, z] added after scaling (default 0)")},
+        minProperties=1, description="the target surface: {height, domain} or {mesh}, with scale and offset")
+    material = _object({
+        "kind": {"enum": ["gel", "lce"], "description": "gel (isotropic swelling) or lce (fixed stretches)"},
+        "lambda_par": dict(POSITIVE, description="lce: the stretch along the director (required for lce)"),
+        "lambda_perp": dict(POSITIVE, description="lce: across it (default lambda_par^-1/2)"),
+        "thickness": dict(POSITIVE, description="sheet thickness (scene length; default 0.005 x the diameter)"),
+        "range": dict(RANGE, description="gel: [lo, hi], the printable swelling"),
+        "clip": {"type": "boolean", "description": "gel: clip the swelling to range and report the metric error"},
+        "method": {"enum": ["dirichlet", "lscm"], "description": "the conformal flattening (default dirichlet)"},
+        "flat": {"enum": ["free", "fixed"], "description": "lce: whether the refinement moves the flat sheet"}},
+        required=("kind",), description="the material: {kind: gel | lce, ...}")
+    refine = {"description": "the adjoint refinement: true (default), false, or {max_iter, smooth}",
+              "anyOf": [{"type": "boolean"}, _object({
+                  "max_iter": {"type": "integer", "minimum": 0, "description": "evaluations (default 40)"},
+                  "smooth": dict(NUMBER, description="the smoothness weight")})]}
+    props = {"design": {"const": "surface", "description": "surface"},
+             "name": copy.deepcopy(DESIGN_PROPS["name"]), "description": copy.deepcopy(DESIGN_PROPS["description"]),
+             "material": material, "target": target, "mesh": mesh_schema(), "solver": section_schema("solver"),
+             "refine": refine}
+    return {"type": "object", "properties": props, "additionalProperties": False,
+            "required": ["design", "name", "material", "target"]}
+
+
 def design_schema() -> dict:
     """The JSON Schema (draft-07) of ``morphsim design`` files: with ``patterns``, a scene (the scene schema);
     without, a design file."""
@@ -81,4 +126,8 @@ def design_schema() -> dict:
     return {"$schema": SCHEMA_DRAFT, "title": "morphsim design file",
             "description": "A design file (design: surface | crease) or a scene with kind: designed patterns "
                            "(morphsim design FILE).",
-            "if": {"type": "object", "required": ["patterns"]}, "then": scene, "else": _design_file()}
+            "if": {"type": "object", "required": ["patterns"]}, "then": scene,
+            "else": {"if": {"type": "object", "required": ["target"],
+                            "properties": {"target": {"type": "object", "anyOf": [{"required": ["height"]},
+                                                                                  {"required": ["mesh"]}]}}},
+                     "then": _surface_any(), "else": _design_file()}}

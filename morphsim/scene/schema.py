@@ -37,7 +37,8 @@ from morphsim.theory.targets import TARGET_KINDS
 __all__ = ["scene_schema", "section_schema", "material_schema", "pattern_schema", "domain_schema", "mesh_schema",
            "target_schema", "dump", "SCHEMA_DRAFT", "SECTION_KEYS", "MATERIAL_PROPS", "PATTERN_MATERIAL_EXTRA",
            "PATTERN_KEYS", "BOTTOM_EXCLUDED", "DOMAIN_KEYS", "MESH_KEYS", "INTERFACE_KEYS", "SELECTION_KEYS",
-           "CONSTRAINT_KEYS", "FORCE_KEYS", "LOAD_KEYS", "TABLE_KEYS", "SLIDES_KEYS", "CONTACT_KEYS"]
+           "CONSTRAINT_KEYS", "FORCE_KEYS", "LOAD_KEYS", "TABLE_KEYS", "SLIDES_KEYS", "CONTACT_KEYS",
+           "object_schema", "NUMBER", "POSITIVE", "POINT", "VECTOR3", "RANGE"]
 
 SCHEMA_DRAFT = "http://json-schema.org/draft-07/schema#"
 
@@ -68,6 +69,10 @@ def _object(props: Dict[str, dict], required=(), **extra) -> dict:
         out["required"] = list(required)
     out.update(extra)
     return out
+
+
+#: an object of these properties, no others (the schemas of other file kinds build on it)
+object_schema = _object
 
 
 def _auto_or(schema: dict, *words) -> dict:

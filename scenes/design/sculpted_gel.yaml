@@ -2,9 +2,8 @@
 # outline with six random smooth bumps and +-0.002 noise, 2,400 facets, written once by
 # tools/make_sculpted_target.py), from a gel's conformal swelling, sheet thickness 0.01.
 # Numbers: docs/design_surface.md (python tools/design_surface.py sculpted_gel).
-# (Kept out of scenes/: the design-file schema of morphsim/design/schema.py covers surfaces of revolution and creases only.)
 design: surface
 name: sculpted_gel
 material: {kind: gel, thickness: 0.01}
-target: {mesh: ../../scenes/design/sculpted.stl}
+target: {mesh: sculpted.stl}
 refine: {max_iter: 120}

@@ -1,7 +1,6 @@
 # Design file (issue 20): two off-axis Gaussian bumps (heights 0.2 and 0.12 at (0.4, 0.1) and (-0.35, -0.35))
 # on the unit disc from a gel's conformal swelling, sheet thickness 0.01.
 # Numbers: docs/design_surface.md (python tools/design_surface.py bumps_gel).
-# (Kept out of scenes/: the design-file schema of morphsim/design/schema.py covers surfaces of revolution and creases only.)
 design: surface
 name: bumps_gel
 material: {kind: gel, thickness: 0.01}

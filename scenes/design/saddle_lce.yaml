@@ -2,7 +2,6 @@
 # sheet thickness 0.01; the direct pattern, then the adjoint refinement through the Newton equilibrium.
 # Numbers: docs/design_surface.md (python tools/design_surface.py saddle_lce).  Edge 0.08: at 0.05 the direct LCE fit
 # (local/global + smoothing, 3,000 iterations) was worse (single start: bumps refused, 16 % beyond the stretches; saddle 16 % off; two starts: saddle refined 2.1 %).
-# (Kept out of scenes/: the design-file schema of morphsim/design/schema.py covers surfaces of revolution and creases only.)
 design: surface
 name: saddle_lce
 material: {kind: lce, lambda_par: 0.85, thickness: 0.01}
