@@ -60,19 +60,63 @@ def _area(V, a, b, c):
     return 0.5 * ((V[b, 0] - V[a, 0]) * (V[c, 1] - V[a, 1]) - (V[b, 1] - V[a, 1]) * (V[c, 0] - V[a, 0]))
 
 
+def _lengths2(V, u, v, region, fns) -> np.ndarray:
+    """Programmed squared lengths of the edges ``u -> v`` (vertex index arrays), each in the metric of its
+    region (``region`` per edge, ``fns[r]`` region ``r``'s metric)."""
+    out = np.zeros(len(u))
+    for r in np.unique(region):
+        sel = region == r
+        out[sel] = _metric_lengths2(V, u[sel], v[sel], fns[r])
+    return out
+
+
 def programmed_aspects(V: np.ndarray, T: np.ndarray, region: np.ndarray,
                        region_metric: Sequence[Callable]) -> np.ndarray:
     """(m,) longest programmed edge squared over twice the programmed area (edge / height; 1.15 for the
     equilateral triangle), lengths as the flips measure them; inf where the three lengths make no triangle
     (a metric varying fast across the triangle: the model takes its centroid lengths there)."""
-    L2 = np.zeros((len(T), 3))
-    for k in range(3):
-        p, q = T[:, k], T[:, (k + 1) % 3]
-        for r, fn in enumerate(region_metric):
-            sel = region == r
-            if np.any(sel):
-                L2[sel, k] = _metric_lengths2(V, p[sel], q[sel], fn)
-    return _aspect(L2[:, 0], L2[:, 1], L2[:, 2])
+    L2 = [_lengths2(V, T[:, k], T[:, (k + 1) % 3], region, region_metric) for k in range(3)]
+    return _aspect(*L2)
+
+
+#: the six edges of a flip's quadrilateral (p, q the shared edge, c and d the opposite vertices); the pair
+#: before is (p q c), (q p d), after (c d q), (d c p)
+_QUAD_EDGES = ("pq", "pc", "qc", "pd", "qd", "cd")
+_BEFORE = (("pq", "pc", "qc"), ("pq", "pd", "qd"))
+_AFTER = (("cd", "qc", "qd"), ("cd", "pc", "pd"))
+
+
+def _worst_shape(L2: dict, F2: dict, pair) -> np.ndarray:
+    """The worst of the pair's two triangles, each the worse of its programmed (``L2``) and flat (``F2``)
+    shape (squared lengths by edge name)."""
+    return np.maximum.reduce([_aspect(*(L[e] for e in tri)) for L in (L2, F2) for tri in pair])
+
+
+def _interior_pairs(T: np.ndarray, region: np.ndarray, fixed: set):
+    """``(t1, k1, t2, k2)``: the two triangles of each interior edge of one region that is not a constrained
+    edge, and the edge's local index in each (edge ``k`` of a triangle joins corners ``k`` and ``k + 1``)."""
+    a, b = T, np.roll(T, -1, axis=1)
+    key = np.stack([np.minimum(a, b), np.maximum(a, b)], -1).reshape(-1, 2)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    ks = key[order]
+    same = np.all(ks[1:] == ks[:-1], axis=1)
+    i1, i2 = order[:-1][same], order[1:][same]                 # flat indices 3 t + k of the two sides
+    keep = region[i1 // 3] == region[i2 // 3]
+    if fixed:
+        keep &= np.array([tuple(e) not in fixed for e in ks[:-1][same].tolist()], dtype=bool)
+    i1, i2 = i1[keep], i2[keep]
+    return i1 // 3, i1 % 3, i2 // 3, i2 % 3
+
+
+def _independent(cand: np.ndarray, t1: np.ndarray, t2: np.ndarray, m: int) -> np.ndarray:
+    """The candidates in order, skipping any whose triangles an earlier one took: no triangle in two flips."""
+    used = np.zeros(m, bool)
+    take = []
+    for j in cand:
+        if not used[t1[j]] and not used[t2[j]]:
+            used[t1[j]] = used[t2[j]] = True
+            take.append(j)
+    return np.asarray(take, dtype=np.int64)
 
 
 def flip_to_metric(mesh, region_metric: Sequence[Callable]):
@@ -85,65 +129,28 @@ def flip_to_metric(mesh, region_metric: Sequence[Callable]):
     region = np.asarray(mesh.region)
     m = len(T)
     fixed = set(map(tuple, np.sort(np.asarray(mesh.interface_edges, dtype=np.int64).reshape(-1, 2), axis=1)))
-
-    def metric_of(r):
-        return lambda pts: np.asarray(region_metric[r](pts), dtype=np.float64)
-
-    fns = [metric_of(r) for r in range(len(region_metric))]
+    fns = [lambda pts, f=f: np.asarray(f(pts), dtype=np.float64) for f in region_metric]
     flips = 0
     for _ in range(MAX_PASSES):
-        # interior edges: (lo, hi) -> the two triangles and the local index of the edge in each
-        k = np.repeat(np.arange(3)[None], m, 0)
-        a_, b_ = T, np.roll(T, -1, axis=1)
-        key = np.stack([np.minimum(a_, b_), np.maximum(a_, b_)], -1).reshape(-1, 2)
-        order = np.lexsort((key[:, 1], key[:, 0]))
-        ks = key[order]
-        same = np.all(ks[1:] == ks[:-1], axis=1)
-        i1, i2 = order[:-1][same], order[1:][same]             # flat indices 3 t + k of the two sides
-        t1, k1, t2, k2 = i1 // 3, i1 % 3, i2 // 3, i2 % 3
-        keep = region[t1] == region[t2]
-        if fixed:
-            e = ks[:-1][same]
-            keep &= np.array([tuple(x) not in fixed for x in e.tolist()], dtype=bool) if len(e) else keep
-        t1, k1, t2, k2 = t1[keep], k1[keep], t2[keep], k2[keep]
-        p, q = T[t1, k1], T[t1, (k1 + 1) % 3]                   # the edge p -> q in t1
-        c, d = T[t1, (k1 + 2) % 3], T[t2, (k2 + 2) % 3]         # the opposite vertices
-        if not len(p):
+        t1, k1, t2, k2 = _interior_pairs(T, region, fixed)
+        if not len(t1):
             break
-        r = region[t1]
-        L2 = {}
-        for name, (u, v) in {"pq": (p, q), "pc": (p, c), "qc": (q, c), "pd": (p, d), "qd": (q, d),
-                             "cd": (c, d)}.items():
-            out = np.zeros(len(p))
-            for rr in np.unique(r):
-                sel = r == rr
-                out[sel] = _metric_lengths2(V, u[sel], v[sel], fns[rr])
-            L2[name] = out
-        F2 = {name: np.sum((V[v] - V[u]) ** 2, axis=1) for name, (u, v) in
-              {"pq": (p, q), "pc": (p, c), "qc": (q, c), "pd": (p, d), "qd": (q, d), "cd": (c, d)}.items()}
-        # the worse of the flat and the programmed shape, of the worse triangle of the pair, before and after
-        def worst(L, e1, e2, e3, f1, f2, f3):
-            return np.maximum(np.maximum(_aspect(L[e1], L[e2], L[e3]), _aspect(L[f1], L[f2], L[f3])), 0.0)
-        before = np.maximum(worst(L2, "pq", "pc", "qc", "pq", "pd", "qd"), worst(F2, "pq", "pc", "qc", "pq", "pd", "qd"))
-        after = np.maximum(worst(L2, "cd", "qc", "qd", "cd", "pc", "pd"), worst(F2, "cd", "qc", "qd", "cd", "pc", "pd"))
+        ends = {"p": T[t1, k1], "q": T[t1, (k1 + 1) % 3],          # the edge p -> q in t1
+                "c": T[t1, (k1 + 2) % 3], "d": T[t2, (k2 + 2) % 3]}  # the opposite vertices
+        L2 = {e: _lengths2(V, ends[e[0]], ends[e[1]], region[t1], fns) for e in _QUAD_EDGES}
+        F2 = {e: np.sum((V[ends[e[1]]] - V[ends[e[0]]]) ** 2, axis=1) for e in _QUAD_EDGES}
+        before, after = _worst_shape(L2, F2, _BEFORE), _worst_shape(L2, F2, _AFTER)
+        p, q, c, d = ends["p"], ends["q"], ends["c"], ends["d"]
         # the new triangles (c, d, q) in t1 and (d, c, p) in t2, anticlockwise when the quad is convex
-        A1, A2 = _area(V, c, d, q), _area(V, d, c, p)
-        mean = 0.5 * (_area(V, p, q, c) + _area(V, q, p, d))
-        ok = (after < before * (1.0 - FLIP_MARGIN)) & (A1 > MIN_AREA_RATIO * mean) & (A2 > MIN_AREA_RATIO * mean)
-        with np.errstate(invalid="ignore"):
-            gain = np.where(np.isfinite(before), before / np.maximum(after, 1e-300), 0.0)
+        floor = MIN_AREA_RATIO * 0.5 * (_area(V, p, q, c) + _area(V, q, p, d))
+        ok = (after < before * (1.0 - FLIP_MARGIN)) & (_area(V, c, d, q) > floor) & (_area(V, d, c, p) > floor)
         cand = np.nonzero(ok)[0]
         if not len(cand):
             break
-        # an independent set, worst first: no triangle in two flips of one pass
-        cand = cand[np.argsort(-gain[cand], kind="stable")]
-        used = np.zeros(m, bool)
-        take = []
-        for j in cand:
-            if not used[t1[j]] and not used[t2[j]]:
-                used[t1[j]] = used[t2[j]] = True
-                take.append(j)
-        take = np.asarray(take)
+        # worst first (the largest improvement)
+        with np.errstate(invalid="ignore"):
+            gain = np.where(np.isfinite(before), before / np.maximum(after, 1e-300), 0.0)
+        take = _independent(cand[np.argsort(-gain[cand], kind="stable")], t1, t2, m)
         T[t1[take]] = np.stack([c[take], d[take], q[take]], -1)
         T[t2[take]] = np.stack([d[take], c[take], p[take]], -1)
         flips += len(take)
@@ -155,13 +162,9 @@ def flip_to_metric(mesh, region_metric: Sequence[Callable]):
 def _rebuilt(mesh, T):
     """``mesh`` with triangles ``T`` (same vertices, regions, constrained edges): edges and interface_tris
     recomputed."""
-    m = len(T)
     a, b = T.reshape(-1), np.roll(T, -1, axis=1).reshape(-1)
     edges = np.unique(np.stack([np.minimum(a, b), np.maximum(a, b)], -1), axis=0).astype(np.int32)
-    directed = {(int(u), int(v)): t for t, (u, v) in enumerate(zip(a.tolist(), b.tolist()))}
-    directed = {k: t // 3 for k, t in directed.items()}
-    ie = np.asarray(mesh.interface_edges).reshape(-1, 2)
-    itris = np.array([[directed.get((int(u), int(v)), -1), directed.get((int(v), int(u)), -1)] for u, v in ie],
-                     dtype=np.int32).reshape(-1, 2)
-    assert len(T) == m
+    tri_of = {(u, v): i // 3 for i, (u, v) in enumerate(zip(a.tolist(), b.tolist()))}   # directed edge -> triangle
+    ie = np.asarray(mesh.interface_edges).reshape(-1, 2).tolist()
+    itris = np.array([[tri_of.get((u, v), -1), tri_of.get((v, u), -1)] for u, v in ie], dtype=np.int32).reshape(-1, 2)
     return replace(mesh, T=T, edges=edges, interface_tris=itris)
