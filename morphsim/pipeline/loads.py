@@ -123,7 +123,7 @@ def table_reaction(model, x: np.ndarray) -> Optional[list]:
     :func:`slide_forces`)."""
     if not model.table_k or model.slide_k:
         return None
-    return [0.0, 0.0, float(model.table_k * np.sum(model.table_penetration(x) ** 2))]
+    return [0.0, 0.0, model.slide_forces(x, 1.0)[0]]
 
 
 def _size(mesh) -> float:
@@ -152,9 +152,7 @@ def slide_forces(model, x: np.ndarray, s: float = 1.0) -> Optional[dict]:
     the gap at ``s`` and the deepest penetration of either slide; None without slides."""
     if not model.slide_k:
         return None
-    d_lo, d_up = model.table_penetration(x), model.slide_penetration(x, s)
-    return {"lower": [0.0, 0.0, float(model.table_k * np.sum(d_lo ** 2))],
-            "upper": [0.0, 0.0, -float(model.slide_k * np.sum(d_up ** 2))],
-            "gap": model.slide_z(s) - model.table_z,
-            "penetration_max": float(max(np.max(d_lo), np.max(d_up))),
-            "touching": [int(np.sum(d_lo > 0)), int(np.sum(d_up > 0))]}
+    lower, upper = model.slide_forces(x, s)
+    return {"lower": [0.0, 0.0, lower], "upper": [0.0, 0.0, upper],
+            "gap": model.slide_z(s) - model.table_z, "penetration_max": model.deepest_penetration(x, s),
+            "touching": [int(np.sum(model.table_penetration(x) > 0)), int(np.sum(model.slide_penetration(x, s) > 0))]}

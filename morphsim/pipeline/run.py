@@ -167,9 +167,7 @@ class _Watch:
         m = self.asm.model
         if not m.slide_k:
             return {}
-        lo, up = fr.slide_forces if fr.slide_forces is not None else (
-            m.table_k * float(np.sum(m.table_penetration(fr.x) ** 2)),
-            -m.slide_k * float(np.sum(m.slide_penetration(fr.x, fr.s) ** 2)))
+        lo, up = fr.slide_forces if fr.slide_forces is not None else m.slide_forces(fr.x, fr.s)
         return {"slide_force_lower": lo, "slide_force_upper": up, "slide_gap": m.slide_z(fr.s) - m.table_z}
 
     def series_frame(self, fr):

@@ -137,6 +137,16 @@ class Model:
         """(n,) the penalty energy's second derivative in z per vertex, ``2 k d`` summed over the planes."""
         return 2.0 * (self.table_k * self.table_penetration(x) + self.slide_k * self.slide_penetration(x, s))
 
+    def slide_forces(self, x: np.ndarray, s: float) -> tuple:
+        """``(lower, upper)``: the vertical force of the lower plane (the table or lower slide; upwards,
+        ``table_k sum d^2``) and of the upper slide (downwards, ``-slide_k sum d^2``) on the sheet."""
+        return (self.table_k * float(np.sum(self.table_penetration(x) ** 2)),
+                -self.slide_k * float(np.sum(self.slide_penetration(x, s) ** 2)))
+
+    def deepest_penetration(self, x: np.ndarray, s: float) -> float:
+        """The largest penetration of any vertex into either plane (0 without contact)."""
+        return float(max(np.max(self.table_penetration(x)), np.max(self.slide_penetration(x, s))))
+
     @property
     def has_contact(self) -> bool:
         return bool(self.table_k) or bool(self.slide_k)

@@ -416,7 +416,7 @@ def contact_rounds(model, nr, s, settings, make_callback, newton_options):
     if not model.has_contact or not model.contact_depth:
         return model, nr, rounds
     for _ in range(CONTACT_ROUNDS):
-        depth = float(max(np.max(model.table_penetration(nr.x)), np.max(model.slide_penetration(nr.x, s))))
+        depth = model.deepest_penetration(nr.x, s)
         if not nr.converged or depth <= model.contact_depth:
             break
         f = CONTACT_MARGIN * (depth / model.contact_depth) ** 2
@@ -442,10 +442,7 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
 
     def make_callback(m, energy):
         def callback(it, xi, r, E):
-            forces = None
-            if m.slide_k and observers:
-                forces = (m.table_k * float(np.sum(m.table_penetration(xi) ** 2)),
-                          -m.slide_k * float(np.sum(m.slide_penetration(xi, s) ** 2)))
+            forces = m.slide_forces(xi, s) if m.slide_k and observers else None
             fr = Frame(step=step + it, time=t_sim, s=s, dt=dt, x=xi, residual=r, kinetic=0.0, phase="newton",
                        energies=tuple(energy.parts(xi, s)) if observers else None, slide_forces=forces)
             for ob in observers:
