@@ -35,7 +35,7 @@ import numpy as np
 from morphsim.geometry.polyline import closest_on_polyline
 from morphsim.geometry.domain import inside_polygon
 
-__all__ = ["mesh_from_triangles", "boundary_loop", "Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
+__all__ = ["mesh_from_triangles", "boundary_loop", "edge_loop", "Mesh", "MeshQuality", "conforming_mesh", "mesh_quality", "check_regions",
            "BOUNDARY_MARKER"]
 
 BOUNDARY_MARKER = 1          # Triangle segment marker of the boundary; curve c gets marker c + 2
@@ -912,24 +912,34 @@ def mesh_from_triangles(V: np.ndarray, T: np.ndarray) -> Mesh:
                 interface_tris=z2, component=np.zeros(m, np.int32), edge=float(np.median(lengths)))
 
 
+def edge_loop(edges) -> tuple:
+    """``(loop, pinch)``: the vertices of the closed chain of directed ``edges`` (E, 2) that starts at the
+    first edge, in order (``len(loop) < E`` where the edges make several loops); ``pinch``: a vertex two edges
+    leave (the chain is not walked then, ``loop`` None), else None."""
+    nxt = {}
+    for u, v in np.asarray(edges).tolist():
+        if u in nxt:
+            return None, int(u)
+        nxt[u] = v
+    start = int(edges[0][0])
+    loop, u = [start], nxt[start]
+    while u != start and len(loop) <= len(nxt):
+        loop.append(u)
+        u = nxt[u]
+    return np.asarray(loop, dtype=np.int64), None
+
+
 def boundary_loop(mesh: Mesh) -> np.ndarray:
     """The boundary of a mesh with one boundary curve, as the (B, 2) polygon of its vertices in order
     (anticlockwise).  Raises ValueError for a mesh with holes, several pieces or a pinched boundary."""
     be = np.asarray(mesh.boundary_edges)
-    nxt = {}
-    for u, v in be:
-        if int(u) in nxt:
-            raise ValueError("the boundary touches itself at a point (a pinched boundary)")
-        nxt[int(u)] = int(v)
-    start = int(be[0, 0])
-    loop, u = [start], nxt[start]
-    while u != start and len(loop) <= len(be):
-        loop.append(u)
-        u = nxt[u]
+    loop, pinch = edge_loop(be)
+    if pinch is not None:
+        raise ValueError("the boundary touches itself at a point (a pinched boundary)")
     if len(loop) != len(be):
         raise ValueError(f"the boundary is {1 + (len(be) > len(loop))}+ closed curves ({len(loop)} of {len(be)} "
                          "boundary edges in the first): a sheet with holes or of several pieces")
-    return mesh.V[np.asarray(loop)]
+    return mesh.V[loop]
 
 
 def check_regions(mesh) -> None:

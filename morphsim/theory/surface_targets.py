@@ -15,6 +15,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from morphsim.base.errors import DesignError
+from morphsim.geometry.mesh import edge_loop
 
 __all__ = ["SurfaceTarget", "from_triangles", "height_target", "triangle_frames", "vertex_normals"]
 
@@ -60,23 +61,16 @@ def _boundary_loop(F: np.ndarray, n: int, path: str) -> np.ndarray:
         raise DesignError(f"{path}: the triangles are not consistently oriented (an edge is traversed twice in the "
                           "same direction); allowed: an orientable surface with consistently oriented triangles")
     bnd = ~np.isin(b * n + a, directed)
-    nxt = {}
-    for u, v in zip(a[bnd], b[bnd]):
-        if int(u) in nxt:
-            raise DesignError(f"{path}: the boundary touches itself at vertex {int(u)}; allowed: a disc-topology "
-                              "surface with one simple boundary loop")
-        nxt[int(u)] = int(v)
-    if not nxt:
+    if not np.any(bnd):
         raise DesignError(f"{path}: a closed surface (no boundary); allowed: a disc-topology surface (cut it open)")
-    start = next(iter(nxt))
-    loop, u = [start], nxt[start]
-    while u != start and len(loop) <= len(nxt):
-        loop.append(u)
-        u = nxt[u]
-    if len(loop) != len(nxt):
-        raise DesignError(f"{path}: the surface has several boundary loops ({len(loop)} of {len(nxt)} boundary edges "
-                          "in the first); allowed: a disc-topology surface (one boundary, no holes)")
-    return np.asarray(loop, dtype=np.int64)
+    loop, pinch = edge_loop(np.stack([a[bnd], b[bnd]], 1))
+    if pinch is not None:
+        raise DesignError(f"{path}: the boundary touches itself at vertex {pinch}; allowed: a disc-topology "
+                          "surface with one simple boundary loop")
+    if len(loop) != int(np.sum(bnd)):
+        raise DesignError(f"{path}: the surface has several boundary loops ({len(loop)} of {int(np.sum(bnd))} "
+                          "boundary edges in the first); allowed: a disc-topology surface (one boundary, no holes)")
+    return loop
 
 
 def _orient(F: np.ndarray) -> np.ndarray:
