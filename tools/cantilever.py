@@ -122,6 +122,7 @@ def main(argv=None) -> int:
             for edge in edges:
                 r = run_case(kind, edge, g)
                 Le = r["L_eff"]
+                D_fit, L_fit = fit_D(r, q) if small else (None, None)
                 theory = (q * Le ** 4 / (8 * D_ref)) if small else elastica_tip(Le, q, D_ref)
                 if not small:
                     # the elastica of the small-deflection fit's own stiffness and free length (same edge):
@@ -133,8 +134,7 @@ def main(argv=None) -> int:
                            modulus="plate mu h^3/3" if kind == "wide" else "beam mu h^3/4",
                            tip_theory=theory, tip_ratio=r["tip"] / theory, tip_over_L=r["tip"] / Le,
                            L_eff_uncertainty=4 * r["clamp_spread"] / Le,
-                           D_fit_ratio=fit_D(r, q)[0] / D_ref if small else None,
-                           L_fit=fit_D(r, q)[1] if small else None,
+                           D_fit_ratio=D_fit / D_ref if small else None, L_fit=L_fit,
                            tip_ratio_fitted=None if small else r["tip"] / fitted)
                 rows.append(row)
                 print(f"{kind:6s} {row['deflection']:5s} edge {edge:<5g} {r['triangles']:6d} tri: tip/theory "
