@@ -1,4 +1,4 @@
-"""The two-level start (``solver.coarse``, morphsim/pipeline/coarse.py): ramp and Newton on a coarser mesh, the shape
+"""The multilevel start (``solver.coarse``, morphsim/pipeline/coarse.py): ramp and Newton on a coarser mesh, the shape
 carried onto the scene's mesh, Newton there.
 
 * On a small stitched scene (spirals.yaml at edge 0.08, ramped on edge 0.16) it reaches the residual target
@@ -18,11 +18,18 @@ import numpy as np
 import pytest
 import yaml
 
-from morphsim.pipeline.coarse import COARSE_FACTOR, COARSE_MAX_EDGE_H, COARSE_MIN_FACTOR, COARSE_TRIANGLES, coarse_edge
+from morphsim.pipeline.coarse import (COARSE_FACTOR, COARSE_MIN_FACTOR, COARSE_TRIANGLES, LEVEL_EDGE_H, Level,
+                                      auto_factors, coarse_levels)
 from morphsim.pipeline.run import run_scene
 from morphsim.base.errors import SceneError
 from morphsim.validation.references import shape_rms
 from scene_helpers import small_spirals
+
+
+def thick_spirals(**solver):
+    """small_spirals at h 0.016: its coarse mesh of edge 0.16 is 10 thicknesses, so not thickened (the two-level
+    path as it was before coarse levels thickened thin sheets)."""
+    return small_spirals(**solver).with_overrides({"material.thickness": 0.016})
 
 
 @pytest.fixture(scope="module")
@@ -33,13 +40,13 @@ def runs(tmp_path_factory):
     old = os.environ.get("RERUN_FLUSH_NUM_ROWS")
     os.environ["RERUN_FLUSH_NUM_ROWS"] = "1"
     try:
-        two = run_scene(small_spirals(record=True, coarse=0.16), out_dir=str(out / "two"))
+        two = run_scene(thick_spirals(record=True, coarse=0.16), out_dir=str(out / "two"))
     finally:
         if old is None:
             del os.environ["RERUN_FLUSH_NUM_ROWS"]
         else:
             os.environ["RERUN_FLUSH_NUM_ROWS"] = old
-    one = run_scene(small_spirals(coarse="off"), out_dir=str(out / "one"))
+    one = run_scene(thick_spirals(coarse="off"), out_dir=str(out / "one"))
     return two, one
 
 
@@ -79,7 +86,7 @@ def test_recording_shows_both_meshes(runs):
 
 def test_a_coarse_level_that_stops_short_falls_back_and_says_so(tmp_path):
     # a ramp longer than the step limit: the coarse level stops at max_steps, the single-level path runs
-    res = run_scene(small_spirals(coarse=0.16, ramp_steps=3000, max_steps=50), out_dir=str(tmp_path))
+    res = run_scene(thick_spirals(coarse=0.16, ramp_steps=3000, max_steps=50), out_dir=str(tmp_path))
     s = res.summary
     assert "coarse" not in (s["phases"] or {})
     assert s["reason"] == "max_steps"
@@ -96,7 +103,7 @@ def test_a_strained_coarse_equilibrium_ramps_again_and_the_lower_energy_one_is_c
 
     monkeypatch.setattr(coarse, "COARSE_RETRY_P95", 0.0)
     lines = []
-    res = run_scene(small_spirals(coarse=0.16), out_dir=str(tmp_path), log=lines.append)
+    res = run_scene(thick_spirals(coarse=0.16), out_dir=str(tmp_path), log=lines.append)
     s = res.summary
     retry = s["phases"]["dynamic"]["retry"]
     assert any("ramps again over" in ln for ln in lines) and any("coarse equilibria: energy" in ln for ln in lines)
@@ -109,22 +116,105 @@ def test_a_strained_coarse_equilibrium_ramps_again_and_the_lower_energy_one_is_c
     assert abs(s["stretch_energy"] + s["bend_energy"] - e_ref) <= 1e-12 * e_ref
 
 
+def test_a_thin_sheet_hands_over_through_thickened_levels(tmp_path, monkeypatch):
+    """Three levels (edges 0.16, 0.12, then the scene's 0.08) of the small spirals at h 0.008: the coarse
+    levels' sheets are 2 and 1.5 times as thick (a tenth of their edges), the scene's mesh ends at the sheet's own
+    thickness at the residual target, within the strain bar; the log and the summary name every level."""
+    import morphsim.pipeline.coarse as coarse
+
+    def levels(scene, model):
+        return [coarse.Level(0.16, 2.0), coarse.Level(0.12, 1.5)]
+
+    monkeypatch.setattr(coarse, "coarse_levels", levels)
+    lines = []
+    res = run_scene(small_spirals(coarse="auto").with_overrides({"material.thickness": 0.008}),
+                    out_dir=str(tmp_path), log=lines.append)
+    s = res.summary
+    assert s["converged"] and s["residual"] <= 1e-8 and s["strain_ok"], s["message"]
+    c = s["phases"]["coarse"]
+    assert c["levels"] == [0.16, 0.12] and c["thickening"] == 2.0
+    (finer,) = c["finer_levels"]
+    assert finer["edge"] == 0.12 and finer["thickening"] == 1.5 and finer["newton_iterations"] >= 1
+    assert res.assembly.model.thickness == 0.008                      # the scene's mesh: the sheet as given
+    assert any("sheet 2 times as thick" in ln for ln in lines)
+    assert any("coarse mesh of edge 0.12" in ln and "sheet 1.5 times as thick" in ln for ln in lines)
+
+
+class _M:
+    """What coarse_levels reads of a model: its size, thickness, and whether loads or contact act."""
+
+    def __init__(self, n, h, loaded=False):
+        self.n_triangles, self.thickness = n, h
+        self.f_ext, self.pressure, self.has_contact = (np.zeros((1, 3)) if loaded else None), 0.0, False
+
+
 def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     sc = small_spirals()
-    sc = replace(sc, material=replace(sc.material, thickness=0.03))    # thick: no cap from the thickness here
+    e, h = sc.edge, 0.03                                       # thick: no thickening here
     n_min = COARSE_TRIANGLES * COARSE_MIN_FACTOR ** 2          # the smallest scene mesh with a coarse level
-    assert coarse_edge(sc, int(n_min) - 1) is None
-    assert coarse_edge(sc, int(n_min) + 1) == pytest.approx(COARSE_MIN_FACTOR * sc.edge, rel=1e-3)
-    assert coarse_edge(sc, 4 * COARSE_TRIANGLES) == pytest.approx(2 * sc.edge)
-    h = sc.material.thickness
-    assert coarse_edge(sc, 10 ** 6) == pytest.approx(min(COARSE_FACTOR * sc.edge, COARSE_MAX_EDGE_H * h))
-    assert coarse_edge(small_spirals(coarse="off"), 10 ** 6) is None
-    assert coarse_edge(small_spirals(finish="dynamic"), 10 ** 6) is None
-    assert coarse_edge(small_spirals(ramp_steps=0), 10 ** 6) is None
-    assert coarse_edge(small_spirals(coarse=0.3), 10) == 0.3
-    for h, edge in ((0.01, None), (0.016, COARSE_MAX_EDGE_H * 0.016)):   # at most COARSE_MAX_EDGE_H thicknesses
-        thin = replace(sc, material=replace(sc.material, thickness=h))
-        assert coarse_edge(thin, 10 ** 6) == (pytest.approx(edge) if edge else None)
+    assert coarse_levels(sc, _M(int(n_min) - 1, h)) == []
+    (lv,) = coarse_levels(sc, _M(int(n_min) + 1, h))
+    assert lv.edge == pytest.approx(COARSE_MIN_FACTOR * e, rel=1e-3) and lv.thickening == 1.0
+    assert coarse_levels(sc, _M(4 * COARSE_TRIANGLES, h)) == [Level(pytest.approx(2 * e), 1.0)]
+    assert coarse_levels(sc, _M(80 * COARSE_TRIANGLES, h)) == [Level(pytest.approx(3 * e), 1.0)]
+    # from F = sqrt(n / COARSE_TRIANGLES) = 9 on: levels of 3, 9, 27 ... edges, coarsest first, the coarsest with
+    # COARSE_TRIANGLES triangles or more
+    for n, factors in ((81 * COARSE_TRIANGLES, [9, 3]), (500 * COARSE_TRIANGLES, [9, 3]),
+                       (729 * COARSE_TRIANGLES, [27, 9, 3])):
+        lv = coarse_levels(sc, _M(n, 1.0))
+        assert [x.edge for x in lv] == pytest.approx([f * e for f in factors])
+        assert n / (lv[0].edge / e) ** 2 >= COARSE_TRIANGLES * (1 - 1e-9)
+    m = _M(10 ** 6, h)
+    assert coarse_levels(small_spirals(coarse="off"), m) == []
+    assert coarse_levels(small_spirals(finish="dynamic"), m) == []
+    assert coarse_levels(small_spirals(ramp_steps=0), m) == []
+    assert coarse_levels(small_spirals(coarse=0.3), _M(10, 0.1)) == [Level(0.3, 1.0)]
+
+
+def test_a_thin_sheet_keeps_its_coarse_levels_thickened_to_a_tenth_of_their_edge():
+    sc = small_spirals()
+    e = sc.edge
+    for h in (0.01, 0.001):
+        lv = coarse_levels(sc, _M(50 * COARSE_TRIANGLES, h))
+        assert [x.edge for x in lv] == pytest.approx([3 * e])
+        assert lv[0].thickening == pytest.approx(max(1.0, 3 * e / (LEVEL_EDGE_H * h)))
+    lv = coarse_levels(sc, _M(500 * COARSE_TRIANGLES, 0.004))            # levels 9 e and 3 e: 0.72 and 0.24
+    assert [x.thickening for x in lv] == pytest.approx([9 * e / 0.04, 3 * e / 0.04])
+    assert coarse_levels(small_spirals(coarse=0.3), _M(10, 0.01)) == [Level(0.3, pytest.approx(3.0))]
+
+
+def test_with_loads_the_coarse_edge_stays_within_ten_thicknesses():
+    """Loads and contact balance bending as the thickness says (a weight deflects a sheet as 1/h^2): there the
+    coarse levels keep the sheet's thickness and their edge its cap of LEVEL_EDGE_H thicknesses."""
+    sc = small_spirals()
+    e = sc.edge
+    for h, edges in ((0.01, []), (0.016, [LEVEL_EDGE_H * 0.016]), (1.0, [3 * e])):
+        lv = coarse_levels(sc, _M(10 ** 5, h, loaded=True))
+        assert [x.edge for x in lv] == pytest.approx(edges) and all(x.thickening == 1.0 for x in lv)
+    assert auto_factors(729 * COARSE_TRIANGLES, e, 9.5 * e / LEVEL_EDGE_H) == [3, 9]     # 27 e is beyond the cap
+
+
+def test_a_thickened_model_is_the_model_of_the_thicker_sheet():
+    """Model.thickened(f) against build_model at thickness f h: every term's energy and gradient the same (the
+    springs', membrane's and mass's h, the hinges' h^3), for both membrane models."""
+    from morphsim.pipeline.assemble import assemble
+    from morphsim.sim.terms import assembly
+
+    for stretch in ("springs", "neo_hookean"):
+        sc = small_spirals().with_overrides({"model.stretch": stretch, "mesh.edge": 0.16})
+        thin = assemble(sc).model
+        thick = assemble(sc.with_overrides({"material.thickness": 0.025})).model
+        t = thin.thickened(2.5)
+        assert t.thickness == pytest.approx(thick.thickness) and thin.thickened(1.0) is thin
+        assert np.allclose(t.mass, thick.mass, rtol=1e-14, atol=0)
+        x = np.c_[thin.X[:, :2] * 0.97, 0.05 * np.sin(3 * thin.X[:, 0])]
+        for s_ in (0.4, 1.0):
+            ea, eb = assembly.energy(t, x, s_), assembly.energy(thick, x, s_)
+            assert abs(ea - eb) <= 1e-13 * abs(eb)                  # (f h)^3 against f^3 h^3: round-off
+            ga, gb = assembly.gradient(t, x, s_), assembly.gradient(thick, x, s_)
+            assert np.max(np.abs(ga - gb)) <= 1e-13 * np.max(np.abs(gb))
+    with pytest.raises(ValueError, match="thickness factor = 0: must be > 0"):
+        thin.thickened(0)
 
 
 @pytest.mark.parametrize("value, text", [
@@ -155,7 +245,7 @@ def test_two_level_on_taichi_reaches_the_same_minimum(runs, tmp_path):
     """The coarse ramp on the other backend (Taichi) ends in the same minimum: the ramp runs on different
     kernels, the finish on the same NumPy terms (measured: relative energy difference ~1e-15)."""
     two = runs[0]
-    t = run_scene(small_spirals(coarse=0.16, backend="taichi"), out_dir=str(tmp_path))
+    t = run_scene(thick_spirals(coarse=0.16, backend="taichi"), out_dir=str(tmp_path))
     assert t.summary["converged"] and t.summary["backend"] == "taichi"
     ea = two.summary["stretch_energy"] + two.summary["bend_energy"]
     et = t.summary["stretch_energy"] + t.summary["bend_energy"]

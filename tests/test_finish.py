@@ -83,6 +83,59 @@ def test_factor_solves_spd_systems_and_flags_indefinite():
     assert not F.factor(indefinite)
 
 
+def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike(monkeypatch):
+    """Large patterns (ND_DOFS) order by METIS's nested dissection of the vertex graph: a permutation of the
+    unknowns keeping each vertex's three coordinates together, and the factor solves as CHOLMOD's AMD one
+    does (both backward-stable: the difference a small multiple of eps times the condition number)."""
+    import morphsim.solvers.newton as nt
+
+    model = random_model("springs")
+    x = random_config(model)
+    P = assembly.HessianPattern(model)
+    perm = nt.vertex_nested_dissection(P)
+    assert np.array_equal(np.sort(perm), np.arange(P.n3))
+    assert np.array_equal(perm.reshape(-1, 3) % 3, np.tile(np.arange(3), (P.n3 // 3, 1)))
+    assert np.all(np.diff(perm.reshape(-1, 3), axis=1) == 1)
+    data = P.data(x, 0.5, project=True)
+    data[P.diag] += 1e-2 * np.abs(data).max()
+    b = np.random.default_rng(1).standard_normal(P.n3)
+    amd = Factor(P)
+    assert amd._perm is None and amd.factor(data)
+    monkeypatch.setattr(nt, "ND_DOFS", 0)
+    nd = Factor(P)
+    assert nd._perm is not None and nd.factor(data)
+    A = P.matrix(data).toarray()
+    cond = np.linalg.cond(A)
+    da, dn = amd.solve(b), nd.solve(b)
+    np.testing.assert_allclose(dn, da, rtol=0, atol=1e3 * np.finfo(float).eps * cond * np.abs(da).max())
+    assert not nd.factor(-data)
+
+
+def test_cg_on_a_reused_factor_solves_the_shifted_system():
+    """The large-mesh step (REUSE_DOFS): CG preconditioned with the factor of another shift solves
+    (H + lam M) d = b to REUSE_RTOL, and meets negative curvature where the shifted matrix is indefinite."""
+    import morphsim.solvers.newton as nt
+
+    model = random_model("springs")
+    x = random_config(model)
+    P = assembly.HessianPattern(model)
+    H = P.data(x, 0.5, project=True)
+    mdof = np.repeat(model.mass, 3)
+    lam_f = 1e-2 * np.abs(H).max() / mdof.max()
+    A = H.copy()
+    A[P.diag] += 2.0 * lam_f * mdof                  # the factor of a shift twice the system's
+    F = Factor(P)
+    assert F.factor(A) and F.ready
+    Hm = P.matrix(H)
+    b = np.random.default_rng(2).standard_normal(P.n3)
+    counts = {"cg_iterations": 0, "reused": 0}
+    d = nt._reused_solve(F, Hm, lam_f, mdof, b, counts)
+    assert d is not None and counts["reused"] == 1 and 1 <= counts["cg_iterations"] <= nt.REUSE_MAX_CG
+    r = Hm @ d + lam_f * mdof * d - b
+    assert np.linalg.norm(r) <= nt.REUSE_RTOL * np.linalg.norm(b)
+    assert nt._reused_solve(F, P.matrix(-H), lam_f, mdof, b, counts) is None     # negative definite
+
+
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
 def test_compiled_hessians_equal_the_numpy_ones(stretch):
     """Warp kernels (morphsim/sim/terms/compiled.py) against the NumPy definitions: the same formulas in another

@@ -49,6 +49,8 @@ def cell(scene: str, lam: float, h: float, edge: float, threads: int, timeout: f
             "converged": s.get("converged"), "reason": s.get("reason"),
             "ramped_twice": RAMPED_AGAIN in (s.get("message") or ""),
             "coarse_edge": coarse.get("edge"), "levels": coarse.get("levels"),
+            "level_thickness": ([h * coarse.get("thickening", 1.0)] + [h * f["thickening"] for f in
+                                                                       coarse.get("finer_levels", [])]) if coarse else None,
             "coarse_newton": (ph.get("coarse_newton") or {}).get("iterations"),
             "newton": (ph.get("newton") or {}).get("iterations"), "dynamic_steps": (ph.get("dynamic") or {}).get("steps"),
             "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "strain_ok": s.get("strain_ok"),
@@ -60,14 +62,16 @@ def table(rows, cpu: str) -> str:
              f"Written by `python tools/thin_sheets.py` ({cpu}).  Each cell is a shipped scene with "
              "`material.lambda_par`, `material.thickness` and `mesh.edge` replaced, the default solver, one "
              "`morphsim scene` process (wall seconds of the whole process, no recording).  *Ramped twice*: the "
-             "coarse level's result did not carry over and the scene's mesh ramped again.  Newton: iterations "
-             "on the coarse level(s) / on the scene's mesh.", "",
-             "| scene | lambda_par | h | edge | triangles | exit | converged | ramped twice | coarse edges | "
+             "coarse level's result did not carry over and the scene's mesh ramped again.  Coarse edges (h): the "
+             "coarse levels' mesh edges, coarsest first, and their sheets' thickness.  Newton: iterations on the "
+             "coarsest level / on the scene's mesh.", "",
+             "| scene | lambda_par | h | edge | triangles | exit | converged | ramped twice | coarse edges (h) | "
              "Newton coarse / fine | wall s | strain p95 |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lv = r["levels"] or ([r["coarse_edge"]] if r["coarse_edge"] else [])
-        lv = ", ".join(f"{e:g}" for e in lv) or "–"
+        hs = r.get("level_thickness") or [r["thickness"]] * len(lv)
+        lv = ", ".join(f"{e:.3g} ({t:.2g})" for e, t in zip(lv, hs)) or "–"
         lines.append(f"| {r['scene']} | {r['lambda_par']:g} | {r['thickness']:g} | {r['edge']:g} | {r['triangles']} | "
                      f"{'timeout' if r['timed_out'] else r['rc']} | {r['converged']} | "
                      f"{'YES' if r['ramped_twice'] else 'no'} | {lv} | {r['coarse_newton'] or '–'} / {r['newton']} | "

@@ -10,7 +10,7 @@ import sys
 import time
 from typing import Optional, Sequence
 
-__all__ = ["cpu_name", "scene_job"]
+__all__ = ["cpu_name", "scene_job", "peak_memory_gb"]
 
 
 def cpu_name() -> str:
@@ -20,6 +20,17 @@ def cpu_name() -> str:
             return next(l.split(":", 1)[1].strip() for l in fh if l.startswith("model name"))
     except (OSError, StopIteration):
         return platform.processor() or platform.machine()
+
+
+def peak_memory_gb() -> Optional[float]:
+    """This process's peak resident memory so far, in GB (1e9 bytes; ``getrusage``: kilobytes on Linux, bytes
+    on macOS), or None where the platform does not say."""
+    try:
+        import resource
+    except ImportError:                        # Windows
+        return None
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / 1e9 if sys.platform == "darwin" else rss * 1024 / 1e9
 
 
 def scene_job(scene_path: str, out_dir: str, args: Sequence[str] = (), cwd: Optional[str] = None,

@@ -1,5 +1,6 @@
-"""Two-level start (``solver.coarse``): the dynamic ramp on a coarser mesh of the same sheet, the Newton
-finish there, then the shape carried onto the scene's mesh for the last Newton finish.
+"""Multilevel start (``solver.coarse``): the dynamic ramp on the coarsest of a few coarser meshes of the same
+sheet and the Newton finish there, then the shape carried onto each finer mesh in turn for its Newton finish,
+the scene's mesh last.
 
 Why.  With ``finish: newton`` on the scene's mesh the ramp (0.1 bending periods, at least 2000 explicit
 steps) and the Newton iterations from its end are the whole run.  On a mesh of f times the edge the
@@ -8,39 +9,54 @@ less; carried onto the scene's mesh (linear interpolation in the reference plane
 :func:`morphsim.io.restart.interpolate_shape`) the shape needs few iterations (measured before this
 module, as two runs: spirals.yaml 9 iterations from the carried shape against 48 from the ramp's end,
 to the same minimum).  Dynamic relaxation still carries the sheet from flat to actuated and picks the
-branch, on the coarse mesh, and the recording shows it.
+branch, on the coarsest mesh, and the recording shows it.
 
-``solver.coarse``: ``auto`` (default) ramps on a mesh of ``f`` times ``mesh.edge``, ``f = min(COARSE_FACTOR,
-sqrt(triangles / COARSE_TRIANGLES))``, so that the coarse mesh keeps about ``COARSE_TRIANGLES`` triangles or
-more, and at most ``COARSE_MAX_EDGE_H`` thicknesses, and only where ``f >= COARSE_MIN_FACTOR`` (a smaller
-scene's own ramp is cheap); ``off`` ramps on the
-scene's mesh; a number is the coarse mesh's edge length.  Only with ``finish: newton``, a ramp from flat
-(not ``ramp_steps: 0``) and no ``--start``.  Measured (Intel Xeon, 2 cores, Warp, recording on, in one
-process): cone.yaml (19,655 triangles) 4.4-4.7 s at f = 2, 3.8 s at f = 3 (2,179 coarse triangles; 6 fine
-Newton iterations), 4.7 s at f = 4 (11); spirals.yaml 6.8 / 5.3 / 5.5 s (fine iterations 7 / 9 / 11); the
-same energies to 9 digits.  Units: the scene's lengths.
+Levels.  ``solver.coarse: auto`` (default): with ``F = sqrt(triangles / COARSE_TRIANGLES)``, one coarse level
+of ``min(COARSE_FACTOR, F)`` times ``mesh.edge`` where ``F < COARSE_FACTOR^2``, else levels of 3, 9, 27 ...
+times the edge down to about ``COARSE_TRIANGLES`` triangles (the coarsest keeps that many or more); none where
+``F < COARSE_MIN_FACTOR`` (a smaller scene's own ramp is cheap).  ``off`` ramps on the scene's mesh; a number
+is the one coarse level's edge length.  Only with ``finish: newton``, a ramp from flat (not ``ramp_steps: 0``)
+and no ``--start``.  Units: the scene's lengths.
+
+Thickness.  A coarse level's sheet is at least ``edge / LEVEL_EDGE_H`` thick (:meth:`Model.thickened`: the
+springs, membrane and mass scale with h, the hinges with h^3; the programmed metric and curvature are the
+sheet's own), so thin sheets keep their coarse levels: a mesh cannot bend on a scale below its edge, and a
+coarse mesh of a thin sheet lands in a crumpled state its finer meshes do not carry (measured before this
+rule, when the coarse edge was capped at 10 thicknesses instead: scenes/stability/thin.yaml, h 0.001,
+ramped at 63 h, did not converge from the carried shape in 300 iterations; h 0.002 sheets at edge 0.02 got
+no coarse level and spirals.yaml ramped on its own mesh, then Newton crept for 300 iterations without
+converging).  With loads or contact, whose balance with bending depends on the thickness (a weight
+deflects a sheet as 1/h^2), the coarse levels keep the sheet's thickness and the coarse edge stays within
+``LEVEL_EDGE_H`` thicknesses.
+
+Measured (Intel Xeon, 2 cores, Warp, recording on, in one process, the two-level start): cone.yaml (19,655
+triangles) 4.4-4.7 s at f = 2, 3.8 s at f = 3 (2,179 coarse triangles; 6 fine Newton iterations), 4.7 s at
+f = 4 (11); spirals.yaml 6.8 / 5.3 / 5.5 s (fine iterations 7 / 9 / 11); the same energies to 9 digits.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import replace
-from typing import Optional
+from dataclasses import dataclass, replace
+from typing import List, Optional
 
 import numpy as np
 
-__all__ = ["coarse_edge", "auto_factor", "coarse_scene", "ramp_fits", "carry_shape", "COARSE_FACTOR",
-           "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "COARSE_MAX_EDGE_H", "CARRIED_MAX_ITER", "COARSE_RETRY_P95",
-           "COARSE_RETRY_RAMP"]
+__all__ = ["Level", "coarse_levels", "auto_factors", "thickens", "coarse_scene", "ramp_fits", "carry_shape",
+           "COARSE_FACTOR", "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "LEVEL_EDGE_H", "CARRIED_MAX_ITER",
+           "COARSE_RETRY_P95", "COARSE_RETRY_RAMP"]
 
-COARSE_FACTOR = 3.0            # at most this many times the scene's edge
+COARSE_FACTOR = 3.0            # a level's edge is at most this many times the next finer level's
 COARSE_TRIANGLES = 2000        # the coarse mesh keeps about this many triangles or more
 COARSE_MIN_FACTOR = 1.5        # below this a coarse level does not pay (scenes under ~4,500 triangles)
-#: the coarse edge is at most this many thicknesses (the width of the blunted zones: the coarse mesh still
-#: resolves a tip's or a crease's bending layer with one element).  Measured: scenes/stability/thin.yaml
-#: (h 0.001, edge 0.04) ramped at 63 h did not converge from the carried shape in 300 iterations;
-#: spirals_pm125_twinning (h 0.005) at 12 h stopped at residual 3.8e-4 after 40 (and ramped again: 46 s),
-#: at 10 h it converges in 16 (9.5 s, the same energy 6.282934e-7); h = 0.01 scenes ramp at 6 h
-COARSE_MAX_EDGE_H = 10.0
+#: a coarse level's sheet is at least its edge over this thick (thickened where the sheet is thinner; with loads
+#: or contact the coarse edge is capped at this many thicknesses instead).  Measured, as the cap it was
+#: before: scenes/stability/thin.yaml (h 0.001, edge 0.04) ramped at 63 h did not converge from the carried
+#: shape in 300 iterations; spirals_pm125_twinning (h 0.005) at 12 h stopped at residual 3.8e-4 after 40 (and
+#: ramped again: 46 s), at 10 h it converges in 16 (9.5 s, the same energy 6.282934e-7); h = 0.01 scenes ramp
+#: at 6 h.  As the thickness rule: spirals.yaml at lambda_par 0.85, h 0.002, edge 0.02 (AMD EPYC, by hand):
+#: levels 0.06 (h 0.006, ramp + 70 Newton iterations) and 0.04 (h 0.004, 15), then 19 on the scene's mesh,
+#: 9.0 s; without a coarse level it stopped after 300 iterations at residual 1.2e-3 (86 s)
+LEVEL_EDGE_H = 10.0
 #: Newton iterations on the scene's mesh from the carried shape before the single-level path takes over
 #: (a ramp on the scene's mesh, then its own Newton finish).  Measured (AMD EPYC, 2 cores): from carried
 #: shapes near the scene mesh's minimum 5-17 iterations; spirals_pm125_twinning (coarse edge 10 h) 46 and
@@ -63,23 +79,50 @@ COARSE_RETRY_P95 = 4.5e-3
 COARSE_RETRY_RAMP = 2.0
 
 
-def coarse_edge(scene, n_triangles: int) -> Optional[float]:
-    """The coarse mesh's edge length for ``scene`` (whose mesh has ``n_triangles``), or None: ramp on the
-    scene's own mesh."""
+@dataclass(frozen=True)
+class Level:
+    """One coarse level: its mesh's ``edge`` (the scene's length unit) and ``thickening``, its sheet's elastic
+    thickness over the scene's (>= 1, :meth:`morphsim.sim.model.Model.thickened`)."""
+
+    edge: float
+    thickening: float = 1.0
+
+
+def thickens(model) -> bool:
+    """Whether coarse levels may thicken ``model``'s sheet: not where loads or contact act (their balance with
+    bending depends on the thickness)."""
+    return model.f_ext is None and not model.pressure and not model.has_contact
+
+
+def coarse_levels(scene, model) -> List[Level]:
+    """The coarse levels for ``scene`` whose mesh gave ``model``, coarsest first; [] to ramp on the scene's
+    own mesh (see the module docstring)."""
     sv = scene.solver
     if sv["finish"] != "newton" or sv["coarse"] == "off" or sv["ramp_steps"] == 0:
-        return None
-    if sv["coarse"] == "auto":
-        f = auto_factor(n_triangles, scene.edge, scene.material.thickness)
-        return f * scene.edge if f is not None else None
-    return float(sv["coarse"])
+        return []
+    h, thick = model.thickness, thickens(model)
+    if sv["coarse"] != "auto":
+        edges = [float(sv["coarse"])]
+    else:
+        factors = auto_factors(model.n_triangles, scene.edge, None if thick else h)
+        edges = [f * scene.edge for f in reversed(factors)]
+    return [Level(e, max(1.0, e / (LEVEL_EDGE_H * h)) if thick else 1.0) for e in edges]
 
 
-def auto_factor(n_triangles: int, edge: float, thickness: float) -> Optional[float]:
-    """``solver.coarse: auto``'s edge factor for a scene mesh of ``n_triangles`` and ``edge`` for a sheet of
-    ``thickness``, or None (no coarse level)."""
-    f = min(COARSE_FACTOR, math.sqrt(n_triangles / COARSE_TRIANGLES), COARSE_MAX_EDGE_H * thickness / edge)
-    return f if f >= COARSE_MIN_FACTOR else None
+def auto_factors(n_triangles: int, edge: float, thickness: Optional[float] = None) -> List[float]:
+    """``solver.coarse: auto``'s edge factors (finest first) for a scene mesh of ``n_triangles`` and ``edge``;
+    ``thickness``: the sheet's, where the coarse edge is capped at ``LEVEL_EDGE_H`` thicknesses (loads or
+    contact), else None."""
+    F = math.sqrt(n_triangles / COARSE_TRIANGLES)
+    cap = math.inf if thickness is None else LEVEL_EDGE_H * thickness / edge
+    if F < COARSE_FACTOR ** 2:
+        f = min(COARSE_FACTOR, F, cap)
+        return [f] if f >= COARSE_MIN_FACTOR else []
+    k = int(math.floor(math.log(F) / math.log(COARSE_FACTOR) + 1e-9))
+    factors = [COARSE_FACTOR ** j for j in range(1, k + 1) if COARSE_FACTOR ** j <= cap]
+    if not factors and min(COARSE_FACTOR, cap) >= COARSE_MIN_FACTOR:
+        factors = [min(COARSE_FACTOR, cap)]
+    return factors
 
 
 def coarse_scene(scene, edge: float):

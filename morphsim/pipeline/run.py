@@ -190,19 +190,33 @@ class _Watch:
         return lambda fr: self._progress(fr, self._p95(fr))
 
 
-def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, log, series=None):
-    """Ramp and Newton on a mesh of edge ``edge_c`` (:mod:`morphsim.pipeline.coarse`), then Newton on ``asm``'s mesh
-    from the carried shape.  Returns ``(result, backend, setup_s, note)``: ``result`` None when the coarse
-    level did not reach an equilibrium or the scene's mesh not from its shape (``note`` says why; the caller
-    then runs the single-level path)."""
-    from morphsim.pipeline.coarse import CARRIED_MAX_ITER, carry_shape, coarse_scene
+def _level_assembly(scene: Scene, level) -> Assembly:
+    """The scene on the mesh of coarse ``level`` (:class:`morphsim.pipeline.coarse.Level`), its sheet thickened
+    as the level says."""
+    from dataclasses import replace
+
+    from morphsim.pipeline.coarse import coarse_scene
+
+    asm_c = assemble(coarse_scene(scene, level.edge))
+    return replace(asm_c, model=asm_c.model.thickened(level.thickening)) if level.thickening != 1.0 else asm_c
+
+
+def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, log, series=None):
+    """Ramp and Newton on the coarsest of ``levels`` (:mod:`morphsim.pipeline.coarse`), then Newton on each finer
+    level's mesh from the shape carried from the one before, ``asm``'s mesh last.  Returns ``(result,
+    backend, setup_s, note)``: ``result`` None when a level did not reach an equilibrium (``note`` says why;
+    the caller then runs the single-level path)."""
+    from morphsim.pipeline.coarse import CARRIED_MAX_ITER, carry_shape
     from morphsim.solvers.relax import SolveResult, finish_only, solve
 
     t = time.perf_counter()
-    asm_c = assemble(coarse_scene(scene, edge_c))
+    first = levels[0]
+    asm_c = _level_assembly(scene, first)
     mc = asm_c.model
-    log(f"coarse ramp: mesh edge {edge_c:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
-        f"(mesh {asm_c.timings['mesh_s']:.2f} s); then Newton on the scene's mesh")
+    thick = f", sheet {first.thickening:.3g} times as thick" if first.thickening != 1.0 else ""
+    finer = (f"{len(levels) - 1} finer coarse mesh{'es' if len(levels) > 2 else ''} and " if len(levels) > 1 else "")
+    log(f"coarse ramp: mesh edge {first.edge:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
+        f"(mesh {asm_c.timings['mesh_s']:.2f} s){thick}; then Newton on {finer}the scene's mesh")
     backend, setup_s = make_backend(mc, scene.solver, log)
     if recorder is not None:
         recorder.set_mesh(mc.T)
@@ -215,25 +229,45 @@ def _two_level(scene: Scene, asm: Assembly, edge_c: float, recorder, progress, l
         rc.phases["dynamic"]["mesh"] = "coarse"
         return rc, backend, setup_s, ""
     if not rc.converged:
-        return None, backend, setup_s, (f"the ramp on the coarse mesh (edge {edge_c:g}) stopped ({rc.reason}: "
+        return None, backend, setup_s, (f"the ramp on the coarse mesh (edge {first.edge:g}) stopped ({rc.reason}: "
                                         f"{rc.message}); ramped again on the scene's mesh")
-    x0, outside = carry_shape(mc, rc.x, asm.model)
     coarse_s = time.perf_counter() - t
-    if recorder is not None:
-        recorder.set_mesh(asm.model.T)
     last = rc.steps + rc.phases.get("newton", {}).get("iterations", 0)
-    watch = _Watch(asm, recorder, progress, None, series=series)
     local = dict(scene.solver, finish_max_iter=min(scene.solver["finish_max_iter"], CARRIED_MAX_ITER))
-    rf = finish_only(asm.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
-                     t0=rc.time)
-    if not rf.converged and rf.reason != "interrupted":
-        return None, backend, setup_s, (f"Newton on the scene's mesh from the coarse mesh's shape stopped "
-                                        f"({rf.reason}: {rf.message}); ramped again on the scene's mesh")
+    m_from, x, outside, records = mc, rc.x, 0, []
+    for level in levels[1:] + [None]:
+        tl = time.perf_counter()
+        a_l = asm if level is None else _level_assembly(scene, level)
+        x0, outside = carry_shape(m_from, x, a_l.model)
+        if recorder is not None:
+            recorder.set_mesh(a_l.model.T)
+        watch = _Watch(a_l, recorder, progress, None, series=series)
+        rf = finish_only(a_l.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
+                         t0=rc.time)
+        where = "the scene's mesh" if level is None else f"the coarse mesh of edge {level.edge:g}"
+        if not rf.converged and rf.reason != "interrupted":
+            return None, backend, setup_s, (f"Newton on {where} from the coarser mesh's shape stopped "
+                                            f"({rf.reason}: {rf.message}); ramped again on the scene's mesh")
+        if level is not None:
+            nw = rf.phases["newton"]
+            records.append({"edge": level.edge, "thickening": level.thickening, "vertices": a_l.model.n_vertices,
+                            "triangles": a_l.model.n_triangles, "newton_iterations": nw["iterations"],
+                            "energy": nw.get("energy"), "wall_s": time.perf_counter() - tl})
+            log(f"coarse mesh of edge {level.edge:g} ({a_l.model.n_triangles} triangles"
+                f"{f', sheet {level.thickening:.3g} times as thick' if level.thickening != 1.0 else ''}): "
+                f"{nw['iterations']} Newton iterations")
+            last += nw["iterations"]
+            if rf.reason == "interrupted":
+                rf.x = carry_shape(a_l.model, rf.x, asm.model)[0]
+                break
+        m_from, x = a_l.model, rf.x
     phases = {"dynamic": dict(rc.phases["dynamic"], mesh="coarse"),
               "coarse_newton": rc.phases.get("newton"),
               "newton": rf.phases["newton"],
-              "coarse": {"edge": edge_c, "vertices": mc.n_vertices, "triangles": mc.n_triangles,
-                         "wall_s": coarse_s, "setup_s": setup_s, "extrapolated_vertices": outside}}
+              "coarse": {"edge": first.edge, "thickening": first.thickening, "vertices": mc.n_vertices,
+                         "triangles": mc.n_triangles, "wall_s": coarse_s, "setup_s": setup_s,
+                         "extrapolated_vertices": outside, "levels": [lv.edge for lv in levels],
+                         "finer_levels": records}}
     result = SolveResult(x=rf.x, v=rf.v, steps=rc.steps, time=rc.time, converged=rf.converged, reason=rf.reason,
                          residual=rf.residual, kinetic=0.0, dt_stable=rc.dt_stable, wall_s=rc.wall_s + rf.wall_s,
                          ramp_steps=rc.ramp_steps, rescue=rc.rescue, message=rf.message, history=rc.history,
@@ -339,10 +373,11 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
               asm: Optional[Assembly] = None, x0: Optional[np.ndarray] = None) -> RunResult:
     """Run ``scene``; ``record`` overrides ``output.record``; ``out_dir`` overrides ``output.dir``;
     ``x0`` starts from an actuated shape on ``asm``'s mesh (no coarse ramp)."""
-    from morphsim.pipeline.coarse import coarse_edge, ramp_fits
+    from morphsim.pipeline.coarse import coarse_levels, ramp_fits
     from morphsim.io.output import run_summary, write_summary
     from morphsim.solvers.relax import solve
 
+    from morphsim.base.machine import peak_memory_gb
     from morphsim.scene.provenance import provenance
 
     out_dir = out_dir or scene.output["dir"]
@@ -376,15 +411,15 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         series = Series(out_dir, scene.output["vtu_every"], field_data=prov)
     x_start = scene_initial_shape(asm) if x0 is None else x0
     # a staged actuation ramps on the scene's mesh (the coarse start ends at s = 1)
-    edge_c = coarse_edge(scene, model.n_triangles) if x0 is None and len(scene.actuation) == 1 else None
-    if edge_c is not None and not ramp_fits(scene.solver, model):
-        edge_c = None
+    levels = coarse_levels(scene, model) if x0 is None and len(scene.actuation) == 1 else []
+    if levels and not ramp_fits(scene.solver, model):
+        levels = []
 
     result = backend = fine_backend = None
     compile_s, note, stages = 0.0, "", None
     try:
-        if edge_c is not None:
-            result, backend, compile_s, note = _two_level(scene, asm, edge_c, recorder, progress, log, series)
+        if levels:
+            result, backend, compile_s, note = _multilevel(scene, asm, levels, recorder, progress, log, series)
             if note:
                 log(note)
                 if recorder is not None:
@@ -412,6 +447,8 @@ def run_scene(scene: Scene, out_dir: Optional[str] = None, record: Optional[bool
         summary = run_summary(scene, asm, backend, result, ev, np.sum(es), np.sum(eb), time.perf_counter() - t_all,
                               compile_s)
         summary.update(prov)
+        # the process's peak resident memory at the end of the run (one scene per `morphsim scene` process)
+        summary["peak_memory_gb"] = peak_memory_gb()
         if series is not None:
             summary["series"] = {"pvd": "series.pvd", "frames": len(series.frames)}
         if stages is not None:

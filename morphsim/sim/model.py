@@ -34,7 +34,7 @@ Units: lengths in the scene unit, shear modulus ``mu`` and density ``rho`` defau
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
@@ -150,6 +150,21 @@ class Model:
     @property
     def has_contact(self) -> bool:
         return bool(self.table_k) or bool(self.slide_k)
+
+    def thickened(self, factor: float) -> "Model":
+        """The same sheet with its elastic thickness ``factor`` times this one's (every triangle's): springs,
+        membrane and mass scale with ``h``, the hinges with ``h^3``; the programmed metric and curvature, the
+        loads, clamps and contact are this model's.  ``factor`` 1 returns this model.  Used by the multilevel
+        start (:mod:`morphsim.pipeline.coarse`): a coarse mesh cannot bend on a scale below its edge, so its
+        sheet is made as thick as a tenth of its edge."""
+        f = float(factor)
+        if f == 1.0:
+            return self
+        if not f > 0.0:
+            raise ValueError(f"thickness factor = {factor!r}: must be > 0")
+        return replace(self, thickness=self.thickness * f, spring_c=self.spring_c * f, mass=self.mass * f,
+                       hinge_w0=self.hinge_w0 * f ** 3, hinge_w1=self.hinge_w1 * f ** 3,
+                       tri_thickness=None if self.tri_thickness is None else self.tri_thickness * f)
 
     def membrane_modulus(self) -> np.ndarray:
         """(m,) ``mu h`` of each triangle (force / length): the membrane terms' coefficient per reference area."""

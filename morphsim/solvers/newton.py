@@ -66,6 +66,27 @@ ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction o
 BACKTRACK = (0.5, 0.25)         # step lengths tried along a failed full step
 RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a poor full step: lam *= 1.22)
 ROUNDOFF = 64 * np.finfo(float).eps
+#: from this many unknowns on, a factorisation is kept as the preconditioner of conjugate gradients on the next
+#: iterations' shifted Hessians, and a new one is made only when CG does not reach ``REUSE_RTOL`` in
+#: ``REUSE_MAX_CG`` iterations or meets negative curvature.  Below it, a factorisation costs no more than a few
+#: CG iterations and every iteration factorises (measured, spirals.yaml, 30,090 unknowns: reuse took 36
+#: factorisations and 374 CG iterations against 51 factorisations, an estimated 12.8 s against 10.0 s).
+#: Measured (AMD EPYC, 2 cores, one process each): the h 0.004 cone at lambda_par 0.85, edge 0.0063 (199,208
+#: triangles, 300,000 unknowns), Newton on the scene's mesh from the carried shape, 6 iterations either way to
+#: the same energy (1.9318530881e-7): every iteration factorised, 7 factorisations, 79.9 s; with reuse, 3
+#: factorisations and 4 steps by CG (86 iterations, 0.25 s each against 9 s a factorisation), 68.7 s.  The
+#: shift falls tenfold an iteration from a carried shape, so the reused factor is that of a larger shift:
+#: about 20 CG iterations a step
+REUSE_DOFS = 150_000
+#: from this many unknowns on, the factorisation's ordering is a nested dissection (:func:`vertex_nested_dissection`)
+#: instead of CHOLMOD's AMD.  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0063 (300,000 unknowns),
+#: numeric factorisation 10.0 s with AMD, 5.1 s with the nested dissection, the factor 0.98 against 0.86 GB;
+#: below it the AMD ordering of the shipped scenes' meshes (30,000 unknowns) is kept as it was
+ND_DOFS = 150_000
+REUSE_MAX_CG = 25
+#: CG's target, the residual of the shifted Newton system relative to the gradient (an inexact Newton step:
+#: the energy's line search and rho judge it as any other)
+REUSE_RTOL = 1e-5
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
         "contraction")
@@ -87,6 +108,8 @@ class NewtonResult:
     indefinite: int = 0            # factorisations that failed: the shifted Hessian was not positive definite
     rejected: int = 0              # directions the energy accepted at no step length
     backtracked: int = 0           # steps taken shorter than the full Newton step
+    cg_iterations: int = 0         # conjugate-gradient iterations on a reused factorisation (REUSE_DOFS)
+    reused: int = 0                # Newton steps solved by CG on an earlier iteration's factorisation
     timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
 
 
@@ -94,7 +117,9 @@ class Factor:
     """Sparse Cholesky factorisation (CHOLMOD, supernodal, via ``cvxopt``) of symmetric positive definite
     matrices on one :class:`~morphsim.sim.terms.assembly.HessianPattern`: the symbolic analysis is done at the
     first :meth:`factor` and reused by every later one.  ``factor(data)`` returns False when the matrix is
-    not positive definite."""
+    not positive definite.  The fill-reducing ordering is CHOLMOD's own (AMD; cvxopt's CHOLMOD has no METIS)
+    below ``ND_DOFS`` unknowns, and from there on a nested dissection of the vertex graph (METIS, through
+    ``pymetis``), each vertex's three coordinates kept together."""
 
     def __init__(self, pattern):
         from cvxopt import matrix, spmatrix
@@ -102,13 +127,16 @@ class Factor:
         self._matrix = matrix
         n3 = pattern.n3
         rows = pattern.indices.astype(np.int64)
-        cols = np.repeat(np.arange(n3), np.diff(pattern.indptr))
+        cols = np.repeat(np.arange(n3, dtype=np.int64), np.diff(pattern.indptr))
         low = np.nonzero(rows >= cols)[0]           # the lower triangle (symmetric CSR = its own CSC)
         # tag each entry with its position to learn cvxopt's storage order of the values
-        tags = spmatrix(matrix(low.astype(float) + 1.0), rows[low].tolist(), cols[low].tolist(), (n3, n3))
+        tags = spmatrix(matrix(low.astype(float) + 1.0), matrix(rows[low]), matrix(cols[low]), (n3, n3))
+        del rows, cols
         self._order = np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1
         self._A = tags
         self._F = None
+        self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
+        self.ready = False                          # holds a numeric factorisation of a positive definite matrix
 
     def factor(self, data: np.ndarray) -> bool:
         from cvxopt import cholmod
@@ -119,11 +147,14 @@ class Factor:
         cholmod.options["print"] = 0
         try:
             if self._F is None:
-                self._F = cholmod.symbolic(self._A, uplo="L")
+                self._F = (cholmod.symbolic(self._A, uplo="L") if self._perm is None else
+                           cholmod.symbolic(self._A, p=self._matrix(self._perm), uplo="L"))
             with quiet_fds():                      # CHOLMOD warns on stderr before raising for an indefinite matrix
                 cholmod.numeric(self._A, self._F)
+            self.ready = True
             return True
         except ArithmeticError:
+            self.ready = False
             return False
         finally:
             cholmod.options.update(opts)
@@ -134,6 +165,24 @@ class Factor:
         B = self._matrix(np.array(b, dtype=float))
         cholmod.solve(self._F, B)
         return np.array(B, dtype=float).ravel()
+
+
+def vertex_nested_dissection(pattern) -> np.ndarray:
+    """A fill-reducing ordering of ``pattern``'s 3n unknowns (a permutation, C long): METIS's nested dissection
+    of the graph of its vertex blocks (two vertices joined where a term couples them), each vertex's three
+    coordinates in a row."""
+    import pymetis
+
+    n = pattern.n3 // 3
+    rows = np.repeat(np.arange(pattern.n3, dtype=np.int32), np.diff(pattern.indptr))
+    sel = (rows % 3 == 0) & (pattern.indices % 3 == 0)      # one entry per block (i, j): row 3 i, column 3 j
+    i, j = rows[sel] // 3, pattern.indices[sel] // 3       # sorted by i (CSR rows)
+    del rows, sel
+    keep = i != j
+    adj_ptr = np.concatenate([[0], np.cumsum(np.bincount(i[keep], minlength=n))]).astype(np.int32)
+    perm, _ = pymetis.nested_dissection(adjacency=pymetis.CSRAdjacency(adj_ptr, j[keep].astype(np.int32)))
+    perm = np.asarray(perm).astype(np.intp)          # 'l', the C long cvxopt reads (pymetis gives 'q')
+    return (3 * perm[:, None] + np.arange(3, dtype=np.intp)).reshape(-1)
 
 
 def force_residual(g: np.ndarray, force_scale: float) -> float:
@@ -229,7 +278,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     lam_min = LAM_MIN * w2
     nu = 2.0
     x = np.array(x0, dtype=np.float64)
-    T = {"hessian": 0.0, "factor": 0.0, "solve": 0.0, "energy": 0.0}
+    T = {"hessian": 0.0, "factor": 0.0, "solve": 0.0, "cg": 0.0, "energy": 0.0}
+    reuse = pattern.n3 >= REUSE_DOFS
     ev = NumpyEnergy(model) if energy is None else energy
 
     def timed(key, fn, *a):
@@ -242,7 +292,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     g = timed("energy", ev.gradient, x, s)
     history: List[dict] = []
     reason, message = "max_iter", ""
-    counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0}
+    counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
+              "reused": 0}
     H = Hm = None
     it = 0
 
@@ -263,7 +314,13 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                     H[fixed_entries] = 0.0
                     H[pattern.diag[fixed]] = 1.0
                 Hm = pattern.matrix(H)
-            ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
+            d = None
+            cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
+            if reuse and F.ready:
+                d = timed("cg", _reused_solve, F, Hm, lam, mdof, -g.reshape(-1), counts)
+            ok = True
+            if d is None:
+                ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
             if not ok:
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -271,7 +328,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            d = timed("solve", F.solve, -g.reshape(-1))
+            if d is None:
+                d = timed("solve", F.solve, -g.reshape(-1))
             step = _line_search(ev, x, s, E, g, d, Hm, timed)
             if step is None:
                 counts["rejected"] += 1
@@ -298,7 +356,9 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             nu = 2.0
             history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
                             "lam": lam / w2, "alpha": alpha,
-                            "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1))))})
+                            "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1)))),
+                            "factorisations": counts["factorisations"] - fac0,
+                            "cg_iterations": counts["cg_iterations"] - cg0})
             if callback is not None:
                 callback(it, x, r, E)
     except KeyboardInterrupt:
@@ -335,6 +395,41 @@ def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray
         counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
         lam *= LAM_UP
     return False, lam
+
+
+def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, counts: dict):
+    """The shifted Newton system ``(H + lam M) d = b`` by conjugate gradients preconditioned with the factor ``F``
+    of an earlier iteration's shifted Hessian (``REUSE_DOFS``); constrained coordinates keep identity rows (as
+    in the factorised matrix).  Returns ``d``, or None where CG met negative curvature (the shifted Hessian is
+    not positive definite: the caller factorises, growing the shift) or did not reach ``REUSE_RTOL`` in
+    ``REUSE_MAX_CG`` iterations."""
+    shift = lam * mdof
+
+    def A(v):
+        return Hm @ v + shift * v
+
+    x = np.zeros_like(b)
+    r = b.copy()
+    z = F.solve(r)
+    p = z.copy()
+    rz = float(r @ z)
+    bn = float(np.linalg.norm(b))
+    for _ in range(REUSE_MAX_CG):
+        q = A(p)
+        pq = float(p @ q)
+        counts["cg_iterations"] += 1
+        if not pq > 0.0:
+            return None
+        a = rz / pq
+        x += a * p
+        r -= a * q
+        if float(np.linalg.norm(r)) <= REUSE_RTOL * bn:
+            counts["reused"] += 1
+            return x
+        z = F.solve(r)
+        rz, rz_old = float(r @ z), rz
+        p = z + (rz / rz_old) * p
+    return None
 
 
 def _line_search(ev, x, s, E, g, d, Hm, timed) -> Optional[tuple]:

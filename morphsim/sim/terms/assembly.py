@@ -80,7 +80,9 @@ class HessianPattern:
         # slot of entry (block b, d, e): row 3 bi + d, column 3 bj + e
         d = np.arange(3)[None, :, None]
         e = np.arange(3)[None, None, :]
-        entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1)
+        # int32 (nnz < 2^31): the element slots below are the pattern's largest array (144 per hinge; at a
+        # million triangles 1.2 GB as int32)
+        entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1).astype(np.int32)
         self.indices = np.empty(9 * nb, np.int32)
         self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
         # element entries (k, c, 3, c, 3) -> slots

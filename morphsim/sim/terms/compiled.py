@@ -177,7 +177,7 @@ class HessianKernels:
         wp = K["wp"]
         self.K, self.wp, self.model, self.offsets = K, wp, model, offsets
         self.dev = "cpu"
-        self.slot = wp.array(slot.astype(np.int32), dtype=wp.int32, device=self.dev)
+        self.slot = wp.array(np.ascontiguousarray(slot, dtype=np.int32), dtype=wp.int32, device=self.dev)
         self.T = wp.array(model.T.astype(np.int32), dtype=wp.vec3i, device=self.dev)
         self.hinges = wp.array(model.hinges.astype(np.int32), dtype=wp.vec4i, device=self.dev)
         nh = len(model.hinges)
