@@ -156,14 +156,17 @@ def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
     (lv,) = coarse_levels(sc, _M(int(n_min) + 1, h))
     assert lv.edge == pytest.approx(COARSE_MIN_FACTOR * e, rel=1e-3) and lv.thickening == 1.0
     assert coarse_levels(sc, _M(4 * COARSE_TRIANGLES, h)) == [Level(pytest.approx(2 * e), 1.0)]
-    assert coarse_levels(sc, _M(80 * COARSE_TRIANGLES, h)) == [Level(pytest.approx(3 * e), 1.0)]
-    # from F = sqrt(n / COARSE_TRIANGLES) = 9 on: levels of 3, 9, 27 ... edges, coarsest first, the coarsest with
-    # COARSE_TRIANGLES triangles or more
-    for n, factors in ((81 * COARSE_TRIANGLES, [9, 3]), (500 * COARSE_TRIANGLES, [9, 3]),
-                       (729 * COARSE_TRIANGLES, [27, 9, 3])):
+    assert coarse_levels(sc, _M(20 * COARSE_TRIANGLES, h)) == [Level(pytest.approx(3 * e), 1.0)]  # F 4.47
+    # beyond F = sqrt(n / COARSE_TRIANGLES) = 3: levels of 3, 9, 27 ... edges up to F, and F itself where it is
+    # 1.5 times the largest power or more; coarsest first, the coarsest with COARSE_TRIANGLES triangles or more,
+    # each level's edge at most COARSE_FACTOR times the next one's
+    for n, factors in ((80 * COARSE_TRIANGLES, [80 ** 0.5, 3]), (81 * COARSE_TRIANGLES, [9, 3]),
+                       (500 * COARSE_TRIANGLES, [500 ** 0.5, 9, 3]), (729 * COARSE_TRIANGLES, [27, 9, 3])):
         lv = coarse_levels(sc, _M(n, 1.0))
         assert [x.edge for x in lv] == pytest.approx([f * e for f in factors])
         assert n / (lv[0].edge / e) ** 2 >= COARSE_TRIANGLES * (1 - 1e-9)
+        edges = [x.edge for x in lv] + [e]
+        assert all(a / b <= COARSE_FACTOR * (1 + 1e-9) for a, b in zip(edges, edges[1:]))
     m = _M(10 ** 6, h)
     assert coarse_levels(small_spirals(coarse="off"), m) == []
     assert coarse_levels(small_spirals(finish="dynamic"), m) == []
@@ -174,12 +177,12 @@ def test_auto_uses_a_coarse_mesh_only_for_large_scenes_with_a_newton_finish():
 def test_a_thin_sheet_keeps_its_coarse_levels_thickened_to_a_tenth_of_their_edge():
     sc = small_spirals()
     e = sc.edge
-    for h in (0.01, 0.001):
-        lv = coarse_levels(sc, _M(50 * COARSE_TRIANGLES, h))
+    for h in (0.04, 0.001):
+        lv = coarse_levels(sc, _M(16 * COARSE_TRIANGLES, h))                # F = 4: one level
         assert [x.edge for x in lv] == pytest.approx([3 * e])
         assert lv[0].thickening == pytest.approx(max(1.0, 3 * e / (LEVEL_EDGE_H * h)))
-    lv = coarse_levels(sc, _M(500 * COARSE_TRIANGLES, 0.004))            # levels 9 e and 3 e: 0.72 and 0.24
-    assert [x.thickening for x in lv] == pytest.approx([9 * e / 0.04, 3 * e / 0.04])
+    lv = coarse_levels(sc, _M(500 * COARSE_TRIANGLES, 0.004))            # levels 22.4 e, 9 e and 3 e
+    assert [x.thickening for x in lv] == pytest.approx([500 ** 0.5 * e / 0.04, 9 * e / 0.04, 3 * e / 0.04])
     assert coarse_levels(small_spirals(coarse=0.3), _M(10, 0.01)) == [Level(0.3, pytest.approx(3.0))]
 
 
@@ -188,8 +191,8 @@ def test_with_loads_the_coarse_edge_stays_within_ten_thicknesses():
     coarse levels keep the sheet's thickness and their edge its cap of LEVEL_EDGE_H thicknesses."""
     sc = small_spirals()
     e = sc.edge
-    for h, edges in ((0.01, []), (0.016, [LEVEL_EDGE_H * 0.016]), (1.0, [3 * e])):
-        lv = coarse_levels(sc, _M(10 ** 5, h, loaded=True))
+    for h, edges in ((0.01, []), (0.016, [LEVEL_EDGE_H * 0.016]), (1.0, [50 ** 0.5 * e, 3 * e])):
+        lv = coarse_levels(sc, _M(50 * COARSE_TRIANGLES, h, loaded=True))
         assert [x.edge for x in lv] == pytest.approx(edges) and all(x.thickening == 1.0 for x in lv)
     assert auto_factors(729 * COARSE_TRIANGLES, e, 9.5 * e / LEVEL_EDGE_H) == [3, 9]     # 27 e is beyond the cap
 

@@ -3,6 +3,7 @@
     python tools/scaling.py                                 # cone.yaml at edges 0.04 0.02 0.01 0.0063
     python tools/scaling.py --scene scenes/spirals.yaml --edges 0.04 0.02 0.01
     python tools/scaling.py --coarse-start                  # spirals: edge 0.04 result -> edge 0.02 start
+    python tools/scaling.py --thickness 0.004 --lam 0.85 --edges 0.02 0.01 0.0063 0.004 0.0028 --tag _h0.004
 
 **Scaling.**  Each point is a whole ``morphsim scene`` job (meshing, compilation, the dynamic ramp, the
 Newton finish, outputs; no recording) in a fresh subprocess with ``mesh.edge`` replaced, the solver's
@@ -31,7 +32,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT = os.path.join(ROOT, "out", "scaling")
 
 
-def _job(raw, name, threads, extra=()):
+def _job(raw, name, threads, extra=(), timeout=None):
     """Run ``raw`` (a scene mapping) as ``morphsim scene``; returns wall seconds, rc and the summary."""
     from morphsim.base.machine import scene_job
 
@@ -39,7 +40,7 @@ def _job(raw, name, threads, extra=()):
     os.makedirs(d, exist_ok=True)
     path = os.path.join(d, "scene.yaml")
     yaml.safe_dump(raw, open(path, "w"), sort_keys=False)
-    res = scene_job(path, d, ["--no-record", "--threads", str(threads), *extra], cwd=ROOT)
+    res = scene_job(path, d, ["--no-record", "--threads", str(threads), *extra], cwd=ROOT, timeout=timeout)
     return dict(res, dir=d)
 
 
@@ -56,7 +57,9 @@ def _row(res, edge):
             "coarse_newton_s": (ph.get("coarse_newton") or {}).get("wall_s"),
             "factorisations": nw.get("factorisations"), "timings": nw.get("timings_s"),
             "energy": s.get("stretch_energy", math.nan) + s.get("bend_energy", math.nan),
-            "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "message": s.get("message", "")}
+            "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "message": s.get("message", ""),
+            "levels": (ph.get("coarse") or {}).get("levels"), "peak_memory_gb": s.get("peak_memory_gb"),
+            "timed_out": res.get("timed_out", False)}
 
 
 def scaling(args):
@@ -68,9 +71,13 @@ def scaling(args):
         raw = json.loads(json.dumps(base))
         raw["name"] = f"{base['name']}_e{edge:g}".replace(".", "p")
         raw["mesh"]["edge"] = edge
+        if args.thickness is not None:
+            raw["material"]["thickness"] = args.thickness
+        if args.lam is not None:
+            raw["material"]["lambda_par"] = args.lam
         raw.setdefault("solver", {})["max_steps"] = 400000
         raw["output"] = {"every": 500, "record": False}
-        res = _job(raw, raw["name"], args.threads)
+        res = _job(raw, raw["name"], args.threads, timeout=args.timeout)
         rows.append(_row(res, edge))
         r = rows[-1]
         print(f"edge {edge}: {r['triangles']} triangles, {r['wall_s']:.1f} s, rc {r['rc']}, converged {r['converged']}, "
@@ -82,26 +89,37 @@ def scaling(args):
     from morphsim.base.machine import cpu_name
 
     cpu = cpu_name()
-    out = os.path.join(ROOT, "docs", "scaling")
+    out = os.path.join(ROOT, "docs", "scaling" + args.tag)
     json.dump({"cpu": cpu, "cores": os.cpu_count(), "threads": args.threads, "scene": args.scene, "rows": rows,
-               "exponent": slope}, open(out + ".json", "w"), indent=1)
-    lines = [f"# Time to solution against triangle count ({os.path.relpath(args.scene, ROOT)}; {cpu}, "
+               "exponent": slope, "thickness": args.thickness, "lambda_par": args.lam}, open(out + ".json", "w"),
+              indent=1)
+    what = "".join(f", {k} {v:g}" for k, v in (("h", args.thickness), ("lambda_par", args.lam)) if v is not None)
+    lines = [f"# Time to solution against triangle count ({os.path.relpath(args.scene, ROOT)}{what}; {cpu}, "
              f"{os.cpu_count()} cores, {args.threads} threads, no recording)", "",
              "Written by `python tools/scaling.py`.  Whole `morphsim scene` jobs (meshing, compilation, ramp, "
              "Newton finish, outputs).  With the default `solver.coarse: auto` the dynamic steps and the first Newton "
-             "iterations run on the coarse mesh (its triangles in the column).", "",
-             "| edge | triangles | coarse triangles | wall s | dynamic steps | dynamic s | coarse Newton it, s | Newton it "
-             "| Newton s | factorisations | residual | energy | strain p95 | converged |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "iterations run on the coarsest mesh (its triangles in the column; *levels*: every coarse level's "
+             "edge, coarsest first).  Peak memory: the job's peak resident memory (`summary.json`).", "",
+             "| edge | triangles | levels | coarse triangles | wall s | peak GB | dynamic steps | dynamic s | "
+             "coarse Newton it, s | Newton it | Newton s | factorisations | residual | energy | strain p95 | converged |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         cn = (f"{r['coarse_newton_iterations']}, {r['coarse_newton_s']:.1f}" if r.get("coarse_newton_iterations")
               is not None else "-")
-        lines.append(f"| {r['edge']:g} | {r['triangles']} | {r.get('coarse_triangles') or '-'} | {r['wall_s']:.1f} | "
+        lv = ", ".join(f"{e:.3g}" for e in (r.get("levels") or [])) or "-"
+        pk = r.get("peak_memory_gb")
+        lines.append(f"| {r['edge']:g} | {r['triangles']} | {lv} | {r.get('coarse_triangles') or '-'} | "
+                     f"{'timeout ' if r.get('timed_out') else ''}{r['wall_s']:.1f} | "
+                     f"{'-' if pk is None else f'{pk:.2f}'} | "
                      f"{r['dynamic_steps']} | {(r['dynamic_s'] or math.nan):.1f} | {cn} | {r['newton_iterations']} | "
                      f"{(r['newton_s'] or math.nan):.1f} | "
                      f"{r['factorisations']} | {(r['residual'] or math.nan):.1e} | {r['energy']:.6e} | "
                      f"{(r['p95'] or math.nan):.2e} | {r['converged']} |")
     lines += ["", f"Observed exponent (least squares, wall ~ triangles^p over the converged runs): p = {slope:.2f}."]
+    pairs = [f"{a['triangles']} -> {b['triangles']}: {math.log(b['wall_s'] / a['wall_s']) / math.log(b['triangles'] / a['triangles']):.2f}"
+             for a, b in zip(ok, ok[1:])]
+    if pairs:
+        lines += ["", "Between neighbouring sizes (triangles: exponent): " + "; ".join(pairs) + "."]
     open(out + ".md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
     if len(ok) >= 2:
@@ -188,6 +206,10 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--coarse-start", action="store_true")
     ap.add_argument("--coarse-edge", type=float, default=0.04)
+    ap.add_argument("--thickness", type=float, default=None, help="material.thickness (default: the scene's)")
+    ap.add_argument("--lam", type=float, default=None, help="material.lambda_par (default: the scene's)")
+    ap.add_argument("--timeout", type=float, default=None, help="seconds per job (stopped: written as timeout)")
+    ap.add_argument("--tag", default="", help="suffix of the output names (docs/scaling<tag>.md)")
     args = ap.parse_args(argv)
     if args.scene is None:
         args.scene = os.path.join(ROOT, "scenes", "spirals.yaml" if args.coarse_start else "cone.yaml")

@@ -12,11 +12,15 @@ to the same minimum).  Dynamic relaxation still carries the sheet from flat to a
 branch, on the coarsest mesh, and the recording shows it.
 
 Levels.  ``solver.coarse: auto`` (default): with ``F = sqrt(triangles / COARSE_TRIANGLES)``, one coarse level
-of ``min(COARSE_FACTOR, F)`` times ``mesh.edge`` where ``F < COARSE_FACTOR^2``, else levels of 3, 9, 27 ...
-times the edge down to about ``COARSE_TRIANGLES`` triangles (the coarsest keeps that many or more); none where
-``F < COARSE_MIN_FACTOR`` (a smaller scene's own ramp is cheap).  ``off`` ramps on the scene's mesh; a number
-is the one coarse level's edge length.  Only with ``finish: newton``, a ramp from flat (not ``ramp_steps: 0``)
-and no ``--start``.  Units: the scene's lengths.
+of ``F`` times ``mesh.edge`` up to ``F = COARSE_FACTOR``; beyond, levels of 3, 9, 27 ... times the edge up to
+F, and the coarsest at F times the edge where that is 1.5 times the largest power or more, so that the ramp
+runs on about ``COARSE_TRIANGLES`` triangles and each level's edge is at most 3 times the next one's; none
+where ``F < COARSE_MIN_FACTOR`` (a smaller scene's own ramp is cheap).  Measured (AMD EPYC, 2 cores, the cone
+at lambda_par 0.85, h 0.004): at edge 0.007 (161,462 triangles, F = 8.9) one coarse level of 3 edges (17,960
+triangles) took 31 Newton iterations there and 47 on the scene's mesh, 305 s; levels of 8.9 and 3 edges 6, 11
+and 10, 66 s, the same energy to 10 digits; at edge 0.01 (F = 6.3) both 36 s.  ``off`` ramps on the scene's
+mesh; a number is the one coarse level's edge length.  Only with ``finish: newton``, a ramp from flat (not
+``ramp_steps: 0``) and no ``--start``.  Units: the scene's lengths.
 
 Thickness.  A coarse level's sheet is at least ``edge / LEVEL_EDGE_H`` thick (:meth:`Model.thickened`: the
 springs, membrane and mass scale with h, the hinges with h^3; the programmed metric and curvature are the
@@ -110,16 +114,21 @@ def coarse_levels(scene, model) -> List[Level]:
 
 
 def auto_factors(n_triangles: int, edge: float, thickness: Optional[float] = None) -> List[float]:
-    """``solver.coarse: auto``'s edge factors (finest first) for a scene mesh of ``n_triangles`` and ``edge``;
-    ``thickness``: the sheet's, where the coarse edge is capped at ``LEVEL_EDGE_H`` thicknesses (loads or
-    contact), else None."""
+    """``solver.coarse: auto``'s edge factors (finest first) for a scene mesh of ``n_triangles`` and ``edge``:
+    with ``F = sqrt(n_triangles / COARSE_TRIANGLES)``, ``[F]`` up to ``F = COARSE_FACTOR``, else the powers
+    3, 9, 27 ... of ``COARSE_FACTOR`` up to F and F itself where it is ``COARSE_MIN_FACTOR`` times the largest
+    power or more (the ramp always on about ``COARSE_TRIANGLES`` triangles).  ``thickness``: the sheet's, where
+    the coarse edge is capped at ``LEVEL_EDGE_H`` thicknesses (loads or contact), else None."""
     F = math.sqrt(n_triangles / COARSE_TRIANGLES)
     cap = math.inf if thickness is None else LEVEL_EDGE_H * thickness / edge
-    if F < COARSE_FACTOR ** 2:
-        f = min(COARSE_FACTOR, F, cap)
+    if F <= COARSE_FACTOR:
+        f = min(F, cap)
         return [f] if f >= COARSE_MIN_FACTOR else []
     k = int(math.floor(math.log(F) / math.log(COARSE_FACTOR) + 1e-9))
-    factors = [COARSE_FACTOR ** j for j in range(1, k + 1) if COARSE_FACTOR ** j <= cap]
+    factors = [COARSE_FACTOR ** j for j in range(1, k + 1)]
+    if F >= COARSE_MIN_FACTOR * factors[-1]:
+        factors.append(F)
+    factors = [f for f in factors if f <= cap]
     if not factors and min(COARSE_FACTOR, cap) >= COARSE_MIN_FACTOR:
         factors = [min(COARSE_FACTOR, cap)]
     return factors

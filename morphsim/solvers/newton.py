@@ -60,6 +60,9 @@ LAM_DEC = 0.5           # largest decrease of the shift after a good step (Niels
 #: ``solver.finish_only``): the shift can go fast.  Measured from the carried coarse shapes: cone.yaml 6 -> 5
 #: iterations, spirals.yaml 9 -> 7 (0.25: 5 and 7), the same energies to 11 digits
 LAM_DEC_LOCAL = 0.1
+#: the largest decrease of the shift after an iteration that met an indefinite factorisation (its shift grew
+#: by LAM_UP before it factorised); 0: no such limit (every good step may fall by ``lam_dec``)
+LAM_DEC_INDEFINITE = 0.0
 LAM_MIN = 1e-4          # units of omega_b^2: rigid-motion pivots stay above round-off (1e-8 made the full Hessian fail as "indefinite")
 LAM_MAX = 1e12          # give up above this shift
 ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
@@ -305,22 +308,10 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 break
             it += 1
             if H is None:
-                H = timed("hessian", pattern.data, x, s, False, compiled)
-                if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
-                    H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
-                if model.pressure:                       # -p V: blocks between a triangle's corners
-                    pattern.add_triangle_blocks(H, model.pressure_hessian_blocks(x))
-                if fixed_entries is not None:           # constrained coordinates: identity rows and columns
-                    H[fixed_entries] = 0.0
-                    H[pattern.diag[fixed]] = 1.0
+                H = timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)
                 Hm = pattern.matrix(H)
-            d = None
-            cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
-            if reuse and F.ready:
-                d = timed("cg", _reused_solve, F, Hm, lam, mdof, -g.reshape(-1), counts)
-            ok = True
-            if d is None:
-                ok, lam = _factor_shifted(F, H, pattern.diag, mdof, lam, w2, counts, timed)
+            cg0, fac0, ind0 = counts["cg_iterations"], counts["factorisations"], counts["indefinite"]
+            ok, d, lam = _direction(F, H, Hm, pattern.diag, mdof, lam, w2, g, reuse, counts, timed)
             if not ok:
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -328,8 +319,6 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            if d is None:
-                d = timed("solve", F.solve, -g.reshape(-1))
             step = _line_search(ev, x, s, E, g, d, Hm, timed)
             if step is None:
                 counts["rejected"] += 1
@@ -352,7 +341,10 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
             else:
                 q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
-            lam = max(lam_min, lam * max(lam_dec, q))
+            # after an iteration whose shift had to grow (an indefinite factorisation), the shift falls by at most
+            # LAM_DEC_INDEFINITE: a tenfold fall would only meet the same negative curvature again
+            dec = max(lam_dec, LAM_DEC_INDEFINITE) if counts["indefinite"] > ind0 else lam_dec
+            lam = max(lam_min, lam * max(dec, q))
             nu = 2.0
             history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
                             "lam": lam / w2, "alpha": alpha,
@@ -380,6 +372,33 @@ def _constrained(model, pattern) -> tuple:
     fixed = np.asarray(model.free).reshape(-1) == 0.0
     rows = np.repeat(np.arange(pattern.n3), np.diff(pattern.indptr))
     return fixed, fixed[rows] | fixed[pattern.indices], np.where(fixed, 0.0, mdof)
+
+
+def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries) -> np.ndarray:
+    """The CSR values of the full Hessian at ``x``: the terms', the contact planes' and the pressure's, with
+    identity rows and columns on constrained coordinates."""
+    H = pattern.data(x, s, False, compiled)
+    if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
+        H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
+    if model.pressure:                       # -p V: blocks between a triangle's corners
+        pattern.add_triangle_blocks(H, model.pressure_hessian_blocks(x))
+    if fixed_entries is not None:           # constrained coordinates: identity rows and columns
+        H[fixed_entries] = 0.0
+        H[pattern.diag[fixed]] = 1.0
+    return H
+
+
+def _direction(F: Factor, H, Hm, diag, mdof, lam: float, w2: float, g, reuse: bool, counts: dict, timed) -> tuple:
+    """``(ok, d, lam)``: the shifted Newton step ``(H + lam M) d = -g``, by CG on the factor of an earlier
+    iteration where ``reuse`` (large meshes) and it converges, else by a new factorisation with the shift grown
+    until positive definite (:func:`_factor_shifted`; ``ok`` False: none up to ``LAM_MAX``, ``d`` None)."""
+    b = -g.reshape(-1)
+    if reuse and F.ready:
+        d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts)
+        if d is not None:
+            return True, d, lam
+    ok, lam = _factor_shifted(F, H, diag, mdof, lam, w2, counts, timed)
+    return ok, (timed("solve", F.solve, b) if ok else None), lam
 
 
 def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray, lam: float, w2: float,
