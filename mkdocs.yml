@@ -98,11 +98,14 @@ nav:
       - Error against run time: error_vs_runtime.md
       - Thin sheets: thin_sheets.md
       - Thin sheets (before): thin_sheets_before.md
+      - Thin sheets (two levels): thin_sheets_two_level.md
+      - Shipped scenes before and after the multilevel start: multilevel_fingerprint.md
       - Extreme contraction (edge 0.04): extreme.md
       - Extreme contraction, stretch auto: extreme_auto.md
       - Extreme contraction (edge 0.02): extreme_fine.md
       - Extreme contraction, springs and neo-Hookean: extreme_stretch_auto.md
       - Time against triangles: scaling.md
+      - Time against triangles, h 0.004: scaling_h0.004.md
       - Fine from coarse: coarse_start.md
       - Time to solution: time_to_solution.md
       - Time to solution, every scene: time_to_solution_all.md

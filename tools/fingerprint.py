@@ -70,12 +70,14 @@ def fingerprint(path: str, mesh_only: bool = False, env: Optional[dict] = None) 
     return {"error": (p.stderr or p.stdout)[-800:], "rc": p.returncode, "process_s": wall}
 
 
-def compare(a_path: str, b_path: str, rtol: float = 1e-12, mesh_energy: bool = False) -> int:
+def compare(a_path: str, b_path: str, rtol: float = 1e-12, mesh_energy: bool = False, times: bool = False) -> int:
     """The table of two fingerprint files; same = same mesh and energy within ``rtol`` relative, and (unless
-    ``mesh_energy``) the same steps and Newton iterations."""
+    ``mesh_energy``) the same steps and Newton iterations.  ``times``: also each run's process seconds, before
+    and after, and their ratio."""
     a, b = json.load(open(a_path)), json.load(open(b_path))
-    print(f"| scene | mesh | triangles | steps | Newton (coarse + fine) | energy | relative difference | same |")
-    print("|---|---|---|---|---|---|---|---|")
+    tcols = " process s (a / b) | b / a |" if times else ""
+    print(f"| scene | mesh | triangles | steps | Newton (coarse + fine) | energy | relative difference | same |{tcols}")
+    print("|---|---|---|---|---|---|---|---|" + ("---|---|" if times else ""))
     bad = 0
     for name in sorted(set(a["scenes"]) | set(b["scenes"])):
         x, y = a["scenes"].get(name), b["scenes"].get(name)
@@ -95,8 +97,11 @@ def compare(a_path: str, b_path: str, rtol: float = 1e-12, mesh_energy: bool = F
         bad += not same
         def pair(k):
             return f"{x[k]}" if x[k] == y[k] else f"{x[k]} / {y[k]}"
+        tv = (f" {x['process_s']:.1f} / {y['process_s']:.1f} | {y['process_s'] / x['process_s']:.2f} |"
+              if times and x.get("process_s") and y.get("process_s") else (" | |" if times else ""))
         print(f"| {name} | {pair('mesh')} | {pair('triangles')} | {pair('steps')} | "
-              f"{pair('newton_coarse')} + {pair('newton')} | {y['energy']:.10e} | {rel:.1e} | {'yes' if same else 'NO'} |")
+              f"{pair('newton_coarse')} + {pair('newton')} | {y['energy']:.10e} | {rel:.1e} | {'yes' if same else 'NO'} |"
+              f"{tv}")
     print(f"\n{a_path}: {a.get('env')}; {b_path}: {b.get('env')}")
     print(f"{len(set(a['scenes']) | set(b['scenes'])) - bad} same, {bad} different")
     return 1 if bad else 0
@@ -146,11 +151,12 @@ def main(argv=None) -> int:
                          "one JSON per kernel) and write the table PREFIX.md")
     ap.add_argument("--table", nargs="+", metavar="FP.json", help="write the kernels' table of these files to --out")
     ap.add_argument("--rtol", type=float, default=1e-12, help="--compare: relative energy tolerance (default 1e-12)")
+    ap.add_argument("--times", action="store_true", help="--compare: also the process seconds before / after")
     ap.add_argument("--mesh-energy", action="store_true",
                     help="--compare: same = same mesh and energy within --rtol (steps and iterations may differ)")
     args = ap.parse_args(argv)
     if args.compare:
-        return compare(*args.compare, rtol=args.rtol, mesh_energy=args.mesh_energy)
+        return compare(*args.compare, rtol=args.rtol, mesh_energy=args.mesh_energy, times=args.times)
     if args.table:
         return 1 if kernel_table(args.table, args.out, max(args.rtol, 1e-10)) else 0
     if args.kernels:

@@ -106,8 +106,10 @@ SECTION_KEYS: Dict[str, Dict[str, tuple]] = {
         "finish_tol": (POSITIVE, "the finish's target: max vertex force / (mu h edge), dimensionless"),
         "finish_max_iter": ({"type": "integer", "minimum": 0}, "Newton iterations at most"),
         "coarse": ({"anyOf": [POSITIVE, {"enum": ["auto", "off", True, False]}]},
-                   "ramp on a coarser mesh first: auto, off, or that mesh's edge length (scene length, larger "
-                   "than mesh.edge; needs finish: newton)"),
+                   "ramp on coarser meshes first: auto (levels of 3, 9 ... edges down to about 2,000 "
+                   "triangles), off, or one coarse mesh's edge length (scene length, larger than mesh.edge; needs "
+                   "finish: newton); a coarse sheet thinner than a tenth of its edge is thickened to that, "
+                   "except with loads or contact"),
         "ramp_steps": (_auto_or({"type": "integer", "minimum": 0}),
                        "steps of the actuation ramp s: 0 -> 1 (auto: from the stable step and the sheet's size)"),
         "max_steps": ({"type": "integer", "minimum": 1}, "step limit of the dynamics"),

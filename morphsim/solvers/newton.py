@@ -60,9 +60,6 @@ LAM_DEC = 0.5           # largest decrease of the shift after a good step (Niels
 #: ``solver.finish_only``): the shift can go fast.  Measured from the carried coarse shapes: cone.yaml 6 -> 5
 #: iterations, spirals.yaml 9 -> 7 (0.25: 5 and 7), the same energies to 11 digits
 LAM_DEC_LOCAL = 0.1
-#: the largest decrease of the shift after an iteration that met an indefinite factorisation (its shift grew
-#: by LAM_UP before it factorised); 0: no such limit (every good step may fall by ``lam_dec``)
-LAM_DEC_INDEFINITE = 0.0
 LAM_MIN = 1e-4          # units of omega_b^2: rigid-motion pivots stay above round-off (1e-8 made the full Hessian fail as "indefinite")
 LAM_MAX = 1e12          # give up above this shift
 ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
@@ -310,7 +307,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             if H is None:
                 H = timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)
                 Hm = pattern.matrix(H)
-            cg0, fac0, ind0 = counts["cg_iterations"], counts["factorisations"], counts["indefinite"]
+            cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
             ok, d, lam = _direction(F, H, Hm, pattern.diag, mdof, lam, w2, g, reuse, counts, timed)
             if not ok:
                 reason = "no_descent"
@@ -341,10 +338,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
             else:
                 q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
-            # after an iteration whose shift had to grow (an indefinite factorisation), the shift falls by at most
-            # LAM_DEC_INDEFINITE: a tenfold fall would only meet the same negative curvature again
-            dec = max(lam_dec, LAM_DEC_INDEFINITE) if counts["indefinite"] > ind0 else lam_dec
-            lam = max(lam_min, lam * max(dec, q))
+            lam = max(lam_min, lam * max(lam_dec, q))
             nu = 2.0
             history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
                             "lam": lam / w2, "alpha": alpha,
