@@ -111,6 +111,18 @@ def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike
     assert not nd.factor(-data)
 
 
+def test_int32_slots_give_the_same_hessian(monkeypatch):
+    """Large patterns store their element slots as int32 (SLOT_INT32_ENTRIES): the same values, NumPy and Warp."""
+    model = random_model("neo_hookean")
+    x = random_config(model)
+    ref = assembly.HessianPattern(model)
+    monkeypatch.setattr(assembly, "SLOT_INT32_ENTRIES", 0)
+    small = assembly.HessianPattern(model)
+    assert ref.slot.dtype == np.intp and small.slot.dtype == np.int32
+    for compiled in (False, True):
+        np.testing.assert_array_equal(small.data(x, 0.7, False, compiled), ref.data(x, 0.7, False, compiled))
+
+
 def test_cg_on_a_reused_factor_solves_the_shifted_system():
     """The large-mesh step (REUSE_DOFS): CG preconditioned with the factor of another shift solves
     (H + lam M) d = b to REUSE_RTOL, and meets negative curvature where the shifted matrix is indefinite."""

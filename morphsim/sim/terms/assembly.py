@@ -54,6 +54,10 @@ def gradient(model, x, s, role=None) -> np.ndarray:
     return g
 
 
+#: element slots from which the pattern stores them as int32 (about 130,000 triangles)
+SLOT_INT32_ENTRIES = 30_000_000
+
+
 class HessianPattern:
     """The CSR pattern of the assembled Hessian (3n x 3n, dof ``3 i + d``) of ``model``'s terms."""
 
@@ -80,9 +84,11 @@ class HessianPattern:
         # slot of entry (block b, d, e): row 3 bi + d, column 3 bj + e
         d = np.arange(3)[None, :, None]
         e = np.arange(3)[None, None, :]
-        # int32 (nnz < 2^31): the element slots below are the pattern's largest array (144 per hinge; at a
-        # million triangles 1.2 GB as int32)
-        entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1).astype(np.int32)
+        # the element slots below are the pattern's largest array (144 per hinge): int32 from SLOT_INT32_ENTRIES
+        # on (at a million triangles 1.2 GB instead of 2.4), the native index below (NumPy's bincount converts
+        # int32 first: 29 against 20 ms for 4.2M entries, AMD EPYC)
+        entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1)
+        entry = entry.astype(np.int32 if 9 * len(key) >= SLOT_INT32_ENTRIES else np.intp)   # 9 per vertex pair
         self.indices = np.empty(9 * nb, np.int32)
         self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
         # element entries (k, c, 3, c, 3) -> slots
