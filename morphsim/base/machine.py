@@ -1,5 +1,6 @@
 """What the benchmark tools (``tools/``) share: the machine's name and a ``morphsim scene`` job timed in a
-fresh process (Taichi's runtime is global to a process, and a user's run starts one).  No physics here."""
+fresh process (Taichi's runtime is global to a process, and a user's run starts one); and the process's peak
+memory, which every run's summary states.  No physics here."""
 from __future__ import annotations
 
 import json

@@ -198,7 +198,12 @@ def _level_assembly(scene: Scene, level) -> Assembly:
     from morphsim.pipeline.coarse import coarse_scene
 
     asm_c = assemble(coarse_scene(scene, level.edge))
-    return replace(asm_c, model=asm_c.model.thickened(level.thickening)) if level.thickening != 1.0 else asm_c
+    return replace(asm_c, model=asm_c.model.thickened(level.thickening))
+
+
+def _thickness_note(level) -> str:
+    """The log's note on a coarse level's thickened sheet ("" where it has the scene's thickness)."""
+    return f", sheet {level.thickening:.3g} times as thick" if level.thickening != 1.0 else ""
 
 
 def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, log, series=None):
@@ -213,10 +218,9 @@ def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, l
     first = levels[0]
     asm_c = _level_assembly(scene, first)
     mc = asm_c.model
-    thick = f", sheet {first.thickening:.3g} times as thick" if first.thickening != 1.0 else ""
     finer = (f"{len(levels) - 1} finer coarse mesh{'es' if len(levels) > 2 else ''} and " if len(levels) > 1 else "")
     log(f"coarse ramp: mesh edge {first.edge:g}, {mc.n_vertices} vertices, {mc.n_triangles} triangles "
-        f"(mesh {asm_c.timings['mesh_s']:.2f} s){thick}; then Newton on {finer}the scene's mesh")
+        f"(mesh {asm_c.timings['mesh_s']:.2f} s){_thickness_note(first)}; then Newton on {finer}the scene's mesh")
     backend, setup_s = make_backend(mc, scene.solver, log)
     if recorder is not None:
         recorder.set_mesh(mc.T)
@@ -253,8 +257,7 @@ def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, l
             records.append({"edge": level.edge, "thickening": level.thickening, "vertices": a_l.model.n_vertices,
                             "triangles": a_l.model.n_triangles, "newton_iterations": nw["iterations"],
                             "energy": nw.get("energy"), "wall_s": time.perf_counter() - tl})
-            log(f"coarse mesh of edge {level.edge:g} ({a_l.model.n_triangles} triangles"
-                f"{f', sheet {level.thickening:.3g} times as thick' if level.thickening != 1.0 else ''}): "
+            log(f"coarse mesh of edge {level.edge:g} ({a_l.model.n_triangles} triangles{_thickness_note(level)}): "
                 f"{nw['iterations']} Newton iterations")
             last += nw["iterations"]
             if rf.reason == "interrupted":

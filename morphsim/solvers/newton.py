@@ -78,15 +78,15 @@ ROUNDOFF = 64 * np.finfo(float).eps
 #: shift falls tenfold an iteration from a carried shape, so the reused factor is that of a larger shift:
 #: about 20 CG iterations a step
 REUSE_DOFS = 150_000
+REUSE_MAX_CG = 25               # CG iterations on a reused factor before a new factorisation
+#: CG's target, the residual of the shifted Newton system relative to the gradient (an inexact Newton step:
+#: the energy's line search and rho judge it as any other)
+REUSE_RTOL = 1e-5
 #: from this many unknowns on, the factorisation's ordering is a nested dissection (:func:`vertex_nested_dissection`)
 #: instead of CHOLMOD's AMD.  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0063 (300,000 unknowns),
 #: numeric factorisation 10.0 s with AMD, 5.1 s with the nested dissection, the factor 0.98 against 0.86 GB;
 #: below it the AMD ordering of the shipped scenes' meshes (30,000 unknowns) is kept as it was
 ND_DOFS = 150_000
-REUSE_MAX_CG = 25
-#: CG's target, the residual of the shifted Newton system relative to the gradient (an inexact Newton step:
-#: the energy's line search and rho judge it as any other)
-REUSE_RTOL = 1e-5
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
         "contraction")
