@@ -123,6 +123,40 @@ def test_int32_slots_give_the_same_hessian(monkeypatch):
         np.testing.assert_array_equal(small.data(x, 0.7, False, compiled), ref.data(x, 0.7, False, compiled))
 
 
+def test_hinges_assembled_in_chunks_give_the_same_hessian(monkeypatch):
+    """The compiled hinge Hessian holds the angle Jacobians of HINGE_CHUNK hinges at a time: a chunk smaller
+    than the mesh's hinges (and not dividing their number) gives the identical values (same order of sums)."""
+    from morphsim.sim.terms import compiled as cmp
+
+    model = random_model("springs")
+    x = random_config(model)
+    ref = assembly.HessianPattern(model).data(x, 0.7, False, True)
+    nh = len(model.hinges)
+    monkeypatch.setattr(cmp, "HINGE_CHUNK", 7)
+    assert nh > 7 and nh % 7
+    np.testing.assert_array_equal(assembly.HessianPattern(model).data(x, 0.7, False, True), ref)
+
+
+def test_step_cap_scales_down_far_moves():
+    """A Newton direction moving a vertex further than STEP_CAP of its local edge is scaled to it; one within
+    is left as it is.  local_edge is the smallest mean (shorter of reference and programmed) edge of a vertex's
+    triangles, from the model's own lengths."""
+    import morphsim.solvers.newton as nt
+
+    model = random_model("springs")
+    le = nt.local_edge(model)
+    per_tri = np.minimum(model.rest0, model.rest1).mean(axis=1)
+    v = int(model.T[0, 0])
+    assert le[v] == pytest.approx(per_tri[np.any(model.T == v, axis=1)].min(), rel=1e-15)
+    cap = nt.STEP_CAP * le
+    d = np.zeros(3 * len(le))
+    d[3 * v] = 4.0 * cap[v]
+    out, capped = nt._capped(d, cap)
+    assert capped and np.max(np.abs(out)) == pytest.approx(cap[v], rel=1e-14)
+    out, capped = nt._capped(0.5 * out, cap)
+    assert not capped
+
+
 def test_cg_on_a_reused_factor_solves_the_shifted_system():
     """The large-mesh step (REUSE_DOFS): CG preconditioned with the factor of another shift solves
     (H + lam M) d = b to REUSE_RTOL, and meets negative curvature where the shifted matrix is indefinite."""

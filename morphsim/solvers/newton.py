@@ -32,6 +32,10 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   25 rejected, with Nielsen's 1/3 floor and no backtracking; 44 iterations, none rejected, with both.
   Near the minimum the decrease falls below the round-off of the energy sum (``ROUNDOFF`` relative);
   there a step is taken when the gradient norm falls.
+* **Step cap.**  A direction that moves some vertex by more than ``STEP_CAP`` of its local edge
+  (:func:`local_edge`) is scaled down to that before the line search, and a capped step that is taken
+  updates the shift as a backtracked one (the quadratic model is trusted only that far: the shift must not
+  fall).  A trust region in the vertices' displacement, with the shift as its multiplier.
 * **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
   stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
 """
@@ -65,6 +69,15 @@ LAM_MAX = 1e12          # give up above this shift
 ACCEPT_RHO = 1e-4       # accept a step whose actual decrease is this fraction of the predicted one
 BACKTRACK = (0.5, 0.25)         # step lengths tried along a failed full step
 RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a poor full step: lam *= 1.22)
+#: the largest vertex displacement of a Newton step, in units of the vertex's local edge (:func:`local_edge`).
+#: Measured (AMD EPYC, 2 cores) on the h 0.01 cone at lambda_par 0.85, edge 0.007 (161,462 triangles), Newton
+#: on the scene's mesh from the shape carried from the edge-0.021 level: uncapped, the first full step (up to
+#: 1.43 edges) lands where the shifted Hessian needs a shift of 6e6 omega_b^2: 17 iterations, 20 factorisations
+#: (13 not positive definite), 76 s.  Capped at 0.25 / 0.5 / 1.0 edge with the shift held: 6 / 6 / 7
+#: iterations, 2 factorisations, none indefinite, 22 / 26 / 31 s, the same energy (11 digits).  Capped
+#: without holding the shift, the result depended on the cap (0.25: 11 iterations, 8 indefinite; 1.5: as
+#: uncapped)
+STEP_CAP = 0.5
 ROUNDOFF = 64 * np.finfo(float).eps
 #: from this many unknowns on, a factorisation is kept as the preconditioner of conjugate gradients on the next
 #: iterations' shifted Hessians, and a new one is made only when CG does not reach ``REUSE_RTOL`` in
@@ -108,6 +121,7 @@ class NewtonResult:
     indefinite: int = 0            # factorisations that failed: the shifted Hessian was not positive definite
     rejected: int = 0              # directions the energy accepted at no step length
     backtracked: int = 0           # steps taken shorter than the full Newton step
+    capped: int = 0                # steps scaled down to STEP_CAP of the local edge
     cg_iterations: int = 0         # conjugate-gradient iterations on a reused factorisation (REUSE_DOFS)
     reused: int = 0                # Newton steps solved by CG on an earlier iteration's factorisation
     timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
@@ -293,7 +307,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     history: List[dict] = []
     reason, message = "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
-              "reused": 0}
+              "reused": 0, "capped": 0}
+    cap_len = STEP_CAP * local_edge(model)
     H = Hm = None
     it = 0
 
@@ -316,6 +331,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
+            d, capped = _capped(d, cap_len)
             step = _line_search(ev, x, s, E, g, d, Hm, timed)
             if step is None:
                 counts["rejected"] += 1
@@ -333,15 +349,16 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             g = timed("energy", ev.gradient, x, s) if gt is None else gt
             r = force_residual(g, sc["force"])
             H = None
-            if alpha < 1.0:
-                counts["backtracked"] += 1
+            counts["capped"] += capped
+            if alpha < 1.0 or capped:
+                counts["backtracked"] += alpha < 1.0
                 q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
             else:
                 q = 1.0 - (2.0 * min(max(rho, 0.0), 1.0) - 1.0) ** 3 if math.isfinite(rho) else lam_dec
             lam = max(lam_min, lam * max(lam_dec, q))
             nu = 2.0
             history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
-                            "lam": lam / w2, "alpha": alpha,
+                            "lam": lam / w2, "alpha": alpha, "capped": capped,
                             "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1)))),
                             "factorisations": counts["factorisations"] - fac0,
                             "cg_iterations": counts["cg_iterations"] - cg0})
@@ -443,6 +460,24 @@ def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, co
         rz, rz_old = float(r @ z), rz
         p = z + (rz / rz_old) * p
     return None
+
+
+def local_edge(model) -> np.ndarray:
+    """``(n,)`` each vertex's local edge: the smallest, over its triangles, of the triangle's mean edge, each
+    edge the shorter of its reference and programmed lengths (model length units)."""
+    per_tri = np.minimum(model.rest0, model.rest1).mean(axis=1)
+    out = np.full(len(model.X), np.inf)
+    np.minimum.at(out, model.T.reshape(-1), np.repeat(per_tri, 3))
+    return out
+
+
+def _capped(d: np.ndarray, cap_len: np.ndarray) -> tuple:
+    """``(d, capped)``: the step ``d`` (3n,) scaled so that no vertex moves more than ``cap_len`` (n,)
+    (``STEP_CAP`` of its local edge), and whether it was."""
+    ratio = float(np.max(np.sqrt(np.sum(d.reshape(-1, 3) ** 2, axis=1)) / cap_len))
+    if not ratio > 1.0:                       # (a NaN step is left to the line search, which rejects it)
+        return d, False
+    return d / ratio, True
 
 
 def _line_search(ev, x, s, E, g, d, Hm, timed) -> Optional[tuple]:

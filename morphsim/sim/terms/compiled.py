@@ -27,6 +27,10 @@ __all__ = ["COMPILED", "available", "HessianKernels"]
 _K = {}
 
 
+#: hinges whose angle-gradient Jacobians are held at once (16 blocks of 3 x 3 float64 each: 151 MB; all of a
+#: million-triangle mesh's 1.5M hinges took 1.7 GB)
+HINGE_CHUNK = 131_072
+
 #: the terms with a compiled Hessian here (the others assemble their NumPy Hessian)
 COMPILED = ("springs", "hinge")
 
@@ -94,10 +98,11 @@ def _build():
         return r
 
     @kernel
-    def hinge_jacobian(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i),
+    def hinge_jacobian(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i), h0: int,
                        jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta_out: wp.array(dtype=f64)):
-        # jac[h, i, c] = d g_i / d x_c (rows: components of g_i, columns: coordinates of x_c)
-        h, c = wp.tid()
+        # jac[j, i, c] = d g_i / d x_c of hinge h = h0 + j (rows: components of g_i, columns: coordinates of x_c)
+        j, c = wp.tid()
+        h = h0 + j
         q = hinges[h]
         x0 = x[q[0]]
         x1 = x[q[1]]
@@ -145,19 +150,20 @@ def _build():
                             e * inv, zv)
         da3 = select4(c, (-e - cc) * inv + (f64(2.0) * a3 * inv) * e, cc * inv - (f64(2.0) * a3 * inv) * e,
                             zv, e * inv)
-        jac[h, 0, c] = wp.outer(g2, da2) - (one - a2) * dg2 + wp.outer(g3, da3) - (one - a3) * dg3
-        jac[h, 1, c] = -wp.outer(g2, da2) - a2 * dg2 - wp.outer(g3, da3) - a3 * dg3
-        jac[h, 2, c] = dg2
-        jac[h, 3, c] = dg3
+        jac[j, 0, c] = wp.outer(g2, da2) - (one - a2) * dg2 + wp.outer(g3, da3) - (one - a3) * dg3
+        jac[j, 1, c] = -wp.outer(g2, da2) - a2 * dg2 - wp.outer(g3, da3) - a3 * dg3
+        jac[j, 2, c] = dg2
+        jac[j, 3, c] = dg3
 
     @kernel
     def hinge_scatter(jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta: wp.array(dtype=f64),
                       w: wp.array(dtype=f64), rest: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
-                      data: wp.array(dtype=f64)):
-        h, i, c = wp.tid()
+                      h0: int, data: wp.array(dtype=f64)):
+        j, i, c = wp.tid()
+        h = h0 + j
         th = theta[h] - rest[h]                    # theta minus the rest angle
         B = f64(2.0) * w[h] * (wp.outer(grad[h, i], grad[h, c])
-                               + (f64(0.5) * th) * (jac[h, i, c] + wp.transpose(jac[h, c, i])))
+                               + (f64(0.5) * th) * (jac[j, i, c] + wp.transpose(jac[j, c, i])))
         # element layout (h, corner i, d, corner c, e): 12 x 12, row stride 12
         add_block(data, slot, offset + h * 144 + (3 * i) * 12 + 3 * c, 12, B, f64(1.0))
 
@@ -177,11 +183,14 @@ class HessianKernels:
         wp = K["wp"]
         self.K, self.wp, self.model, self.offsets = K, wp, model, offsets
         self.dev = "cpu"
-        self.slot = wp.array(np.ascontiguousarray(slot, dtype=np.int32), dtype=wp.int32, device=self.dev)
+        # the pattern's slots as they are where already int32 (on the CPU the Warp array aliases them: at a
+        # million triangles a copy held 1.2 GB more); ``self._slot`` keeps the NumPy array alive
+        self._slot = np.ascontiguousarray(slot, dtype=np.int32)
+        self.slot = wp.array(self._slot, dtype=wp.int32, device=self.dev, copy=False)
         self.T = wp.array(model.T.astype(np.int32), dtype=wp.vec3i, device=self.dev)
         self.hinges = wp.array(model.hinges.astype(np.int32), dtype=wp.vec4i, device=self.dev)
         nh = len(model.hinges)
-        self.jac = wp.zeros((nh, 4, 4), dtype=K["mat33"], device=self.dev)
+        self.jac = wp.zeros((min(nh, HINGE_CHUNK), 4, 4), dtype=K["mat33"], device=self.dev)
         self.grad = wp.zeros((nh, 4), dtype=K["vec3"], device=self.dev)
         self.theta = wp.zeros(nh, dtype=wp.float64, device=self.dev)
 
@@ -197,12 +206,15 @@ class HessianKernels:
         elif name == "hinge":
             nh = len(m.hinges)
             w = wp.array(np.ascontiguousarray(m.hinge_weights(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
-            wp.launch(K["jac"], dim=(nh, 4), inputs=[xa, self.hinges, self.jac, self.grad, self.theta], device=self.dev)
             rest = wp.array(np.ascontiguousarray(m.hinge_rest_angles(s), dtype=np.float64), dtype=wp.float64,
                             device=self.dev)
-            wp.launch(K["scatter"], dim=(nh, 4, 4),
-                      inputs=[self.jac, self.grad, self.theta, w, rest, self.slot, self.offsets[name], out],
-                      device=self.dev)
+            for h0 in range(0, nh, HINGE_CHUNK):     # hinges in order, a chunk at a time (the same sums)
+                k = min(HINGE_CHUNK, nh - h0)
+                wp.launch(K["jac"], dim=(k, 4), inputs=[xa, self.hinges, h0, self.jac, self.grad, self.theta],
+                          device=self.dev)
+                wp.launch(K["scatter"], dim=(k, 4, 4),
+                          inputs=[self.jac, self.grad, self.theta, w, rest, self.slot, self.offsets[name], h0, out],
+                          device=self.dev)
         else:
             raise ValueError(f"no compiled Hessian for term {name!r}")
         wp.synchronize_device(self.dev)
