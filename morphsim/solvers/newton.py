@@ -32,7 +32,8 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   25 rejected, with Nielsen's 1/3 floor and no backtracking; 44 iterations, none rejected, with both.
   Near the minimum the decrease falls below the round-off of the energy sum (``ROUNDOFF`` relative);
   there a step is taken when the gradient norm falls.
-* **Step cap.**  A direction that moves some vertex by more than ``STEP_CAP`` of its local edge
+* **Step cap** (from a shape carried from a coarser mesh, ``step_cap``).  A direction that moves some vertex
+  by more than ``STEP_CAP`` of its local edge
   (:func:`local_edge`) is scaled down to that before the line search, and a capped step that is taken
   updates the shift as a backtracked one (the quadratic model is trusted only that far: the shift must not
   fall).  A trust region in the vertices' displacement, with the shift as its multiplier.
@@ -76,7 +77,8 @@ RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a p
 #: (13 not positive definite), 76 s.  Capped at 0.25 / 0.5 / 1.0 edge with the shift held: 6 / 6 / 7
 #: iterations, 2 factorisations, none indefinite, 22 / 26 / 31 s, the same energy (11 digits).  Capped
 #: without holding the shift, the result depended on the cap (0.25: 11 iterations, 8 indefinite; 1.5: as
-#: uncapped)
+#: uncapped).  Only from carried shapes (``relax.finish_only``): after the dynamic ramp on the shipped scenes
+#: the cap changed 19 of 37 paths, some to more iterations (spiral_circle_bisector's coarse Newton 26 -> 74)
 STEP_CAP = 0.5
 ROUNDOFF = 64 * np.finfo(float).eps
 #: from this many unknowns on, a factorisation is kept as the preconditioner of conjugate gradients on the next
@@ -275,11 +277,14 @@ class BackendEnergy:
 
 def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER, lam0: Optional[float] = None,
            callback: Optional[Callable[[int, np.ndarray, float, float], None]] = None,
-           compiled: bool = True, energy=None, lam_dec: float = LAM_DEC) -> NewtonResult:
+           compiled: bool = True, energy=None, lam_dec: float = LAM_DEC,
+           step_cap: Optional[float] = None) -> NewtonResult:
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
     springs and hinge Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
     ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
-    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step."""
+    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step.  ``step_cap``:
+    the largest vertex displacement of a step in units of its local edge (``STEP_CAP`` from a carried shape;
+    None: no cap)."""
     from morphsim.sim.scales import bending_omega as bending_omega, scales
 
     t0 = time.perf_counter()
@@ -308,7 +313,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     reason, message = "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
               "reused": 0, "capped": 0}
-    cap_len = STEP_CAP * local_edge(model)
+    cap_len = None if step_cap is None else step_cap * local_edge(model)
     H = Hm = None
     it = 0
 
@@ -331,7 +336,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            d, capped = _capped(d, cap_len)
+            d, capped = (d, False) if cap_len is None else _capped(d, cap_len)
             step = _line_search(ev, x, s, E, g, d, Hm, timed)
             if step is None:
                 counts["rejected"] += 1

@@ -375,16 +375,17 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 
 def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequence[Callable[[Frame], None]] = (),
                 progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0,
-                s: float = 1.0) -> SolveResult:
+                s: float = 1.0, backend=None) -> SolveResult:
     """The Newton finish alone, at actuation ``s``, from ``x0`` (an actuated shape: a coarser mesh's result
-    carried over, :mod:`morphsim.pipeline.coarse`), on the NumPy terms; no kernel backend.  Frames count on from
-    ``step0`` at simulated time ``t0``."""
+    carried over, :mod:`morphsim.pipeline.coarse`): energies and forces from ``backend`` (float64 kernels on
+    ``model``, left at the finished state), or the NumPy terms where None.  Frames count on from ``step0`` at
+    simulated time ``t0``."""
     t = time.perf_counter()
-    from morphsim.solvers.newton import LAM_DEC_LOCAL
+    from morphsim.solvers.newton import LAM_DEC_LOCAL, STEP_CAP
 
     x, v, reason, residual, kinetic, message, info, energies = _finish_newton(
-        None, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress, s=s,
-        lam_dec=LAM_DEC_LOCAL)
+        backend, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress, s=s,
+        lam_dec=LAM_DEC_LOCAL, step_cap=STEP_CAP)
     result = SolveResult(x=x, v=v, steps=0, time=t0, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
                          wall_s=time.perf_counter() - t, message=message, phases={"newton": info},

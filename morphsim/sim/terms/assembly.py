@@ -73,6 +73,7 @@ class HessianPattern:
             pairs.append((el[:, :, None] * n + el[:, None, :]).reshape(-1))        # (k c c) in (a, b) order
         key = np.concatenate(pairs)
         ublocks, bslot = np.unique(key, return_inverse=True)
+        del key, pairs
         bi, bj = ublocks // n, ublocks % n
         nb = len(ublocks)
         # CSR over dofs: row 3 bi + d holds blocks of row bi, sorted by bj, three entries per block
@@ -84,25 +85,31 @@ class HessianPattern:
         # slot of entry (block b, d, e): row 3 bi + d, column 3 bj + e
         d = np.arange(3)[None, :, None]
         e = np.arange(3)[None, None, :]
-        # the element slots below are the pattern's largest array (144 per hinge): int32 from SLOT_INT32_ENTRIES
-        # on (at a million triangles 1.2 GB instead of 2.4), the native index below (NumPy's bincount converts
-        # int32 first: 29 against 20 ms for 4.2M entries, AMD EPYC)
         entry = (self.indptr[3 * bi[:, None, None] + d] + 3 * pos_in_row[:, None, None] + e).reshape(-1)
-        entry = entry.astype(np.int32 if 9 * len(key) >= SLOT_INT32_ENTRIES else np.intp)   # 9 per vertex pair
         self.indices = np.empty(9 * nb, np.int32)
         self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
-        # element entries (k, c, 3, c, 3) -> slots
-        slots, off = [], 0
+        del entry, pos_in_row
+        # element entries (k, c, 3, c, 3) -> slots, written in place: the slot of (element k, corner a, d,
+        # corner b, e) is the start of row 3 v_a + d plus 3 times the rank of block (v_a, v_b) in its block
+        # row, plus e.  The slots are the pattern's largest array (144 per hinge): int32 from
+        # SLOT_INT32_ENTRIES on (at a million triangles 1.2 GB instead of 2.4), the native index below (NumPy's
+        # bincount converts int32 first: 29 against 20 ms for 4.2M entries, AMD EPYC)
+        sizes = [t.elements(model).shape for t in self.terms]
+        total = sum(k * c * c * 9 for k, c in sizes)
+        self.slot = np.empty(total, np.int32 if total >= SLOT_INT32_ENTRIES else np.intp)
         self.offsets = {}                                         # term name -> start of its entries in slot
-        for t in self.terms:
-            self.offsets[_name(t)] = sum(len(q) for q in slots)
-            el = t.elements(model)
-            k, c = el.shape
-            b = bslot[off:off + k * c * c].reshape(k, c, c)
+        off = pos = 0
+        for t, (k, c) in zip(self.terms, sizes):
+            self.offsets[_name(t)] = pos
+            el = t.elements(model).astype(np.int64)
+            rank = bslot[off:off + k * c * c].reshape(k, c, c) - bptr[el][:, :, None]
             off += k * c * c
-            sl = entry.reshape(nb, 3, 3)[b]                      # (k, c, c, 3, 3): (a, b, d, e)
-            slots.append(np.transpose(sl, (0, 1, 3, 2, 4)).reshape(-1))          # (a, d, b, e)
-        self.slot = np.concatenate(slots)
+            row0 = self.indptr[3 * el[:, :, None] + np.arange(3)]            # (k, a, d): start of row 3 v_a + d
+            out = self.slot[pos:pos + k * c * c * 9].reshape(k, c, 3, c, 3)
+            np.add(row0[:, :, :, None, None], 3 * rank[:, :, None, :, None], out=out, casting="unsafe")
+            out += np.arange(3, dtype=out.dtype)
+            pos += k * c * c * 9
+            del rank, row0
         self.diag = self._diag(bi, bj, bptr)                      # slot of dof (3 i + d, 3 i + d)
         self.n3 = n3
         self._kernels = None
