@@ -254,3 +254,33 @@ def test_two_level_on_taichi_reaches_the_same_minimum(runs, tmp_path):
     et = t.summary["stretch_energy"] + t.summary["bend_energy"]
     assert abs(et - ea) <= 1e-12 * ea
     assert shape_rms(t.x, two.x, np.ones(len(t.x), bool)) < 1e-6 * 2.0
+
+
+def test_a_finer_level_finishes_on_the_kernels_with_capped_steps_to_the_same_minimum(runs):
+    """finish_only (each finer level's Newton): on the run's float64 kernels (``backend``) and on the NumPy
+    terms, from a shape pushed off the minimum by a smooth bump of up to 2 edges, the steps are capped at
+    STEP_CAP of the local edge (newton.py) and both reach the converged energy: the kernels' energies are
+    the terms' (measured: equal to the last bit at a million triangles), so the bound is the residual target's
+    energy error, 1e-12 relative (measured here: ~1e-15)."""
+    from morphsim.pipeline.run import make_backend
+    from morphsim.sim.scales import scales
+    from morphsim.solvers.relax import finish_only
+
+    two, _ = runs
+    model = two.assembly.model
+    solver = two.assembly.scene.solver
+    edge = scales(model)["edge"]
+    X = model.X
+    x0 = two.x.copy()
+    x0[:, 2] += 2.0 * edge * (1.0 - np.hypot(*(X - X.mean(axis=0)).T) ** 2)
+    be = make_backend(model, solver)[0]
+    assert be.precision == "f64"
+    kern = finish_only(model, solver, x0, backend=be)
+    terms = finish_only(model, solver, x0)
+    E0 = two.summary["stretch_energy"] + two.summary["bend_energy"]
+    for r in (kern, terms):
+        nw = r.phases["newton"]
+        assert r.converged and nw["capped_steps"] >= 1, nw
+        assert abs(nw["energy"] - E0) <= 1e-12 * E0
+    assert kern.phases["newton"]["backend_residual"] <= 1e-8
+    assert terms.phases["newton"]["backend_residual"] is None
