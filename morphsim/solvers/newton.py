@@ -282,9 +282,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
     springs and hinge Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
     ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
-    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step.  ``step_cap``:
-    the largest vertex displacement of a step in units of its local edge (``STEP_CAP`` from a carried shape;
-    None: no cap)."""
+    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step.  ``step_cap``: a
+    step's largest vertex move, in local edges (``STEP_CAP`` from a carried shape; None: no cap)."""
     from morphsim.sim.scales import bending_omega as bending_omega, scales
 
     t0 = time.perf_counter()
