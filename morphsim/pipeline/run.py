@@ -245,12 +245,12 @@ def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, l
         x0, outside = carry_shape(m_from, x, a_l.model)
         if recorder is not None:
             recorder.set_mesh(a_l.model.T)
-        # the level's energies and forces from the run's kernels (float64): at a million triangles 0.5 s an
-        # energy and gradient against 2.9 s for the NumPy terms (the same energies)
-        be_l = make_backend(a_l.model, scene.solver)[0]
+        # the level's energies and forces from the run's float64 kernels (finish_only's NumPy terms otherwise): at a
+        # million triangles 0.5 s an energy and gradient against 2.9 s for the NumPy terms (the same energies)
+        be_l = make_backend(a_l.model, scene.solver)[0] if scene.solver["precision"] == "f64" else None
         watch = _Watch(a_l, recorder, progress, None, series=series)
         rf = finish_only(a_l.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
-                         t0=rc.time, backend=be_l if be_l.precision == "f64" else None)
+                         t0=rc.time, backend=be_l)
         del be_l
         where = "the scene's mesh" if level is None else f"the coarse mesh of edge {level.edge:g}"
         if not rf.converged and rf.reason != "interrupted":

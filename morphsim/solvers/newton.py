@@ -33,10 +33,10 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   Near the minimum the decrease falls below the round-off of the energy sum (``ROUNDOFF`` relative);
   there a step is taken when the gradient norm falls.
 * **Step cap** (from a shape carried from a coarser mesh, ``step_cap``).  A direction that moves some vertex
-  by more than ``STEP_CAP`` of its local edge
-  (:func:`local_edge`) is scaled down to that before the line search, and a capped step that is taken
-  updates the shift as a backtracked one (the quadratic model is trusted only that far: the shift must not
-  fall).  A trust region in the vertices' displacement, with the shift as its multiplier.
+  by more than ``STEP_CAP`` of its local edge (:func:`local_edge`) is scaled down to that before the line
+  search, and a capped step that is taken updates the shift as a backtracked one (the quadratic model is
+  trusted only that far: the shift must not fall).  A trust region in the vertices' displacement, with the
+  shift as its multiplier.
 * **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
   stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
 """

@@ -67,10 +67,8 @@ class HessianPattern:
         n = model.n_vertices
         n3 = 3 * n
         # vertex pairs of every element entry block, then the unique blocks (9 dof entries each)
-        pairs = []
-        for t in self.terms:
-            el = t.elements(model).astype(np.int64)
-            pairs.append((el[:, :, None] * n + el[:, None, :]).reshape(-1))        # (k c c) in (a, b) order
+        els = [t.elements(model).astype(np.int64) for t in self.terms]
+        pairs = [(el[:, :, None] * n + el[:, None, :]).reshape(-1) for el in els]      # (k c c) in (a, b) order
         key = np.concatenate(pairs)
         ublocks, bslot = np.unique(key, return_inverse=True)
         del key, pairs
@@ -94,14 +92,13 @@ class HessianPattern:
         # row, plus e.  The slots are the pattern's largest array (144 per hinge): int32 from
         # SLOT_INT32_ENTRIES on (at a million triangles 1.2 GB instead of 2.4), the native index below (NumPy's
         # bincount converts int32 first: 29 against 20 ms for 4.2M entries, AMD EPYC)
-        sizes = [t.elements(model).shape for t in self.terms]
-        total = sum(k * c * c * 9 for k, c in sizes)
+        total = sum(k * c * c * 9 for k, c in (el.shape for el in els))
         self.slot = np.empty(total, np.int32 if total >= SLOT_INT32_ENTRIES else np.intp)
         self.offsets = {}                                         # term name -> start of its entries in slot
         off = pos = 0
-        for t, (k, c) in zip(self.terms, sizes):
+        for t, el in zip(self.terms, els):
+            k, c = el.shape
             self.offsets[_name(t)] = pos
-            el = t.elements(model).astype(np.int64)
             rank = bslot[off:off + k * c * c].reshape(k, c, c) - bptr[el][:, :, None]
             off += k * c * c
             row0 = self.indptr[3 * el[:, :, None] + np.arange(3)]            # (k, a, d): start of row 3 v_a + d
