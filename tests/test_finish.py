@@ -83,6 +83,36 @@ def test_factor_solves_spd_systems_and_flags_indefinite():
     assert not F.factor(indefinite)
 
 
+def test_factor_values_are_in_cvxopts_storage_order_and_the_shift_lands_on_the_diagonal():
+    """The Factor writes the lower triangle's CSR values straight into cvxopt's storage (compressed columns):
+    the order is cvxopt's own (each entry tagged with its CSR position and passed as triplets, cvxopt sorts
+    them), and ``factor(H, shift)`` factorises the same matrix as ``factor(H + diag(shift))``, leaving ``H`` as
+    it was."""
+    from cvxopt import matrix, spmatrix
+
+    model = random_model("springs")
+    x = random_config(model)
+    P = assembly.HessianPattern(model)
+    F = Factor(P)
+    # a symmetric CSR is its own CSC: the entry at CSR (r, c) is (row c, column r); the lower triangle c >= r
+    cols = np.repeat(np.arange(P.n3), np.diff(P.indptr))
+    low = np.nonzero(P.indices >= cols)[0]
+    tags = spmatrix(matrix(low.astype(float) + 1.0), matrix(P.indices[low].astype(np.intp)), matrix(cols[low]),
+                    (P.n3, P.n3))
+    np.testing.assert_array_equal(F._order, np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1)
+    data = P.data(x, 0.5, project=True)
+    shift = np.random.default_rng(3).uniform(0.5, 1.0, P.n3) * 1e-2 * np.abs(data).max()
+    kept = data.copy()
+    b = np.random.default_rng(4).standard_normal(P.n3)
+    assert F.factor(data, shift)
+    np.testing.assert_array_equal(data, kept)
+    d1 = F.solve(b)
+    shifted = data.copy()
+    shifted[P.diag] += shift
+    assert F.factor(shifted)
+    np.testing.assert_array_equal(F.solve(b), d1)        # the same values in the same order: the same bits
+
+
 def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike(monkeypatch):
     """Large patterns (ND_DOFS) order by METIS's nested dissection of the vertex graph: a permutation of the
     unknowns keeping each vertex's three coordinates together, and the factor solves as CHOLMOD's AMD one
@@ -111,16 +141,28 @@ def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike
     assert not nd.factor(-data)
 
 
-def test_int32_slots_give_the_same_hessian(monkeypatch):
-    """Large patterns store their element slots as int32 (SLOT_INT32_ENTRIES): the same values, NumPy and Warp."""
+def test_pattern_slots_are_where_each_element_entry_lands():
+    """The pattern stores one CSR position per element block (plus each vertex's row length); the entries it
+    expands to are, for every element entry (k, a, d, b, e), the CSR position of row 3 v_a + d, column
+    3 v_b + e, found here by searching the row's column indices (and the kernels, which read the same arrays,
+    agree with NumPy: test_compiled_hessians_equal_the_numpy_ones)."""
     model = random_model("neo_hookean")
-    x = random_config(model)
-    ref = assembly.HessianPattern(model)
-    monkeypatch.setattr(assembly, "SLOT_INT32_ENTRIES", 0)
-    small = assembly.HessianPattern(model)
-    assert ref.slot.dtype == np.intp and small.slot.dtype == np.int32
-    for compiled in (False, True):
-        np.testing.assert_array_equal(small.data(x, 0.7, False, compiled), ref.data(x, 0.7, False, compiled))
+    P = assembly.HessianPattern(model)
+    assert P.block.dtype == np.int32 and P.row_len.dtype == np.int32
+    for t in P.terms:
+        el = t.elements(model)
+        k, c = el.shape
+        got = P.slots(t).reshape(k, c, 3, c, 3)
+        ref = np.empty_like(got)
+        for kk in range(k):
+            for a in range(c):
+                for d in range(3):
+                    r = 3 * el[kk, a] + d
+                    cols = P.indices[P.indptr[r]:P.indptr[r + 1]]
+                    for b in range(c):
+                        ref[kk, a, d, b] = P.indptr[r] + np.searchsorted(cols, 3 * el[kk, b] + np.arange(3))
+        assert np.all(P.indices[ref] == 3 * el[:, None, None, :, None] + np.arange(3))   # the search found them
+        np.testing.assert_array_equal(got, ref)
 
 
 def test_hinges_assembled_in_chunks_give_the_same_hessian(monkeypatch):
@@ -180,6 +222,27 @@ def test_cg_on_a_reused_factor_solves_the_shifted_system():
     r = Hm @ d + lam_f * mdof * d - b
     assert np.linalg.norm(r) <= nt.REUSE_RTOL * np.linalg.norm(b)
     assert nt._reused_solve(F, P.matrix(-H), lam_f, mdof, b, counts) is None     # negative definite
+
+
+def test_cg_forcing_and_the_rate_that_gives_up_early():
+    """CG's target on a reused factor is the inexact-Newton forcing term min(ETA_MAX, residual), never below
+    REUSE_RTOL; CG gives up as soon as its rate over the last REUSE_RATE_WINDOW iterations, continued, leaves
+    the target out of reach within REUSE_MAX_CG (a stalled or slow residual), and goes on where it reaches
+    it."""
+    import morphsim.solvers.newton as nt
+
+    assert nt.forcing(3.0) == nt.ETA_MAX and nt.forcing(1e-3) == 1e-3 and nt.forcing(1e-9) == nt.REUSE_RTOL
+    w = nt.REUSE_RATE_WINDOW
+    stalled = [1.0] + [0.5] * w
+    assert nt._out_of_reach(stalled, 1e-2)
+    # a rate of 0.5 an iteration reaches 1e-5 after log2(1e5) = 16.6 iterations in all
+    fast = [0.5 ** k for k in range(w + 1)]
+    assert (16.6 <= nt.REUSE_MAX_CG) and not nt._out_of_reach(fast, 1e-5)
+    # a rate of 0.9 needs 109 iterations for 1e-5
+    slow = [0.9 ** k for k in range(w + 1)]
+    assert nt._out_of_reach(slow, 1e-5) and not nt._out_of_reach(slow, 0.9 ** (nt.REUSE_MAX_CG - 1))
+    rising = [1.0, 0.5, 0.4, 0.45, 0.5]
+    assert nt._out_of_reach(rising[: w + 1], 1e-5)
 
 
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])

@@ -134,9 +134,7 @@ def solve_adjoint(model, x: np.ndarray, b: np.ndarray, sweeps: int = 30, rtol: f
     sigma = LAM_MIN * bending_omega(model) ** 2
     mdof = np.repeat(model.mass, 3)
     for _ in range(12):
-        A = H.copy()
-        A[pat.diag] += sigma * mdof
-        if F.factor(A):
+        if F.factor(H, sigma * mdof):
             break
         sigma *= LAM_UP
     else:

@@ -53,7 +53,7 @@ from kernels.quiet import quiet_fds
 from morphsim.sim.terms import assembly
 
 __all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "load_energy", "TOL",
-           "MAX_ITER",
+           "MAX_ITER", "forcing",
            "LAM_DEC", "LAM_DEC_LOCAL"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
@@ -94,9 +94,20 @@ ROUNDOFF = 64 * np.finfo(float).eps
 #: about 20 CG iterations a step
 REUSE_DOFS = 150_000
 REUSE_MAX_CG = 25               # CG iterations on a reused factor before a new factorisation
-#: CG's target, the residual of the shifted Newton system relative to the gradient (an inexact Newton step:
-#: the energy's line search and rho judge it as any other)
+#: CG's tightest target, the residual of the shifted Newton system relative to the gradient (an inexact Newton
+#: step: the energy's line search and rho judge it as any other)
 REUSE_RTOL = 1e-5
+#: CG's loosest target.  The target of a step is the forcing term ``eta = min(ETA_MAX, residual)`` of an
+#: inexact Newton method (Dembo, Eisenstat & Steihaug 1982: ``eta`` of the order of the gradient keeps the
+#: convergence quadratic), never below ``REUSE_RTOL``: far from the minimum the step is capped or damped by
+#: the shift, and a direction solved to 1e-5 is wasted there.  Measured (see ``REUSE_RATE_WINDOW``)
+ETA_MAX = 1e-2
+#: CG on a reused factor stops early when its residual's rate over the last this many iterations predicts that
+#: the target is out of reach within ``REUSE_MAX_CG`` (the factorisation follows at once instead of after
+#: ``REUSE_MAX_CG`` wasted iterations).  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0028
+#: (1,007,932 triangles), Newton on the scene's mesh from the carried shape: 9 iterations, CG 6, 8, 11, 21, 19
+#: and 25 (failed, then a new factor) iterations at about 1 s each, a factorisation 35 s
+REUSE_RATE_WINDOW = 4
 #: from this many unknowns on, the factorisation's ordering is a nested dissection (:func:`vertex_nested_dissection`)
 #: instead of CHOLMOD's AMD.  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0063 (300,000 unknowns),
 #: numeric factorisation 10.0 s with AMD, 5.1 s with the nested dissection, the factor 0.98 against 0.86 GB;
@@ -142,25 +153,38 @@ class Factor:
 
         self._matrix = matrix
         n3 = pattern.n3
-        rows = pattern.indices.astype(np.int64)
-        cols = np.repeat(np.arange(n3, dtype=np.int64), np.diff(pattern.indptr))
-        low = np.nonzero(rows >= cols)[0]           # the lower triangle (symmetric CSR = its own CSC)
-        # tag each entry with its position to learn cvxopt's storage order of the values
-        tags = spmatrix(matrix(low.astype(float) + 1.0), matrix(rows[low]), matrix(cols[low]), (n3, n3))
-        del rows, cols
-        self._order = np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1
-        self._A = tags
+        rows = np.repeat(np.arange(n3, dtype=pattern.indices.dtype), np.diff(pattern.indptr))
+        # the lower triangle in CHOLMOD's storage order (compressed columns, rows ascending): a symmetric CSR row r
+        # is column r, and its entries of column index c >= r, in order, are that column's rows (checked against
+        # cvxopt's own ordering in tests/test_finish.py)
+        low = np.nonzero(pattern.indices >= rows)[0]
+        self._order = low
+        self._values = matrix(1.0, (len(low), 1))      # (cvxopt keeps explicit entries; ones to be safe)
+        self._V = np.asarray(memoryview(self._values)).reshape(-1)      # a NumPy view of the values cvxopt copies
+        self._A = spmatrix(self._values, matrix(pattern.indices[low].astype(np.intp)),
+                           matrix(rows[low].astype(np.intp)), (n3, n3))
+        del rows
+        self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
         self._F = None
         self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
         self.ready = False                          # holds a numeric factorisation of a positive definite matrix
 
-    def factor(self, data: np.ndarray) -> bool:
+    def factor(self, data: np.ndarray, shift: Optional[np.ndarray] = None) -> bool:
+        """Factorise the matrix of CSR values ``data`` on the pattern, plus ``shift`` (3n,) on its diagonal
+        where given (``data`` is not modified); False where it is not positive definite."""
         from cvxopt import cholmod
 
-        self._A.V = self._matrix(np.ascontiguousarray(data[self._order]))
+        np.take(data, self._order, out=self._V)
+        if shift is not None:
+            self._V[self._diag] += shift
+        self._A.V = self._values
         opts = dict(cholmod.options)
         cholmod.options["supernodal"] = 2          # CHOLMOD_SUPERNODAL
         cholmod.options["print"] = 0
+        if self._perm is not None:
+            # the nested dissection only: CHOLMOD's default also orders by AMD to keep the sparser factor, which
+            # here was never AMD's and cost half the analysis (a million triangles: 6.8 against 3.1 s)
+            cholmod.options["nmethods"] = 1
         try:
             if self._F is None:
                 self._F = (cholmod.symbolic(self._A, uplo="L") if self._perm is None else
@@ -173,6 +197,7 @@ class Factor:
             self.ready = False
             return False
         finally:
+            cholmod.options.clear()
             cholmod.options.update(opts)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -327,7 +352,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 H = timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)
                 Hm = pattern.matrix(H)
             cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
-            ok, d, lam = _direction(F, H, Hm, pattern.diag, mdof, lam, w2, g, reuse, counts, timed)
+            ok, d, lam = _direction(F, H, Hm, mdof, lam, w2, g, reuse and forcing(r), counts, timed)
             if not ok:
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -403,40 +428,46 @@ def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries) -> np.ndarray
     return H
 
 
-def _direction(F: Factor, H, Hm, diag, mdof, lam: float, w2: float, g, reuse: bool, counts: dict, timed) -> tuple:
-    """``(ok, d, lam)``: the shifted Newton step ``(H + lam M) d = -g``, by CG on the factor of an earlier
-    iteration where ``reuse`` (large meshes) and it converges, else by a new factorisation with the shift grown
-    until positive definite (:func:`_factor_shifted`; ``ok`` False: none up to ``LAM_MAX``, ``d`` None)."""
+def forcing(residual: float) -> float:
+    """CG's target on a reused factor at a force residual ``residual`` (``ETA_MAX``, ``REUSE_RTOL``)."""
+    return min(ETA_MAX, max(REUSE_RTOL, residual))
+
+
+def _direction(F: Factor, H, Hm, mdof, lam: float, w2: float, g, rtol, counts: dict, timed) -> tuple:
+    """``(ok, d, lam)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the factor of an
+    earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new factorisation
+    with the shift grown until positive definite (:func:`_factor_shifted`; ``ok`` False: none up to
+    ``LAM_MAX``, ``d`` None)."""
     b = -g.reshape(-1)
-    if reuse and F.ready:
-        d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts)
+    if rtol and F.ready:
+        d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts, rtol)
         if d is not None:
             return True, d, lam
-    ok, lam = _factor_shifted(F, H, diag, mdof, lam, w2, counts, timed)
+    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed)
     return ok, (timed("solve", F.solve, b) if ok else None), lam
 
 
-def _factor_shifted(F: Factor, H: np.ndarray, diag: np.ndarray, mdof: np.ndarray, lam: float, w2: float,
-                    counts: dict, timed) -> tuple:
+def _factor_shifted(F: Factor, H: np.ndarray, mdof: np.ndarray, lam: float, w2: float, counts: dict,
+                    timed) -> tuple:
     """Factorise ``H + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
     definite (up to ``LAM_MAX omega_b^2``).  Returns ``(ok, lam)``."""
     while lam <= LAM_MAX * w2:
-        A = H.copy()
-        A[diag] += lam * mdof
         counts["factorisations"] += 1
-        if timed("factor", F.factor, A):
+        if timed("factor", F.factor, H, lam * mdof):
             return True, lam
         counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
         lam *= LAM_UP
     return False, lam
 
 
-def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, counts: dict):
+def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, counts: dict,
+                  rtol: float = REUSE_RTOL):
     """The shifted Newton system ``(H + lam M) d = b`` by conjugate gradients preconditioned with the factor ``F``
-    of an earlier iteration's shifted Hessian (``REUSE_DOFS``); constrained coordinates keep identity rows (as
-    in the factorised matrix).  Returns ``d``, or None where CG met negative curvature (the shifted Hessian is
-    not positive definite: the caller factorises, growing the shift) or did not reach ``REUSE_RTOL`` in
-    ``REUSE_MAX_CG`` iterations."""
+    of an earlier iteration's shifted Hessian (``REUSE_DOFS``) to a residual ``rtol |b|``; constrained
+    coordinates keep identity rows (as in the factorised matrix).  Returns ``d``, or None where CG met
+    negative curvature (the shifted Hessian is not positive definite: the caller factorises, growing the
+    shift), or did not reach ``rtol`` in ``REUSE_MAX_CG`` iterations, or its rate over the last
+    ``REUSE_RATE_WINDOW`` iterations says it will not."""
     shift = lam * mdof
 
     def A(v):
@@ -448,7 +479,8 @@ def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, co
     p = z.copy()
     rz = float(r @ z)
     bn = float(np.linalg.norm(b))
-    for _ in range(REUSE_MAX_CG):
+    rel = [1.0]                                     # |r| / |b| after each iteration
+    for k in range(1, REUSE_MAX_CG + 1):
         q = A(p)
         pq = float(p @ q)
         counts["cg_iterations"] += 1
@@ -457,13 +489,26 @@ def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, co
         a = rz / pq
         x += a * p
         r -= a * q
-        if float(np.linalg.norm(r)) <= REUSE_RTOL * bn:
+        rel.append(float(np.linalg.norm(r)) / bn)
+        if rel[-1] <= rtol:
             counts["reused"] += 1
             return x
+        if k >= REUSE_RATE_WINDOW and _out_of_reach(rel, rtol):
+            return None
         z = F.solve(r)
         rz, rz_old = float(r @ z), rz
         p = z + (rz / rz_old) * p
     return None
+
+
+def _out_of_reach(rel: list, rtol: float) -> bool:
+    """Whether CG's residuals ``rel`` (relative, one per iteration), continued at their rate over the last
+    ``REUSE_RATE_WINDOW`` iterations, stay above ``rtol`` after ``REUSE_MAX_CG`` iterations."""
+    k = len(rel) - 1
+    rate = (rel[-1] / rel[-1 - REUSE_RATE_WINDOW]) ** (1.0 / REUSE_RATE_WINDOW)
+    if not rate < 1.0:
+        return True
+    return k + math.log(rtol / rel[-1]) / math.log(rate) > REUSE_MAX_CG
 
 
 def local_edge(model) -> np.ndarray:

@@ -54,12 +54,13 @@ def gradient(model, x, s, role=None) -> np.ndarray:
     return g
 
 
-#: element slots from which the pattern stores them as int32 (about 130,000 triangles)
-SLOT_INT32_ENTRIES = 30_000_000
-
-
 class HessianPattern:
-    """The CSR pattern of the assembled Hessian (3n x 3n, dof ``3 i + d``) of ``model``'s terms."""
+    """The CSR pattern of the assembled Hessian (3n x 3n, dof ``3 i + d``) of ``model``'s terms.
+
+    Where each element entry lands is stored per element block: ``block[offsets[term] + (k c + a) c + b]``
+    is the CSR position of entry ``(d, e) = (0, 0)`` of block ``(a, b)`` (corners) of element ``k``, and entry
+    ``(d, e)`` lands ``d row_len[v_a] + e`` further (``row_len[v]``: the entries of each of vertex ``v``'s
+    three rows).  :meth:`slots` expands a term's entries."""
 
     def __init__(self, model):
         self.model = model
@@ -74,11 +75,15 @@ class HessianPattern:
         del key, pairs
         bi, bj = ublocks // n, ublocks % n
         nb = len(ublocks)
+        if 9 * nb >= 2 ** 31:
+            raise ValueError(f"mesh: {model.n_triangles} triangles: the Hessian's {9 * nb} entries exceed the "
+                             f"2^31 this solver indexes; use a coarser mesh.edge")
         # CSR over dofs: row 3 bi + d holds blocks of row bi, sorted by bj, three entries per block
         counts = np.bincount(bi, minlength=n)                     # blocks per vertex row
         bptr = np.concatenate([[0], np.cumsum(counts)])
         pos_in_row = np.arange(nb) - bptr[bi]                     # block rank inside its row (bj sorted)
         row_len = 3 * counts
+        self.row_len = row_len.astype(np.int32)
         self.indptr = np.concatenate([[0], np.cumsum(np.repeat(row_len, 3))]).astype(np.int32)
         # slot of entry (block b, d, e): row 3 bi + d, column 3 bj + e
         d = np.arange(3)[None, :, None]
@@ -87,29 +92,32 @@ class HessianPattern:
         self.indices = np.empty(9 * nb, np.int32)
         self.indices[entry] = (3 * bj[:, None, None] + e + 0 * d).reshape(-1)
         del entry, pos_in_row
-        # element entries (k, c, 3, c, 3) -> slots, written in place: the slot of (element k, corner a, d,
-        # corner b, e) is the start of row 3 v_a + d plus 3 times the rank of block (v_a, v_b) in its block
-        # row, plus e.  The slots are the pattern's largest array (144 per hinge): int32 from
-        # SLOT_INT32_ENTRIES on (at a million triangles 1.2 GB instead of 2.4), the native index below (NumPy's
-        # bincount converts int32 first: 29 against 20 ms for 4.2M entries, AMD EPYC)
-        total = sum(k * c * c * 9 for k, c in (el.shape for el in els))
-        self.slot = np.empty(total, np.int32 if total >= SLOT_INT32_ENTRIES else np.intp)
-        self.offsets = {}                                         # term name -> start of its entries in slot
-        off = pos = 0
+        # element blocks -> the CSR position of their (0, 0) entry: the start of row 3 v_a plus 3 times the rank
+        # of block (v_a, v_b) in its block row.  Per block, not per entry: a ninth of the int32 (at a million
+        # triangles 0.13 GB instead of 1.2)
+        self.block = np.empty(len(bslot), np.int32)
+        self.offsets = {}                                         # term name -> start of its blocks in block
+        off = 0
         for t, el in zip(self.terms, els):
             k, c = el.shape
-            self.offsets[_name(t)] = pos
+            self.offsets[_name(t)] = off
             rank = bslot[off:off + k * c * c].reshape(k, c, c) - bptr[el][:, :, None]
+            self.block[off:off + k * c * c] = (self.indptr[3 * el][:, :, None] + 3 * rank).reshape(-1)
             off += k * c * c
-            row0 = self.indptr[3 * el[:, :, None] + np.arange(3)]            # (k, a, d): start of row 3 v_a + d
-            out = self.slot[pos:pos + k * c * c * 9].reshape(k, c, 3, c, 3)
-            np.add(row0[:, :, :, None, None], 3 * rank[:, :, None, :, None], out=out, casting="unsafe")
-            out += np.arange(3, dtype=out.dtype)
-            pos += k * c * c * 9
-            del rank, row0
+            del rank
+        del bslot
         self.diag = self._diag(bi, bj, bptr)                      # slot of dof (3 i + d, 3 i + d)
         self.n3 = n3
         self._kernels = None
+
+    def slots(self, term) -> np.ndarray:
+        """The CSR positions of ``term``'s element entries, ``(k, a, d, b, e)`` order flattened (intp)."""
+        el = term.elements(self.model)
+        k, c = el.shape
+        a = self.offsets[_name(term)]
+        blk = self.block[a:a + k * c * c].reshape(k, c, 1, c, 1).astype(np.intp)
+        return (blk + self.row_len[el][:, :, None, None, None] * np.arange(3)[:, None, None]
+                + np.arange(3)).reshape(-1)
 
     def _diag(self, bi, bj, bptr):
         sel = np.nonzero(bi == bj)[0]                             # one diagonal block per vertex, rows in order
@@ -126,21 +134,19 @@ class HessianPattern:
         for t in self.terms:
             if compiled and not project and cmp.available(_name(t)):
                 if self._kernels is None:
-                    self._kernels = cmp.HessianKernels(self.model, self.slot, self.offsets)
+                    self._kernels = cmp.HessianKernels(self.model, self.block, self.row_len, self.offsets)
                 self._kernels.add(_name(t), x, s, out)
             else:
-                a = self.offsets[_name(t)]
                 vals = t.hessian(self.model, x, s, project=project).reshape(-1)
-                out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+                out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
         return out
 
     def add_triangle_blocks(self, out: np.ndarray, blocks: np.ndarray):
         """Add per-triangle blocks (m, 3, 3, 3, 3) in (corner a, d, corner b, e) order, on the model's
         triangles, into the CSR values ``out`` (the stretch term's slots: its elements are the triangles)."""
         t = next(t for t in self.terms if t.ROLE == "stretch")
-        a = self.offsets[_name(t)]
         vals = np.asarray(blocks).reshape(-1)
-        out += np.bincount(self.slot[a:a + len(vals)], weights=vals, minlength=len(self.indices))
+        out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
 
     def matrix(self, data) -> sp.csr_matrix:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n3, self.n3))

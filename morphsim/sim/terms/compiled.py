@@ -55,17 +55,19 @@ def _build():
     kernel = wp.kernel(module=module)
 
     @func
-    def add_block(data: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), base: int, stride: int,
-                  B: mat33, sign: f64):
-        # entries (d, e) of a block sit at slot[base + d * stride + e]
+    def add_block(data: wp.array(dtype=f64), block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32),
+                  b: int, va: int, B: mat33, sign: f64):
+        # entry (d, e) of element block b (whose rows are vertex va's) sits at block[b] + d row_len[va] + e
+        s0 = block[b]
+        rl = row_len[va]
         for d in range(3):
             for e in range(3):
-                wp.atomic_add(data, slot[base + d * stride + e], sign * B[d, e])
+                wp.atomic_add(data, s0 + d * rl + e, sign * B[d, e])
 
     @kernel
     def springs_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), L: wp.array2d(dtype=f64),
-                        spring_c: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
-                        data: wp.array(dtype=f64)):
+                        spring_c: wp.array(dtype=f64), block: wp.array(dtype=wp.int32),
+                        row_len: wp.array(dtype=wp.int32), offset: int, data: wp.array(dtype=f64)):
         t, k = wp.tid()
         a = k
         b = (k + 1) % 3
@@ -78,12 +80,14 @@ def _build():
         trans = c * (l / Lk - f64(1.0)) / (Lk * l)
         uu = wp.outer(u, u)
         K = axial * uu + trans * (wp.identity(n=3, dtype=f64) - uu)
-        # element layout (t, corner a, d, corner b, e): 9 x 9, row stride 9
-        base = offset + t * 81
-        add_block(data, slot, base + (3 * a) * 9 + 3 * a, 9, K, f64(1.0))
-        add_block(data, slot, base + (3 * b) * 9 + 3 * b, 9, K, f64(1.0))
-        add_block(data, slot, base + (3 * a) * 9 + 3 * b, 9, K, f64(-1.0))
-        add_block(data, slot, base + (3 * b) * 9 + 3 * a, 9, K, f64(-1.0))
+        # element blocks (t, corner a, corner b): 3 x 3
+        base = offset + t * 9
+        va = T[t][a]
+        vb = T[t][b]
+        add_block(data, block, row_len, base + 3 * a + a, va, K, f64(1.0))
+        add_block(data, block, row_len, base + 3 * b + b, vb, K, f64(1.0))
+        add_block(data, block, row_len, base + 3 * a + b, va, K, f64(-1.0))
+        add_block(data, block, row_len, base + 3 * b + a, vb, K, f64(-1.0))
 
     @func
     def select4(c: int, v0: Any, v1: Any, v2: Any, v3: Any):
@@ -157,15 +161,16 @@ def _build():
 
     @kernel
     def hinge_scatter(jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta: wp.array(dtype=f64),
-                      w: wp.array(dtype=f64), rest: wp.array(dtype=f64), slot: wp.array(dtype=wp.int32), offset: int,
+                      w: wp.array(dtype=f64), rest: wp.array(dtype=f64), hinges: wp.array(dtype=wp.vec4i),
+                      block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32), offset: int,
                       h0: int, data: wp.array(dtype=f64)):
         j, i, c = wp.tid()
         h = h0 + j
         th = theta[h] - rest[h]                    # theta minus the rest angle
         B = f64(2.0) * w[h] * (wp.outer(grad[h, i], grad[h, c])
                                + (f64(0.5) * th) * (jac[j, i, c] + wp.transpose(jac[j, c, i])))
-        # element layout (h, corner i, d, corner c, e): 12 x 12, row stride 12
-        add_block(data, slot, offset + h * 144 + (3 * i) * 12 + 3 * c, 12, B, f64(1.0))
+        # element blocks (h, corner i, corner c): 4 x 4
+        add_block(data, block, row_len, offset + h * 16 + 4 * i + c, hinges[h][i], B, f64(1.0))
 
     _K.update(wp=wp, vec3=vec3, mat33=mat33, springs=springs_hessian, jac=hinge_jacobian, scatter=hinge_scatter)
     return _K
@@ -175,18 +180,20 @@ class HessianKernels:
     """Per-model Warp arrays and the compiled assembly of the springs and hinge Hessians (CPU, float64).
 
     ``add(name, x, s, data)`` adds term ``name``'s summed element Hessians at ``x`` into the CSR values
-    ``data`` (NumPy, float64, modified in place); ``slots`` is the term's slice of the pattern's element
-    slot array (element entries in ``(k, a, d, b, e)`` order)."""
+    ``data`` (NumPy, float64, modified in place); ``block``, ``row_len`` and ``offsets`` are the pattern's
+    (:class:`~morphsim.sim.terms.assembly.HessianPattern`: the CSR position of each element block's first
+    entry, the entries per row of each vertex, each term's first block)."""
 
-    def __init__(self, model, slot: np.ndarray, offsets: dict):
+    def __init__(self, model, block: np.ndarray, row_len: np.ndarray, offsets: dict):
         K = _build()
         wp = K["wp"]
         self.K, self.wp, self.model, self.offsets = K, wp, model, offsets
         self.dev = "cpu"
-        # the pattern's slots as they are where already int32 (on the CPU the Warp array aliases them: at a
-        # million triangles a copy held 1.2 GB more); ``self._slot`` keeps the NumPy array alive
-        self._slot = np.ascontiguousarray(slot, dtype=np.int32)
-        self.slot = wp.array(self._slot, dtype=wp.int32, device=self.dev, copy=False)
+        # the pattern's arrays as they are (int32: on the CPU the Warp arrays alias them); ``self._keep`` keeps
+        # the NumPy arrays alive
+        self._keep = (np.ascontiguousarray(block, dtype=np.int32), np.ascontiguousarray(row_len, dtype=np.int32))
+        self.block = wp.array(self._keep[0], dtype=wp.int32, device=self.dev, copy=False)
+        self.row_len = wp.array(self._keep[1], dtype=wp.int32, device=self.dev, copy=False)
         self.T = wp.array(model.T.astype(np.int32), dtype=wp.vec3i, device=self.dev)
         self.hinges = wp.array(model.hinges.astype(np.int32), dtype=wp.vec4i, device=self.dev)
         nh = len(model.hinges)
@@ -201,7 +208,7 @@ class HessianKernels:
         if name == "springs":
             L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             c = wp.array(np.ascontiguousarray(m.spring_c, dtype=np.float64), dtype=wp.float64, device=self.dev)
-            wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.slot, self.offsets[name], out],
+            wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.block, self.row_len, self.offsets[name], out],
                       device=self.dev)
         elif name == "hinge":
             nh = len(m.hinges)
@@ -213,7 +220,8 @@ class HessianKernels:
                 wp.launch(K["jac"], dim=(k, 4), inputs=[xa, self.hinges, h0, self.jac, self.grad, self.theta],
                           device=self.dev)
                 wp.launch(K["scatter"], dim=(k, 4, 4),
-                          inputs=[self.jac, self.grad, self.theta, w, rest, self.slot, self.offsets[name], h0, out],
+                          inputs=[self.jac, self.grad, self.theta, w, rest, self.hinges, self.block, self.row_len,
+                                  self.offsets[name], h0, out],
                           device=self.dev)
         else:
             raise ValueError(f"no compiled Hessian for term {name!r}")
