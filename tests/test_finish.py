@@ -241,8 +241,11 @@ def test_cg_forcing_and_the_rate_that_gives_up_early():
     # a rate of 0.9 needs 109 iterations for 1e-5
     slow = [0.9 ** k for k in range(w + 1)]
     assert nt._out_of_reach(slow, 1e-5) and not nt._out_of_reach(slow, 0.9 ** (nt.REUSE_MAX_CG - 1))
-    rising = [1.0, 0.5, 0.4, 0.45, 0.5]
-    assert nt._out_of_reach(rising[: w + 1], 1e-5)
+    # the rate is the smallest residual's: a rise after a fast fall is not a stall, a plateau is
+    rise = [0.5 ** k for k in range(w)] + [0.5 ** (w - 3)]
+    assert not nt._out_of_reach(rise[:-1] + [0.5 ** w], 1e-5) and not nt._out_of_reach(rise, 0.5 ** 12)
+    plateau = [1.0, 0.5, 0.4, 0.4, 0.4, 0.4, 0.4]
+    assert nt._out_of_reach(plateau, 1e-5)
 
 
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])

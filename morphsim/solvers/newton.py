@@ -158,13 +158,11 @@ class Factor:
         # is column r, and its entries of column index c >= r, in order, are that column's rows (checked against
         # cvxopt's own ordering in tests/test_finish.py)
         low = np.nonzero(pattern.indices >= rows)[0]
-        self._order = low
-        self._values = matrix(1.0, (len(low), 1))      # (cvxopt keeps explicit entries; ones to be safe)
-        self._V = np.asarray(memoryview(self._values)).reshape(-1)      # a NumPy view of the values cvxopt copies
-        self._A = spmatrix(self._values, matrix(pattern.indices[low].astype(np.intp)),
+        self._A = spmatrix(matrix(1.0, (len(low), 1)), matrix(pattern.indices[low].astype(np.intp)),
                            matrix(rows[low].astype(np.intp)), (n3, n3))
         del rows
         self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
+        self._order = low.astype(np.int32)                  # (the pattern's entries are fewer than 2^31)
         self._F = None
         self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
         self.ready = False                          # holds a numeric factorisation of a positive definite matrix
@@ -172,12 +170,29 @@ class Factor:
     def factor(self, data: np.ndarray, shift: Optional[np.ndarray] = None) -> bool:
         """Factorise the matrix of CSR values ``data`` on the pattern, plus ``shift`` (3n,) on its diagonal
         where given (``data`` is not modified); False where it is not positive definite."""
+        self.load(data, shift)
+        return self.numeric()
+
+    def load(self, data: np.ndarray, shift: Optional[np.ndarray] = None) -> None:
+        """Copy the CSR values ``data`` (plus ``shift`` on the diagonal) into the matrix to factorise."""
+        values = self._matrix(0.0, (len(self._order), 1))
+        V = np.asarray(memoryview(values)).reshape(-1)     # a NumPy view of the values cvxopt copies in
+        np.take(data, self._order, out=V)
+        if shift is not None:
+            V[self._diag] += shift
+        self._A.V = values
+
+    def add_to_diagonal(self, delta: np.ndarray) -> None:
+        """Add ``delta`` (3n,) to the diagonal of the matrix to factorise."""
+        V = np.array(self._A.V, dtype=float).reshape(-1)
+        V[self._diag] += delta
+        self._A.V = self._matrix(V)
+
+    def numeric(self) -> bool:
+        """Factorise the loaded matrix (the symbolic analysis at the first call); False where it is not
+        positive definite."""
         from cvxopt import cholmod
 
-        np.take(data, self._order, out=self._V)
-        if shift is not None:
-            self._V[self._diag] += shift
-        self._A.V = self._values
         opts = dict(cholmod.options)
         cholmod.options["supernodal"] = 2          # CHOLMOD_SUPERNODAL
         cholmod.options["print"] = 0
@@ -338,7 +353,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
               "reused": 0, "capped": 0}
     cap_len = None if step_cap is None else step_cap * local_edge(model)
-    H = Hm = None
+    H: list = []                 # the iteration's Hessian values, where not taken over by a factorisation
     it = 0
 
     r = force_residual(g, sc["force"])
@@ -348,20 +363,19 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 reason = "converged"
                 break
             it += 1
-            if H is None:
-                H = timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)
-                Hm = pattern.matrix(H)
+            if not H:
+                H = [timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)]
             cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
-            ok, d, lam = _direction(F, H, Hm, mdof, lam, w2, g, reuse and forcing(r), counts, timed)
-            if not ok:
+            status, d, lam, curv = _direction(F, H, pattern, mdof, lam, w2, g, reuse and forcing(r), counts, timed)
+            if status != "ok":
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
-                        if not np.all(np.isfinite(H)) else
+                        if status == "nonfinite" else
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
             d, capped = (d, False) if cap_len is None else _capped(d, cap_len)
-            step = _line_search(ev, x, s, E, g, d, Hm, timed)
+            step = _line_search(ev, x, s, E, g, d, curv, timed)
             if step is None:
                 counts["rejected"] += 1
                 lam *= nu
@@ -377,7 +391,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             x, E = xt, Et
             g = timed("energy", ev.gradient, x, s) if gt is None else gt
             r = force_residual(g, sc["force"])
-            H = None
+            H = []
             counts["capped"] += capped
             if alpha < 1.0 or capped:
                 counts["backtracked"] += alpha < 1.0
@@ -433,27 +447,51 @@ def forcing(residual: float) -> float:
     return min(ETA_MAX, max(REUSE_RTOL, residual))
 
 
-def _direction(F: Factor, H, Hm, mdof, lam: float, w2: float, g, rtol, counts: dict, timed) -> tuple:
-    """``(ok, d, lam)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the factor of an
-    earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new factorisation
-    with the shift grown until positive definite (:func:`_factor_shifted`; ``ok`` False: none up to
-    ``LAM_MAX``, ``d`` None)."""
+def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol, counts: dict, timed) -> tuple:
+    """``(status, d, lam, curv)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the
+    factor of an earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new
+    factorisation with the shift grown until positive definite (:func:`_factor_shifted`).  ``H``: a list
+    holding the iteration's Hessian values; on large meshes a factorisation takes them over and empties it.
+    ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
+    shifted Hessian up to ``LAM_MAX``; ``d`` None).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
     if rtol and F.ready:
+        Hm = pattern.matrix(H[0])
         d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts, rtol)
         if d is not None:
-            return True, d, lam
-    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed)
-    return ok, (timed("solve", F.solve, b) if ok else None), lam
+            return "ok", d, lam, lambda v: float(v @ (Hm @ v))
+        del Hm
+    if not np.all(np.isfinite(H[0])):
+        return "nonfinite", None, lam, None
+    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol))
+    if not ok:
+        return "indefinite", None, lam, None
+    d = timed("solve", F.solve, b)
+    if H:
+        Hm = pattern.matrix(H[0])
+        return "ok", d, lam, lambda v: float(v @ (Hm @ v))
+    # H taken over: d . H d = b . d - lam d . M d, as (H + lam M) d = b; the shift's part is not lost to
+    # cancellation in the predicted decrease, which holds it again (0.5 d.H.d + lam d.M.d)
+    k, dd = float(b @ d) - lam * float(d @ (mdof * d)), float(d @ d)
+    return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
 
 
-def _factor_shifted(F: Factor, H: np.ndarray, mdof: np.ndarray, lam: float, w2: float, counts: dict,
-                    timed) -> tuple:
-    """Factorise ``H + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
-    definite (up to ``LAM_MAX omega_b^2``).  Returns ``(ok, lam)``."""
+def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float, counts: dict, timed,
+                    take: bool = False) -> tuple:
+    """Factorise ``H[0] + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
+    definite (up to ``LAM_MAX omega_b^2``).  ``take``: the factor takes the values over (``H`` emptied,
+    freed before the numeric factorisation; later shifts added to the factor's own copy).  Measured at a
+    million triangles (the h 0.004 cone, AMD EPYC): the peak, during the factorisation, 0.47 GB lower.
+    Returns ``(ok, lam)``."""
+    loaded = None
     while lam <= LAM_MAX * w2:
+        if H:
+            F.load(H.pop() if take else H[0], lam * mdof)
+        else:
+            F.add_to_diagonal((lam - loaded) * mdof)
+        loaded = lam
         counts["factorisations"] += 1
-        if timed("factor", F.factor, H, lam * mdof):
+        if timed("factor", F.numeric):
             return True, lam
         counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
         lam *= LAM_UP
@@ -503,12 +541,15 @@ def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, co
 
 def _out_of_reach(rel: list, rtol: float) -> bool:
     """Whether CG's residuals ``rel`` (relative, one per iteration), continued at their rate over the last
-    ``REUSE_RATE_WINDOW`` iterations, stay above ``rtol`` after ``REUSE_MAX_CG`` iterations."""
+    ``REUSE_RATE_WINDOW`` iterations, stay above ``rtol`` after ``REUSE_MAX_CG`` iterations.  The rate is that
+    of the smallest residual so far (CG's residual norm need not fall every iteration: a single rise would
+    read as a stall)."""
     k = len(rel) - 1
-    rate = (rel[-1] / rel[-1 - REUSE_RATE_WINDOW]) ** (1.0 / REUSE_RATE_WINDOW)
+    low = np.minimum.accumulate(rel)
+    rate = (low[-1] / low[-1 - REUSE_RATE_WINDOW]) ** (1.0 / REUSE_RATE_WINDOW)
     if not rate < 1.0:
         return True
-    return k + math.log(rtol / rel[-1]) / math.log(rate) > REUSE_MAX_CG
+    return k + math.log(rtol / low[-1]) / math.log(rate) > REUSE_MAX_CG
 
 
 def local_edge(model) -> np.ndarray:
@@ -529,12 +570,13 @@ def _capped(d: np.ndarray, cap_len: np.ndarray) -> tuple:
     return d / ratio, True
 
 
-def _line_search(ev, x, s, E, g, d, Hm, timed) -> Optional[tuple]:
+def _line_search(ev, x, s, E, g, d, curv, timed) -> Optional[tuple]:
     """The full step ``d`` and its backtracked lengths (``BACKTRACK``) judged by ``rho``, the actual over the
     quadratic model's predicted decrease; near the minimum (a change below ``ROUNDOFF``) by the gradient
-    norm.  Returns ``(alpha, rho, x_new, E_new, g_new or None)`` of the first accepted length, or None."""
+    norm.  ``curv(d)``: the curvature ``d . H d``.  Returns ``(alpha, rho, x_new, E_new, g_new or None)`` of
+    the first accepted length, or None."""
     gv = g.reshape(-1)
-    gd, dHd = float(gv @ d), float(d @ (Hm @ d))
+    gd, dHd = float(gv @ d), curv(d)
     for alpha in (1.0,) + BACKTRACK:
         pred = -(alpha * gd + 0.5 * alpha * alpha * dHd)
         xt = x + alpha * d.reshape(-1, 3)

@@ -27,9 +27,10 @@ __all__ = ["COMPILED", "available", "HessianKernels"]
 _K = {}
 
 
-#: hinges whose angle-gradient Jacobians are held at once (16 blocks of 3 x 3 float64 each: 151 MB; all of a
-#: million-triangle mesh's 1.5M hinges took 1.7 GB)
-HINGE_CHUNK = 131_072
+#: hinges whose angle gradients and their Jacobians are held at once (4 vectors and 16 blocks of 3 x 3 float64
+#: each: 43 MB; all of a million-triangle mesh's 1.5M hinges took 1.9 GB, 131,072 of them 0.16 GB; the Hessian
+#: took the same time, 3.3 s)
+HINGE_CHUNK = 32_768
 
 #: the terms with a compiled Hessian here (the others assemble their NumPy Hessian)
 COMPILED = ("springs", "hinge")
@@ -104,7 +105,8 @@ def _build():
     @kernel
     def hinge_jacobian(x: wp.array(dtype=vec3), hinges: wp.array(dtype=wp.vec4i), h0: int,
                        jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta_out: wp.array(dtype=f64)):
-        # jac[j, i, c] = d g_i / d x_c of hinge h = h0 + j (rows: components of g_i, columns: coordinates of x_c)
+        # jac[j, i, c] = d g_i / d x_c of hinge h = h0 + j (rows: components of g_i, columns: coordinates of x_c);
+        # grad[j, i] = g_i, theta_out[j]: its angle
         j, c = wp.tid()
         h = h0 + j
         q = hinges[h]
@@ -128,11 +130,11 @@ def _build():
         a3 = wp.dot(cc, e) / le2
         one = f64(1.0)
         if c == 0:
-            theta_out[h] = wp.atan2(wp.dot(wp.cross(N1, N2), e) / le, wp.dot(N1, N2))
-            grad[h, 0] = -(one - a2) * g2 - (one - a3) * g3
-            grad[h, 1] = -a2 * g2 - a3 * g3
-            grad[h, 2] = g2
-            grad[h, 3] = g3
+            theta_out[j] = wp.atan2(wp.dot(wp.cross(N1, N2), e) / le, wp.dot(N1, N2))
+            grad[j, 0] = -(one - a2) * g2 - (one - a3) * g3
+            grad[j, 1] = -a2 * g2 - a3 * g3
+            grad[j, 2] = g2
+            grad[j, 3] = g3
         Se = wp.skew(e)
         Sa = wp.skew(a)
         Sb = wp.skew(b)
@@ -166,8 +168,8 @@ def _build():
                       h0: int, data: wp.array(dtype=f64)):
         j, i, c = wp.tid()
         h = h0 + j
-        th = theta[h] - rest[h]                    # theta minus the rest angle
-        B = f64(2.0) * w[h] * (wp.outer(grad[h, i], grad[h, c])
+        th = theta[j] - rest[h]                    # theta minus the rest angle
+        B = f64(2.0) * w[h] * (wp.outer(grad[j, i], grad[j, c])
                                + (f64(0.5) * th) * (jac[j, i, c] + wp.transpose(jac[j, c, i])))
         # element blocks (h, corner i, corner c): 4 x 4
         add_block(data, block, row_len, offset + h * 16 + 4 * i + c, hinges[h][i], B, f64(1.0))
@@ -196,10 +198,10 @@ class HessianKernels:
         self.row_len = wp.array(self._keep[1], dtype=wp.int32, device=self.dev, copy=False)
         self.T = wp.array(model.T.astype(np.int32), dtype=wp.vec3i, device=self.dev)
         self.hinges = wp.array(model.hinges.astype(np.int32), dtype=wp.vec4i, device=self.dev)
-        nh = len(model.hinges)
-        self.jac = wp.zeros((min(nh, HINGE_CHUNK), 4, 4), dtype=K["mat33"], device=self.dev)
-        self.grad = wp.zeros((nh, 4), dtype=K["vec3"], device=self.dev)
-        self.theta = wp.zeros(nh, dtype=wp.float64, device=self.dev)
+        chunk = min(len(model.hinges), HINGE_CHUNK)
+        self.jac = wp.zeros((chunk, 4, 4), dtype=K["mat33"], device=self.dev)
+        self.grad = wp.zeros((chunk, 4), dtype=K["vec3"], device=self.dev)
+        self.theta = wp.zeros(chunk, dtype=wp.float64, device=self.dev)
 
     def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray) -> None:
         wp, K, m = self.wp, self.K, self.model
