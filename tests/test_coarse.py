@@ -284,3 +284,33 @@ def test_a_finer_level_finishes_on_the_kernels_with_capped_steps_to_the_same_min
         assert abs(nw["energy"] - E0) <= 1e-12 * E0
     assert kern.phases["newton"]["backend_residual"] <= 1e-8
     assert terms.phases["newton"]["backend_residual"] is None
+
+
+def test_a_finish_that_frees_its_kernels_while_it_factorises_reaches_the_same_state(runs, monkeypatch):
+    """On large meshes (REUSE_DOFS, lowered here to this mesh's) Newton frees the kernels' arrays while it
+    factorises (BackendEnergy.release) and the next evaluation makes them again (finish_only's ``remake``):
+    the kernels are deterministic, so the iterations and the final state are bit for bit those of a finish
+    that keeps one backend, and more than one backend was made."""
+    import morphsim.solvers.newton as nt
+    from morphsim.pipeline.run import make_backend
+    from morphsim.solvers.relax import finish_only
+
+    two, _ = runs
+    model = two.assembly.model
+    solver = two.assembly.scene.solver
+    x0 = two.x.copy()
+    x0[:, 2] += 0.01 * np.sin(3.0 * model.X[:, 0])
+    monkeypatch.setattr(nt, "REUSE_DOFS", 0)
+    made = [0]
+
+    def remake():
+        made[0] += 1
+        return make_backend(model, solver)[0]
+
+    kept = finish_only(model, solver, x0, backend=make_backend(model, solver)[0])
+    freed = finish_only(model, solver, x0, remake=remake)
+    assert made[0] >= 2
+    assert freed.phases["newton"]["iterations"] == kept.phases["newton"]["iterations"]
+    assert freed.phases["newton"]["factorisations"] >= 1
+    np.testing.assert_array_equal(freed.x, kept.x)
+    assert freed.phases["newton"]["backend_residual"] == kept.phases["newton"]["backend_residual"]

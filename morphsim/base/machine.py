@@ -11,7 +11,7 @@ import sys
 import time
 from typing import Optional, Sequence
 
-__all__ = ["cpu_name", "scene_job", "peak_memory_gb"]
+__all__ = ["cpu_name", "scene_job", "peak_memory_gb", "release_free_heap"]
 
 
 def cpu_name() -> str:
@@ -21,6 +21,20 @@ def cpu_name() -> str:
             return next(l.split(":", 1)[1].strip() for l in fh if l.startswith("model name"))
     except (OSError, StopIteration):
         return platform.processor() or platform.machine()
+
+
+def release_free_heap() -> None:
+    """Hand the C heap's free pages back to the system (glibc's ``malloc_trim``; nothing elsewhere): arrays
+    under glibc's mmap threshold (up to 32 MB once larger ones have been freed) come from the heap, and their
+    pages stay resident after they are freed.  Called before the large factorisations, the run's peak."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):          # not glibc
+        pass
 
 
 def peak_memory_gb() -> Optional[float]:

@@ -246,12 +246,13 @@ def _multilevel(scene: Scene, asm: Assembly, levels: list, recorder, progress, l
         if recorder is not None:
             recorder.set_mesh(a_l.model.T)
         # the level's energies and forces from the run's float64 kernels (finish_only's NumPy terms otherwise): at a
-        # million triangles 0.5 s an energy and gradient against 2.9 s for the NumPy terms (the same energies)
-        be_l = make_backend(a_l.model, scene.solver)[0] if scene.solver["precision"] == "f64" else None
+        # million triangles 0.5 s an energy and gradient against 2.9 s for the NumPy terms (the same energies);
+        # made by finish_only, which frees them while it factorises
+        remake = ((lambda m=a_l.model: make_backend(m, scene.solver)[0]) if scene.solver["precision"] == "f64"
+                  else None)
         watch = _Watch(a_l, recorder, progress, None, series=series)
         rf = finish_only(a_l.model, local, x0, observers=watch.observers, progress=watch.progress, step0=last,
-                         t0=rc.time, backend=be_l)
-        del be_l
+                         t0=rc.time, remake=remake)
         where = "the scene's mesh" if level is None else f"the coarse mesh of edge {level.edge:g}"
         if not rf.converged and rf.reason != "interrupted":
             return None, backend, setup_s, (f"Newton on {where} from the coarser mesh's shape stopped "

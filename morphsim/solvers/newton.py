@@ -22,7 +22,10 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   against 21 s for the direct solve, same iterations).  Reusing the previous iteration's factor as a PCG
   preconditioner instead of factorising every iteration did not pay either (spirals.yaml: at most 8 PCG
   iterations before a new factor: 36 factorisations and 374 PCG iterations instead of 51 factorisations,
-  an estimated 12.8 s against 10.0 s; a PCG iteration costs a tenth of a factorisation).
+  an estimated 12.8 s against 10.0 s; a PCG iteration costs a tenth of a factorisation).  From ``REUSE_DOFS``
+  unknowns on it does pay: CG on the last factor, to the inexact-Newton target ``forcing(residual)``, and a
+  new factorisation where CG stalls; the factorisation then takes the Hessian's values over (freed, with the
+  kernels' arrays, while it runs: the run's peak memory).
 * **Acceptance.**  The ratio ``rho`` of the actual to the predicted (quadratic model) energy decrease:
   a full step with ``rho > ACCEPT_RHO`` is taken and the shift follows Nielsen's rule with a floor
   (``lam *= max(LAM_DEC, 1 - (2 rho - 1)^3)``).  A full step that fails is backtracked along its direction
@@ -50,6 +53,7 @@ from typing import Callable, List, Optional
 import numpy as np
 
 from kernels.quiet import quiet_fds
+from morphsim.base.machine import release_free_heap
 from morphsim.sim.terms import assembly
 
 __all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "load_energy", "TOL",
@@ -100,13 +104,15 @@ REUSE_RTOL = 1e-5
 #: CG's loosest target.  The target of a step is the forcing term ``eta = min(ETA_MAX, residual)`` of an
 #: inexact Newton method (Dembo, Eisenstat & Steihaug 1982: ``eta`` of the order of the gradient keeps the
 #: convergence quadratic), never below ``REUSE_RTOL``: far from the minimum the step is capped or damped by
-#: the shift, and a direction solved to 1e-5 is wasted there.  Measured (see ``REUSE_RATE_WINDOW``)
+#: the shift, and a direction solved to 1e-5 is wasted there.  Measured (AMD EPYC, 2 cores): the h 0.004 cone
+#: at edge 0.0028 (1,007,932 triangles), Newton on the scene's mesh from the carried shape.  Every step to
+#: 1e-5: 9 iterations, CG 6, 8, 11, 21, 19 and 25 iterations (the last failed: a new factor) at about 1 s
+#: each, a factorisation 35-40 s, 254.7 s.  With the forcing term and ``REUSE_RATE_WINDOW``: 7 iterations, CG
+#: 2, 4, 6, 9, 12 (given up: a new factor) and 4, 194.2 s; the same energy (2.0239964804e-7, 11 digits)
 ETA_MAX = 1e-2
 #: CG on a reused factor stops early when its residual's rate over the last this many iterations predicts that
 #: the target is out of reach within ``REUSE_MAX_CG`` (the factorisation follows at once instead of after
-#: ``REUSE_MAX_CG`` wasted iterations).  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0028
-#: (1,007,932 triangles), Newton on the scene's mesh from the carried shape: 9 iterations, CG 6, 8, 11, 21, 19
-#: and 25 (failed, then a new factor) iterations at about 1 s each, a factorisation 35 s
+#: ``REUSE_MAX_CG`` wasted iterations)
 REUSE_RATE_WINDOW = 4
 #: from this many unknowns on, the factorisation's ordering is a nested dissection (:func:`vertex_nested_dissection`)
 #: instead of CHOLMOD's AMD.  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0063 (300,000 unknowns),
@@ -163,6 +169,7 @@ class Factor:
         del rows
         self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
         self._order = low.astype(np.int32)                  # (the pattern's entries are fewer than 2^31)
+        self.pattern = pattern
         self._F = None
         self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
         self.ready = False                          # holds a numeric factorisation of a positive definite matrix
@@ -290,14 +297,29 @@ class NumpyEnergy:
 
 class BackendEnergy:
     """Energy and gradient from a kernel backend (``kernels/``: the run's own forces and energies, the
-    same discrete energy; use a float64 backend, the acceptance test compares energies to ~1e-14)."""
+    same discrete energy; use a float64 backend, the acceptance test compares energies to ~1e-14).
+    ``remake``: a function making the backend (then ``backend`` may be None): :meth:`release` drops it, and
+    the next evaluation makes it again."""
 
-    def __init__(self, backend):
-        self.backend = backend
+    def __init__(self, backend=None, remake: Optional[Callable] = None):
+        self._backend = backend if backend is not None else remake()
+        self._remake = remake
         self._x = None
 
+    @property
+    def backend(self):
+        if self._backend is None:
+            self._backend = self._remake()
+        return self._backend
+
+    def release(self) -> None:
+        """Drop the backend where it can be made again (``remake``; its arrays are freed while Newton
+        factorises: at a million triangles 0.55 GB)."""
+        if self._remake is not None:
+            self._backend = self._x = None
+
     def _at(self, x):
-        if x is not self._x:
+        if x is not self._x or self._backend is None:
             self.backend.set_state(x, np.zeros_like(x))
             self._x = x
 
@@ -333,8 +355,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     fixed, fixed_entries, mdof = _constrained(model, pattern)
     w2 = bending_omega(model) ** 2                     # slowest bending mode, 1 / time^2
     lam = LAM0 * w2 if lam0 is None else lam0
-    lam_min = LAM_MIN * w2
-    nu = 2.0
+    lam_min, nu = LAM_MIN * w2, 2.0
     x = np.array(x0, dtype=np.float64)
     T = {"hessian": 0.0, "factor": 0.0, "solve": 0.0, "cg": 0.0, "energy": 0.0}
     reuse = pattern.n3 >= REUSE_DOFS
@@ -366,7 +387,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             if not H:
                 H = [timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)]
             cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
-            status, d, lam, curv = _direction(F, H, pattern, mdof, lam, w2, g, reuse and forcing(r), counts, timed)
+            status, d, lam, curv = _direction(F, H, pattern, mdof, lam, w2, g, reuse and forcing(r), counts, timed,
+                                              getattr(ev, "release", None))
             if status != "ok":
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -447,11 +469,13 @@ def forcing(residual: float) -> float:
     return min(ETA_MAX, max(REUSE_RTOL, residual))
 
 
-def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol, counts: dict, timed) -> tuple:
+def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol, counts: dict, timed,
+               release=None) -> tuple:
     """``(status, d, lam, curv)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the
     factor of an earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new
     factorisation with the shift grown until positive definite (:func:`_factor_shifted`).  ``H``: a list
-    holding the iteration's Hessian values; on large meshes a factorisation takes them over and empties it.
+    holding the iteration's Hessian values; on large meshes a factorisation takes them over and empties it, and
+    calls ``release`` (the energy's, :meth:`BackendEnergy.release`) before it factorises.
     ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
     shifted Hessian up to ``LAM_MAX``; ``d`` None).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
@@ -463,7 +487,7 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
         del Hm
     if not np.all(np.isfinite(H[0])):
         return "nonfinite", None, lam, None
-    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol))
+    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol), release=release)
     if not ok:
         return "indefinite", None, lam, None
     d = timed("solve", F.solve, b)
@@ -477,10 +501,11 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
 
 
 def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float, counts: dict, timed,
-                    take: bool = False) -> tuple:
+                    take: bool = False, release=None) -> tuple:
     """Factorise ``H[0] + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
-    definite (up to ``LAM_MAX omega_b^2``).  ``take``: the factor takes the values over (``H`` emptied,
-    freed before the numeric factorisation; later shifts added to the factor's own copy).  Measured at a
+    definite (up to ``LAM_MAX omega_b^2``).  ``take``: the factor takes the values over (``H`` emptied; they
+    and the heap's free pages are released before the numeric factorisation, with what ``release`` frees and
+    the pattern's compiled-Hessian arrays; later shifts are added to the factor's own copy).  Measured at a
     million triangles (the h 0.004 cone, AMD EPYC): the peak, during the factorisation, 0.47 GB lower.
     Returns ``(ok, lam)``."""
     loaded = None
@@ -489,6 +514,11 @@ def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float,
             F.load(H.pop() if take else H[0], lam * mdof)
         else:
             F.add_to_diagonal((lam - loaded) * mdof)
+        if take:
+            if release is not None:
+                release()
+            F.pattern.release_kernels()
+            release_free_heap()
         loaded = lam
         counts["factorisations"] += 1
         if timed("factor", F.numeric):

@@ -375,17 +375,18 @@ def solve(backend, model: Model, settings: dict, x0: np.ndarray, every: int = 10
 
 def finish_only(model: Model, settings: dict, x0: np.ndarray, observers: Sequence[Callable[[Frame], None]] = (),
                 progress: Optional[Callable[[Frame], None]] = None, step0: int = 0, t0: float = 0.0,
-                s: float = 1.0, backend=None) -> SolveResult:
+                s: float = 1.0, backend=None, remake: Optional[Callable] = None) -> SolveResult:
     """The Newton finish alone, at actuation ``s``, from ``x0`` (an actuated shape: a coarser mesh's result
     carried over, :mod:`morphsim.pipeline.coarse`): energies and forces from ``backend`` (float64 kernels on
-    ``model``, left at the finished state), or the NumPy terms where None.  Frames count on from ``step0`` at
-    simulated time ``t0``."""
+    ``model``, left at the finished state), or from the backends ``remake()`` makes (the finish releases its
+    backend while it factorises and makes it again: :class:`~morphsim.solvers.newton.BackendEnergy`), or the
+    NumPy terms where both are None.  Frames count on from ``step0`` at simulated time ``t0``."""
     t = time.perf_counter()
     from morphsim.solvers.newton import LAM_DEC_LOCAL, STEP_CAP
 
     x, v, reason, residual, kinetic, message, info, energies = _finish_newton(
         backend, model, settings, np.asarray(x0, dtype=np.float64), step0, t0, 0.0, observers, progress, s=s,
-        lam_dec=LAM_DEC_LOCAL, step_cap=STEP_CAP)
+        remake=remake, lam_dec=LAM_DEC_LOCAL, step_cap=STEP_CAP)
     result = SolveResult(x=x, v=v, steps=0, time=t0, converged=reason == "converged", reason=reason,
                          residual=residual, kinetic=kinetic, dt_stable=stable_dt(model),
                          wall_s=time.perf_counter() - t, message=message, phases={"newton": info},
@@ -429,17 +430,20 @@ def contact_rounds(model, nr, s, settings, make_callback, newton_options):
     return model, nr, rounds
 
 
-def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, s=1.0, **newton_options):
+def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, progress, s=1.0, remake=None,
+                   **newton_options):
     """The second-order finish (``morphsim.solvers.newton.newton``) from ``x``; observers see one frame per accepted
     iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
-    energies and forces when float64, and they are left at the finished state), or None (NumPy terms)."""
+    energies and forces when float64, and they are left at the finished state), or None (NumPy terms);
+    ``remake``: a function making float64 kernels in its place (:func:`finish_only`)."""
     from morphsim.solvers.newton import BackendEnergy, NumpyEnergy, force_residual, newton
     from morphsim.sim.terms import assembly
 
     sc = scales(model)
     # energies and forces from the run's own kernels when they are float64 (the acceptance test compares
     # energies to ~1e-14); the NumPy terms otherwise
-    ev = BackendEnergy(backend) if backend is not None and backend.precision == "f64" else NumpyEnergy(model)
+    ev = (BackendEnergy(remake=remake) if remake is not None else
+          BackendEnergy(backend) if backend is not None and backend.precision == "f64" else NumpyEnergy(model))
 
     def make_callback(m, energy):
         def callback(it, xi, r, E):
@@ -460,6 +464,8 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     # the residual of the backend's own forces and of the NumPy terms at the finished state (two routes; the
     # backend's penalties are the soft ones after contact rounds: no backend residual then)
     backend_residual = None
+    if remake is not None and not rounds:
+        backend = ev.backend
     if backend is not None and not rounds:
         backend.set_state(nr.x, np.zeros_like(nr.x))
         backend_residual = force_residual(backend.forces(s), sc["force"])

@@ -141,6 +141,10 @@ class HessianPattern:
                 out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
         return out
 
+    def release_kernels(self) -> None:
+        """Drop the compiled-Hessian arrays (made again at the next compiled :meth:`data`)."""
+        self._kernels = None
+
     def add_triangle_blocks(self, out: np.ndarray, blocks: np.ndarray):
         """Add per-triangle blocks (m, 3, 3, 3, 3) in (corner a, d, corner b, e) order, on the model's
         triangles, into the CSR values ``out`` (the stretch term's slots: its elements are the triangles)."""
