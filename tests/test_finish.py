@@ -99,7 +99,7 @@ def test_factor_values_are_in_cvxopts_storage_order_and_the_shift_lands_on_the_d
     low = np.nonzero(P.indices >= cols)[0]
     tags = spmatrix(matrix(low.astype(float) + 1.0), matrix(P.indices[low].astype(np.intp)), matrix(cols[low]),
                     (P.n3, P.n3))
-    np.testing.assert_array_equal(F._order, np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1)
+    np.testing.assert_array_equal(np.flatnonzero(F._lower), np.array(tags.V, dtype=float).ravel().astype(np.int64) - 1)
     data = P.data(x, 0.5, project=True)
     shift = np.random.default_rng(3).uniform(0.5, 1.0, P.n3) * 1e-2 * np.abs(data).max()
     kept = data.copy()
@@ -111,6 +111,15 @@ def test_factor_values_are_in_cvxopts_storage_order_and_the_shift_lands_on_the_d
     shifted[P.diag] += shift
     assert F.factor(shifted)
     np.testing.assert_array_equal(F.solve(b), d1)        # the same values in the same order: the same bits
+    # values handed over in a list are taken out and freed before the factorisation (the large meshes' peak)
+    import weakref
+
+    held = [data.copy()]
+    gone = weakref.ref(held[0])
+    F.load(held, shift)
+    assert held == [] and gone() is None
+    assert F.numeric()
+    np.testing.assert_array_equal(F.solve(b), d1)
 
 
 def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike(monkeypatch):

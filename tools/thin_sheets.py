@@ -54,7 +54,12 @@ def cell(scene: str, lam: float, h: float, edge: float, threads: int, timeout: f
             "coarse_newton": (ph.get("coarse_newton") or {}).get("iterations"),
             "newton": (ph.get("newton") or {}).get("iterations"), "dynamic_steps": (ph.get("dynamic") or {}).get("steps"),
             "p95": (s.get("strain") or {}).get("outside", {}).get("p95"), "strain_ok": s.get("strain_ok"),
-            "stretch": s.get("stretch"), "message": (s.get("message") or res["stderr"][-300:])}
+            "stretch": s.get("stretch"), "peak_memory_gb": s.get("peak_memory_gb"),
+            "message": (s.get("message") or res["stderr"][-300:])}
+
+
+def _gb(v) -> str:
+    return "–" if v is None else f"{v:.2f}"
 
 
 def table(rows, cpu: str) -> str:
@@ -64,10 +69,10 @@ def table(rows, cpu: str) -> str:
              "`morphsim scene` process (wall seconds of the whole process, no recording).  *Ramped twice*: the "
              "coarse level's result did not carry over and the scene's mesh ramped again.  Coarse edges (h): the "
              "coarse levels' mesh edges, coarsest first, and their sheets' thickness.  Newton: iterations on the "
-             "coarsest level / on the scene's mesh.", "",
+             "coarsest level / on the scene's mesh.  Peak GB: the process's peak resident memory (its summary).", "",
              "| scene | lambda_par | h | edge | triangles | exit | converged | ramped twice | coarse edges (h) | "
-             "Newton coarse / fine | wall s | strain p95 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "Newton coarse / fine | wall s | peak GB | strain p95 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lv = r["levels"] or ([r["coarse_edge"]] if r["coarse_edge"] else [])
         hs = r.get("level_thickness") or [r["thickness"]] * len(lv)
@@ -75,7 +80,7 @@ def table(rows, cpu: str) -> str:
         lines.append(f"| {r['scene']} | {r['lambda_par']:g} | {r['thickness']:g} | {r['edge']:g} | {r['triangles']} | "
                      f"{'timeout' if r['timed_out'] else r['rc']} | {r['converged']} | "
                      f"{'YES' if r['ramped_twice'] else 'no'} | {lv} | {r['coarse_newton'] or '–'} / {r['newton']} | "
-                     f"{r['wall_s']:.1f} | {(r['p95'] or math.nan):.2e} |")
+                     f"{r['wall_s']:.1f} | {_gb(r.get('peak_memory_gb'))} | {(r['p95'] or math.nan):.2e} |")
     return "\n".join(lines) + "\n"
 
 

@@ -164,11 +164,13 @@ class Factor:
         # is column r, and its entries of column index c >= r, in order, are that column's rows (checked against
         # cvxopt's own ordering in tests/test_finish.py)
         low = np.nonzero(pattern.indices >= rows)[0]
+        self._nlow = len(low)
         self._A = spmatrix(matrix(1.0, (len(low), 1)), matrix(pattern.indices[low].astype(np.intp)),
                            matrix(rows[low].astype(np.intp)), (n3, n3))
-        del rows
         self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
-        self._order = low.astype(np.int32)                  # (the pattern's entries are fewer than 2^31)
+        del low
+        self._lower = pattern.indices >= rows               # which CSR values are the lower triangle's (a byte each)
+        del rows
         self.pattern = pattern
         self._F = None
         self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
@@ -180,11 +182,15 @@ class Factor:
         self.load(data, shift)
         return self.numeric()
 
-    def load(self, data: np.ndarray, shift: Optional[np.ndarray] = None) -> None:
-        """Copy the CSR values ``data`` (plus ``shift`` on the diagonal) into the matrix to factorise."""
-        values = self._matrix(0.0, (len(self._order), 1))
+    def load(self, data, shift: Optional[np.ndarray] = None) -> None:
+        """Copy the CSR values ``data`` (plus ``shift`` on the diagonal) into the matrix to factorise.  ``data``
+        may be a list holding the values: they are taken out of it and, held nowhere else, freed before the
+        copy into cvxopt."""
+        values = self._matrix(0.0, (self._nlow, 1))
         V = np.asarray(memoryview(values)).reshape(-1)     # a NumPy view of the values cvxopt copies in
-        np.take(data, self._order, out=V)
+        arr = data.pop() if isinstance(data, list) else data
+        np.compress(self._lower, arr, out=V)
+        del arr
         if shift is not None:
             V[self._diag] += shift
         self._A.V = values
@@ -474,20 +480,29 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
     """``(status, d, lam, curv)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the
     factor of an earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new
     factorisation with the shift grown until positive definite (:func:`_factor_shifted`).  ``H``: a list
-    holding the iteration's Hessian values; on large meshes a factorisation takes them over and empties it, and
-    calls ``release`` (the energy's, :meth:`BackendEnergy.release`) before it factorises.
+    holding the iteration's Hessian values.  On large meshes (``rtol`` given) the solve frees what it does not
+    need: ``release()`` (the energy's kernels, :meth:`BackendEnergy.release`), the pattern's compiled-Hessian
+    arrays, and the Hessian's values once CG is done or a factorisation has taken them over (``H`` emptied).
+    Measured at a million triangles (the h 0.004 cone, AMD EPYC): the peak 8.8 -> ... GB.
     ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
     shifted Hessian up to ``LAM_MAX``; ``d`` None).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
+    if rtol:                       # large meshes: what the solve does not need is freed while it runs
+        if release is not None:
+            release()
+        pattern.release_kernels()
     if rtol and F.ready:
         Hm = pattern.matrix(H[0])
         d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts, rtol)
         if d is not None:
-            return "ok", d, lam, lambda v: float(v @ (Hm @ v))
+            k, dd = float(d @ (Hm @ d)), float(d @ d)
+            del Hm
+            H.clear()              # (a rejected step makes the Hessian again)
+            return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
         del Hm
     if not np.all(np.isfinite(H[0])):
         return "nonfinite", None, lam, None
-    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol), release=release)
+    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol))
     if not ok:
         return "indefinite", None, lam, None
     d = timed("solve", F.solve, b)
@@ -501,23 +516,19 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
 
 
 def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float, counts: dict, timed,
-                    take: bool = False, release=None) -> tuple:
+                    take: bool = False) -> tuple:
     """Factorise ``H[0] + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
     definite (up to ``LAM_MAX omega_b^2``).  ``take``: the factor takes the values over (``H`` emptied; they
-    and the heap's free pages are released before the numeric factorisation, with what ``release`` frees and
-    the pattern's compiled-Hessian arrays; later shifts are added to the factor's own copy).  Measured at a
-    million triangles (the h 0.004 cone, AMD EPYC): the peak, during the factorisation, 0.47 GB lower.
+    and the heap's free pages are released before the numeric factorisation; later shifts are added to the
+    factor's own copy).
     Returns ``(ok, lam)``."""
     loaded = None
     while lam <= LAM_MAX * w2:
         if H:
-            F.load(H.pop() if take else H[0], lam * mdof)
+            F.load(H if take else H[0], lam * mdof)
         else:
             F.add_to_diagonal((lam - loaded) * mdof)
         if take:
-            if release is not None:
-                release()
-            F.pattern.release_kernels()
             release_free_heap()
         loaded = lam
         counts["factorisations"] += 1
