@@ -112,6 +112,7 @@ nav:
       - Sweep engine: sweep_benchmark.md
       - The same mesh on every machine: determinism.md
       - Behaviour through the restructuring: restructure_fingerprint.md
+      - Shipped scenes before and after session 9: fingerprint_session9.md
   - API reference: api.md
   - Development:
       - How it is built: architecture.md
