@@ -119,7 +119,7 @@ def test_a_cone_actuating_on_a_table_rests_on_it(tmp_path):
 
 def test_the_table_penalty_gradient_agrees_with_energy_differences():
     from morphsim.pipeline.assemble import assemble
-    from morphsim.solvers.newton import NumpyEnergy
+    from morphsim.solvers.energies import NumpyEnergy
 
     asm = assemble(parse_scene(_cone_on_table(z=0.02)))
     m = asm.model
@@ -175,7 +175,7 @@ def test_the_slides_penalty_gradient_and_stiffness_agree_with_differences():
     from dataclasses import replace
 
     from morphsim.pipeline.assemble import assemble
-    from morphsim.solvers.newton import NumpyEnergy
+    from morphsim.solvers.energies import NumpyEnergy
 
     m = assemble(parse_scene(_dome_between_slides(start=0.5))).model
     m = replace(m, table_z=0.01)
@@ -203,7 +203,7 @@ def test_the_slides_penalty_gradient_and_stiffness_agree_with_differences():
 def test_the_kernels_push_as_the_slides_do(backend):
     from morphsim.pipeline.assemble import assemble
     from morphsim.pipeline.run import make_backend
-    from morphsim.solvers.newton import NumpyEnergy
+    from morphsim.solvers.energies import NumpyEnergy
 
     scene = parse_scene(_dome_between_slides(start=0.5))
     m = assemble(scene).model
@@ -331,7 +331,7 @@ def _blister(p=1.0e-8, edge=0.04, **extra):
 def test_the_pressure_gradient_and_hessian_agree_with_differences():
     from morphsim.pipeline.assemble import assemble
     from morphsim.sim.terms.assembly import HessianPattern
-    from morphsim.solvers.newton import NumpyEnergy
+    from morphsim.solvers.energies import NumpyEnergy
 
     m = assemble(parse_scene(_blister(p=0.3, edge=0.2))).model
     rng = np.random.default_rng(4)
@@ -364,7 +364,7 @@ def test_the_pressure_gradient_and_hessian_agree_with_differences():
 def test_the_kernels_press_as_the_terms(backend):
     from morphsim.pipeline.assemble import assemble
     from morphsim.pipeline.run import make_backend
-    from morphsim.solvers.newton import NumpyEnergy
+    from morphsim.solvers.energies import NumpyEnergy
 
     scene = parse_scene(_blister(p=0.3, edge=0.1))
     m = assemble(scene).model

@@ -13,7 +13,8 @@
 import numpy as np
 import pytest
 
-from morphsim.solvers.newton import Factor, newton
+from morphsim.solvers.factor import Factor
+from morphsim.solvers.newton import newton
 from morphsim.pipeline.run import run_scene
 from morphsim.sim.terms import assembly
 from morphsim.validation.references import shape_rms
@@ -126,12 +127,12 @@ def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike
     """Large patterns (ND_DOFS) order by METIS's nested dissection of the vertex graph: a permutation of the
     unknowns keeping each vertex's three coordinates together, and the factor solves as CHOLMOD's AMD one
     does (both backward-stable: the difference a small multiple of eps times the condition number)."""
-    import morphsim.solvers.newton as nt
+    import morphsim.solvers.factor as fac
 
     model = random_model("springs")
     x = random_config(model)
     P = assembly.HessianPattern(model)
-    perm = nt.vertex_nested_dissection(P)
+    perm = fac.vertex_nested_dissection(P)
     assert np.array_equal(np.sort(perm), np.arange(P.n3))
     assert np.array_equal(perm.reshape(-1, 3) % 3, np.tile(np.arange(3), (P.n3 // 3, 1)))
     assert np.all(np.diff(perm.reshape(-1, 3), axis=1) == 1)
@@ -140,7 +141,7 @@ def test_the_nested_dissection_ordering_is_a_vertex_permutation_and_solves_alike
     b = np.random.default_rng(1).standard_normal(P.n3)
     amd = Factor(P)
     assert amd._perm is None and amd.factor(data)
-    monkeypatch.setattr(nt, "ND_DOFS", 0)
+    monkeypatch.setattr(fac, "ND_DOFS", 0)
     nd = Factor(P)
     assert nd._perm is not None and nd.factor(data)
     A = P.matrix(data).toarray()

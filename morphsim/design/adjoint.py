@@ -125,7 +125,8 @@ def solve_adjoint(model, x: np.ndarray, b: np.ndarray, sweeps: int = 30, rtol: f
     """(n, 3) ``lam`` with ``H lam = b`` modulo the rigid motions (module docstring); ``b`` (n, 3)."""
     from morphsim.sim.scales import bending_omega
     from morphsim.sim.terms import assembly
-    from morphsim.solvers.newton import LAM_MIN, LAM_UP, Factor
+    from morphsim.solvers.factor import Factor
+    from morphsim.solvers.newton import LAM_MIN, LAM_UP
 
     pat = assembly.HessianPattern(model)
     H = pat.data(x, 1.0, False, False)

@@ -14,7 +14,7 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   fails) is retried with ``LAM_UP`` times the shift.  Measured on spirals.yaml (from the state the dynamic
   phase hands over): projected Newton (element Hessians clamped to PSD, the usual recipe) converged
   linearly at ~0.97 per iteration through the non-convex creep; the shifted full Hessian converges.
-* **Linear solve.**  A direct sparse Cholesky factorisation of ``H + lam M`` (:class:`Factor`: CHOLMOD,
+* **Linear solve.**  A direct sparse Cholesky factorisation of ``H + lam M`` (:class:`~morphsim.solvers.factor.Factor`: CHOLMOD,
   supernodal, from ``cvxopt``), its symbolic analysis (ordering, elimination tree) done once per mesh and
   only the numeric factorisation repeated.  Measured on spirals.yaml (30,090 dofs, Intel Xeon, 2 cores):
   numeric factorisation 0.13 s against 0.82 s for ``cholespy`` (simplicial, a new analysis each time),
@@ -52,13 +52,13 @@ from typing import Callable, List, Optional
 
 import numpy as np
 
-from kernels.quiet import quiet_fds
 from morphsim.base.machine import release_free_heap
 from morphsim.sim.terms import assembly
+from morphsim.solvers.energies import NumpyEnergy, force_residual
+from morphsim.solvers.factor import Factor
 
-__all__ = ["NewtonResult", "newton", "Factor", "force_residual", "NumpyEnergy", "BackendEnergy", "load_energy", "TOL",
-           "MAX_ITER", "forcing",
-           "LAM_DEC", "LAM_DEC_LOCAL"]
+__all__ = ["NewtonResult", "newton", "forcing", "local_edge", "TOL", "MAX_ITER", "LAM_DEC", "LAM_DEC_LOCAL",
+           "STEP_CAP"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
 MAX_ITER = 200
@@ -114,11 +114,6 @@ ETA_MAX = 1e-2
 #: the target is out of reach within ``REUSE_MAX_CG`` (the factorisation follows at once instead of after
 #: ``REUSE_MAX_CG`` wasted iterations)
 REUSE_RATE_WINDOW = 4
-#: from this many unknowns on, the factorisation's ordering is a nested dissection (:func:`vertex_nested_dissection`)
-#: instead of CHOLMOD's AMD.  Measured (AMD EPYC, 2 cores): the h 0.004 cone at edge 0.0063 (300,000 unknowns),
-#: numeric factorisation 10.0 s with AMD, 5.1 s with the nested dissection, the factor 0.98 against 0.86 GB;
-#: below it the AMD ordering of the shipped scenes' meshes (30,000 unknowns) is kept as it was
-ND_DOFS = 150_000
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
         "contraction")
@@ -144,203 +139,6 @@ class NewtonResult:
     cg_iterations: int = 0         # conjugate-gradient iterations on a reused factorisation (REUSE_DOFS)
     reused: int = 0                # Newton steps solved by CG on an earlier iteration's factorisation
     timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
-
-
-class Factor:
-    """Sparse Cholesky factorisation (CHOLMOD, supernodal, via ``cvxopt``) of symmetric positive definite
-    matrices on one :class:`~morphsim.sim.terms.assembly.HessianPattern`: the symbolic analysis is done at the
-    first :meth:`factor` and reused by every later one.  ``factor(data)`` returns False when the matrix is
-    not positive definite.  The fill-reducing ordering is CHOLMOD's own (AMD; cvxopt's CHOLMOD has no METIS)
-    below ``ND_DOFS`` unknowns, and from there on a nested dissection of the vertex graph (METIS, through
-    ``pymetis``), each vertex's three coordinates kept together."""
-
-    def __init__(self, pattern):
-        from cvxopt import matrix, spmatrix
-
-        self._matrix = matrix
-        n3 = pattern.n3
-        rows = np.repeat(np.arange(n3, dtype=pattern.indices.dtype), np.diff(pattern.indptr))
-        # the lower triangle in CHOLMOD's storage order (compressed columns, rows ascending): a symmetric CSR row r
-        # is column r, and its entries of column index c >= r, in order, are that column's rows (checked against
-        # cvxopt's own ordering in tests/test_finish.py)
-        low = np.nonzero(pattern.indices >= rows)[0]
-        self._nlow = len(low)
-        self._A = spmatrix(matrix(1.0, (len(low), 1)), matrix(pattern.indices[low].astype(np.intp)),
-                           matrix(rows[low].astype(np.intp)), (n3, n3))
-        self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
-        del low
-        self._lower = pattern.indices >= rows               # which CSR values are the lower triangle's (a byte each)
-        del rows
-        self.pattern = pattern
-        self._F = None
-        self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
-        self.ready = False                          # holds a numeric factorisation of a positive definite matrix
-
-    def factor(self, data: np.ndarray, shift: Optional[np.ndarray] = None) -> bool:
-        """Factorise the matrix of CSR values ``data`` on the pattern, plus ``shift`` (3n,) on its diagonal
-        where given (``data`` is not modified); False where it is not positive definite."""
-        self.load(data, shift)
-        return self.numeric()
-
-    def load(self, data, shift: Optional[np.ndarray] = None) -> None:
-        """Copy the CSR values ``data`` (plus ``shift`` on the diagonal) into the matrix to factorise.  ``data``
-        may be a list holding the values: they are taken out of it and, held nowhere else, freed before the
-        copy into cvxopt."""
-        values = self._matrix(0.0, (self._nlow, 1))
-        V = np.asarray(memoryview(values)).reshape(-1)     # a NumPy view of the values cvxopt copies in
-        arr = data.pop() if isinstance(data, list) else data
-        np.compress(self._lower, arr, out=V)
-        del arr
-        if shift is not None:
-            V[self._diag] += shift
-        self._A.V = values
-
-    def add_to_diagonal(self, delta: np.ndarray) -> None:
-        """Add ``delta`` (3n,) to the diagonal of the matrix to factorise."""
-        V = np.array(self._A.V, dtype=float).reshape(-1)
-        V[self._diag] += delta
-        self._A.V = self._matrix(V)
-
-    def numeric(self) -> bool:
-        """Factorise the loaded matrix (the symbolic analysis at the first call); False where it is not
-        positive definite."""
-        from cvxopt import cholmod
-
-        opts = dict(cholmod.options)
-        cholmod.options["supernodal"] = 2          # CHOLMOD_SUPERNODAL
-        cholmod.options["print"] = 0
-        if self._perm is not None:
-            # the nested dissection only: CHOLMOD's default also orders by AMD to keep the sparser factor, which
-            # here was never AMD's and cost half the analysis (a million triangles: 6.8 against 3.1 s)
-            cholmod.options["nmethods"] = 1
-        try:
-            if self._F is None:
-                self._F = (cholmod.symbolic(self._A, uplo="L") if self._perm is None else
-                           cholmod.symbolic(self._A, p=self._matrix(self._perm), uplo="L"))
-            with quiet_fds():                      # CHOLMOD warns on stderr before raising for an indefinite matrix
-                cholmod.numeric(self._A, self._F)
-            self.ready = True
-            return True
-        except ArithmeticError:
-            self.ready = False
-            return False
-        finally:
-            cholmod.options.clear()
-            cholmod.options.update(opts)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        from cvxopt import cholmod
-
-        B = self._matrix(np.array(b, dtype=float))
-        cholmod.solve(self._F, B)
-        return np.array(B, dtype=float).ravel()
-
-
-def vertex_nested_dissection(pattern) -> np.ndarray:
-    """A fill-reducing ordering of ``pattern``'s 3n unknowns (a permutation, C long): METIS's nested dissection
-    of the graph of its vertex blocks (two vertices joined where a term couples them), each vertex's three
-    coordinates in a row."""
-    import pymetis
-
-    n = pattern.n3 // 3
-    rows = np.repeat(np.arange(pattern.n3, dtype=np.int32), np.diff(pattern.indptr))
-    sel = (rows % 3 == 0) & (pattern.indices % 3 == 0)      # one entry per block (i, j): row 3 i, column 3 j
-    i, j = rows[sel] // 3, pattern.indices[sel] // 3       # sorted by i (CSR rows)
-    del rows, sel
-    keep = i != j
-    adj_ptr = np.concatenate([[0], np.cumsum(np.bincount(i[keep], minlength=n))]).astype(np.int32)
-    perm, _ = pymetis.nested_dissection(adjacency=pymetis.CSRAdjacency(adj_ptr, j[keep].astype(np.int32)))
-    perm = np.asarray(perm).astype(np.intp)          # 'l', the C long cvxopt reads (pymetis gives 'q')
-    return (3 * perm[:, None] + np.arange(3, dtype=np.intp)).reshape(-1)
-
-
-def force_residual(g: np.ndarray, force_scale: float) -> float:
-    """The residual of the solver and the finish: the largest vertex force ``|g_i|`` of an (n, 3) gradient or
-    force array, over ``force_scale`` (``mu h edge``, ``solver.scales(model)["force"]``)."""
-    return float(np.sqrt(np.max(np.sum(g * g, axis=1)))) / force_scale
-
-
-def load_energy(model, x, s: float = 1.0) -> float:
-    """The potential of the constant external forces, ``-sum f_ext . x``, plus the contact planes' penalty
-    (``Model.contact_energy``: the table's and the upper slide's ``k/3 sum d^3``) and the pressure's ``-p V``
-    (``Model.pressure_energy``); 0 without loads and contact."""
-    e = 0.0 if model.f_ext is None else -float(np.sum(model.f_ext * x))
-    if model.has_contact:
-        e += model.contact_energy(x, s)
-    if model.pressure:
-        e += model.pressure_energy(x)
-    return e
-
-
-class NumpyEnergy:
-    """Energy and gradient from the NumPy terms (:mod:`morphsim.sim.terms.assembly`) plus the external
-    loads' potential; the gradient is zero on constrained coordinates (``model.free_dofs()``), as the
-    kernels' forces are."""
-
-    def __init__(self, model):
-        self.model = model
-
-    def energy(self, x, s) -> float:
-        return assembly.energy(self.model, x, s) + load_energy(self.model, x, s)
-
-    def gradient(self, x, s) -> np.ndarray:
-        g = assembly.gradient(self.model, x, s)
-        if self.model.f_ext is not None:
-            g = g - self.model.f_ext
-        if self.model.has_contact:
-            g = g.copy()
-            g[:, 2] -= self.model.contact_force_z(x, s)
-        if self.model.pressure:
-            g = g + self.model.pressure_gradient(x)
-        return g if self.model.free is None else g * self.model.free
-
-    def parts(self, x, s):
-        """``(stretch, bend)`` energies."""
-        e = assembly.element_energies(self.model, x, s)
-        bend = float(np.sum(e.pop("hinge", 0.0)))
-        return float(sum(np.sum(v) for v in e.values())), bend
-
-
-class BackendEnergy:
-    """Energy and gradient from a kernel backend (``kernels/``: the run's own forces and energies, the
-    same discrete energy; use a float64 backend, the acceptance test compares energies to ~1e-14).
-    ``remake``: a function making the backend (then ``backend`` may be None): :meth:`release` drops it, and
-    the next evaluation makes it again."""
-
-    def __init__(self, backend=None, remake: Optional[Callable] = None):
-        self._backend = backend if backend is not None else remake()
-        self._remake = remake
-        self._x = None
-
-    @property
-    def backend(self):
-        if self._backend is None:
-            self._backend = self._remake()
-        return self._backend
-
-    def release(self) -> None:
-        """Drop the backend where it can be made again (``remake``; its arrays are freed while Newton
-        factorises: at a million triangles 0.55 GB)."""
-        if self._remake is not None:
-            self._backend = self._x = None
-
-    def _at(self, x):
-        if x is not self._x or self._backend is None:
-            self.backend.set_state(x, np.zeros_like(x))
-            self._x = x
-
-    def energy(self, x, s) -> float:
-        self._at(x)
-        return float(sum(self.backend.energies(s))) + load_energy(self.backend.model, x, s)
-
-    def gradient(self, x, s) -> np.ndarray:
-        self._at(x)
-        return -self.backend.forces(s)          # the kernels add the loads and mask the constraints
-
-    def parts(self, x, s):
-        """``(stretch, bend)`` energies."""
-        self._at(x)
-        return self.backend.energies(s)
 
 
 def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER, lam0: Optional[float] = None,

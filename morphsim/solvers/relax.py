@@ -412,7 +412,8 @@ def contact_rounds(model, nr, s, settings, make_callback, newton_options):
     ``make_callback(model, energy)``: the Newton callback for a round's model."""
     from dataclasses import replace
 
-    from morphsim.solvers.newton import NumpyEnergy, newton
+    from morphsim.solvers.energies import NumpyEnergy
+    from morphsim.solvers.newton import newton
 
     rounds = []
     if not model.has_contact or not model.contact_depth:
@@ -436,7 +437,8 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     iteration (``phase = "newton"``, steps counted on from ``step``).  ``backend``: the run's kernels (their
     energies and forces when float64, and they are left at the finished state), or None (NumPy terms);
     ``remake``: a function making float64 kernels in its place (:func:`finish_only`)."""
-    from morphsim.solvers.newton import BackendEnergy, NumpyEnergy, force_residual, newton
+    from morphsim.solvers.energies import BackendEnergy, NumpyEnergy, force_residual
+    from morphsim.solvers.newton import newton
     from morphsim.sim.terms import assembly
 
     sc = scales(model)
