@@ -281,7 +281,7 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
     holding the iteration's Hessian values.  On large meshes (``rtol`` given) the solve frees what it does not
     need: ``release()`` (the energy's kernels, :meth:`BackendEnergy.release`), the pattern's compiled-Hessian
     arrays, and the Hessian's values once CG is done or a factorisation has taken them over (``H`` emptied).
-    Measured at a million triangles (the h 0.004 cone, AMD EPYC): the peak 8.8 -> ... GB.
+    Measured at a million triangles (the h 0.004 cone, AMD EPYC): the run's peak 8.77 -> 7.90 GB.
     ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
     shifted Hessian up to ``LAM_MAX``; ``d`` None).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
