@@ -147,9 +147,9 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
            step_cap: Optional[float] = None) -> NewtonResult:
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
     springs and hinge Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
-    ``energy``: what evaluates the energy and its gradient (:class:`NumpyEnergy`, the default, or
-    :class:`BackendEnergy`).  ``lam_dec``: the largest decrease of the shift after a good step.  ``step_cap``: a
-    step's largest vertex move, in local edges (``STEP_CAP`` from a carried shape; None: no cap)."""
+    ``energy``: what evaluates the energy and its gradient (:mod:`morphsim.solvers.energies`: ``NumpyEnergy``,
+    the default, or ``BackendEnergy``).  ``lam_dec``: the largest decrease of the shift after a good step.
+    ``step_cap``: a step's largest vertex move, in local edges (``STEP_CAP`` from a carried shape; None: no cap)."""
     from morphsim.sim.scales import bending_omega as bending_omega, scales
 
     t0 = time.perf_counter()
@@ -279,7 +279,7 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
     factor of an earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new
     factorisation with the shift grown until positive definite (:func:`_factor_shifted`).  ``H``: a list
     holding the iteration's Hessian values.  On large meshes (``rtol`` given) the solve frees what it does not
-    need: ``release()`` (the energy's kernels, :meth:`BackendEnergy.release`), the pattern's compiled-Hessian
+    need: ``release()`` (the energy's kernels: ``BackendEnergy.release``), the pattern's compiled-Hessian
     arrays, and the Hessian's values once CG is done or a factorisation has taken them over (``H`` emptied).
     Measured at a million triangles (the h 0.004 cone, AMD EPYC): the run's peak 8.77 -> 7.90 GB.
     ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
