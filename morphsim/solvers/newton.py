@@ -114,6 +114,14 @@ ETA_MAX = 1e-2
 #: the target is out of reach within ``REUSE_MAX_CG`` (the factorisation follows at once instead of after
 #: ``REUSE_MAX_CG`` wasted iterations)
 REUSE_RATE_WINDOW = 4
+#: on large meshes (``REUSE_DOFS``), after this many factorisations at one point that were not positive definite, the
+#: iteration's Hessian is modified: its membrane terms' element Hessians projected to positive semi-definite (the
+#: springs' compressive transverse stiffness dropped; the bending exact), from the iteration's first shift (a
+#: modified Newton step, Nocedal & Wright 3.4; the energy's line search judges it).  Measured (AMD EPYC, 2
+#: cores): the h 0.01 cone at edge 0.0028 (1,007,932 triangles), Newton on the scene's mesh from the shape
+#: carried from the edge-0.0084 level, whose apex holds springs compressed by up to 15 %: the exact Hessian
+#: needed a shift of 2.7e8 omega_b^2, 14 failed factorisations of about 20 s (the cell ran out of its 900 s)
+CONVEXIFY_FAILS = 2
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
         "contraction")
@@ -136,6 +144,7 @@ class NewtonResult:
     rejected: int = 0              # directions the energy accepted at no step length
     backtracked: int = 0           # steps taken shorter than the full Newton step
     capped: int = 0                # steps scaled down to STEP_CAP of the local edge
+    convexified: int = 0           # iterations whose Hessian's membrane part was projected (CONVEXIFY_FAILS)
     cg_iterations: int = 0         # conjugate-gradient iterations on a reused factorisation (REUSE_DOFS)
     reused: int = 0                # Newton steps solved by CG on an earlier iteration's factorisation
     timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
@@ -176,7 +185,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     history: List[dict] = []
     reason, message = "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
-              "reused": 0, "capped": 0}
+              "reused": 0, "capped": 0, "convexified": 0}
     cap_len = None if step_cap is None else step_cap * local_edge(model)
     H: list = []                 # the iteration's Hessian values, where not taken over by a factorisation
     it = 0
@@ -188,11 +197,9 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 reason = "converged"
                 break
             it += 1
-            if not H:
-                H = [timed("hessian", _hessian, model, pattern, x, s, compiled, fixed, fixed_entries)]
             cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
-            status, d, lam, curv = _direction(F, H, pattern, mdof, lam, w2, g, reuse and forcing(r), counts, timed,
-                                              getattr(ev, "release", None))
+            status, d, lam, curv = _step(F, H, pattern, lambda c: _hessian(model, pattern, x, s, compiled, fixed,
+                                         fixed_entries, c), mdof, lam, w2, g, reuse and forcing(r), counts, timed, ev)
             if status != "ok":
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -254,10 +261,11 @@ def _constrained(model, pattern) -> tuple:
     return fixed, fixed[rows] | fixed[pattern.indices], np.where(fixed, 0.0, mdof)
 
 
-def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries) -> np.ndarray:
+def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries, convex: bool = False) -> np.ndarray:
     """The CSR values of the full Hessian at ``x``: the terms', the contact planes' and the pressure's, with
-    identity rows and columns on constrained coordinates."""
-    H = pattern.data(x, s, False, compiled)
+    identity rows and columns on constrained coordinates (``convex``: the membrane terms' element Hessians
+    projected to positive semi-definite, :data:`CONVEXIFY_FAILS`)."""
+    H = pattern.data(x, s, False, compiled, project_membrane=convex)
     if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
         H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
     if model.pressure:                       # -p V: blocks between a triangle's corners
@@ -268,13 +276,31 @@ def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries) -> np.ndarray
     return H
 
 
+def _step(F: Factor, H: list, pattern, hessian, mdof, lam: float, w2: float, g, rtol, counts: dict, timed,
+          ev) -> tuple:
+    """:func:`_direction` on the iteration's Hessian (``H``: the list holding its values, filled here by
+    ``hessian(convex)`` where empty).  On large meshes (``rtol`` given), after ``CONVEXIFY_FAILS`` failed
+    factorisations, once more from the shift ``lam`` on the Hessian whose membrane part is projected."""
+    if not H:
+        H.append(timed("hessian", hessian, False))
+    release = getattr(ev, "release", None)
+    out = _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release,
+                     max_fails=CONVEXIFY_FAILS if rtol else None)
+    if out[0] != "stalled":
+        return out
+    counts["convexified"] += 1
+    H.clear()
+    H.append(timed("hessian", hessian, True))
+    return _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release)
+
+
 def forcing(residual: float) -> float:
     """CG's target on a reused factor at a force residual ``residual`` (``ETA_MAX``, ``REUSE_RTOL``)."""
     return min(ETA_MAX, max(REUSE_RTOL, residual))
 
 
 def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol, counts: dict, timed,
-               release=None) -> tuple:
+               release=None, max_fails=None) -> tuple:
     """``(status, d, lam, curv)``: the shifted Newton step ``(H + lam M) d = -g``, by CG to ``rtol`` on the
     factor of an earlier iteration where ``rtol`` is given (large meshes) and CG converges, else by a new
     factorisation with the shift grown until positive definite (:func:`_factor_shifted`).  ``H``: a list
@@ -282,8 +308,8 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
     need: ``release()`` (the energy's kernels: ``BackendEnergy.release``), the pattern's compiled-Hessian
     arrays, and the Hessian's values once CG is done or a factorisation has taken them over (``H`` emptied).
     Measured at a million triangles (the h 0.004 cone, AMD EPYC): the run's peak 8.77 -> 7.90 GB.
-    ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf) or "indefinite" (no positive definite
-    shifted Hessian up to ``LAM_MAX``; ``d`` None).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
+    ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf), "indefinite" (no positive definite
+    shifted Hessian up to ``LAM_MAX``; ``d`` None) or "stalled" (``max_fails`` factorisations failed).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
     if rtol:                       # large meshes: what the solve does not need is freed while it runs
         if release is not None:
@@ -300,9 +326,9 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
         del Hm
     if not np.all(np.isfinite(H[0])):
         return "nonfinite", None, lam, None
-    ok, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol))
-    if not ok:
-        return "indefinite", None, lam, None
+    status, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol), max_fails=max_fails)
+    if status != "ok":
+        return status, None, lam, None
     d = timed("solve", F.solve, b)
     if H:
         Hm = pattern.matrix(H[0])
@@ -314,13 +340,13 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
 
 
 def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float, counts: dict, timed,
-                    take: bool = False) -> tuple:
+                    take: bool = False, max_fails: Optional[int] = None) -> tuple:
     """Factorise ``H[0] + lam M``, multiplying the shift by ``LAM_UP`` while the matrix is not positive
     definite (up to ``LAM_MAX omega_b^2``).  ``take``: the factor takes the values over (``H`` emptied; they
     and the heap's free pages are released before the numeric factorisation; later shifts are added to the
-    factor's own copy).
-    Returns ``(ok, lam)``."""
-    loaded = None
+    factor's own copy).  Returns ``(status, lam)``: "ok", "indefinite" (none up to ``LAM_MAX``) or "stalled"
+    (``max_fails`` failed)."""
+    loaded, fails = None, 0
     while lam <= LAM_MAX * w2:
         if H:
             F.load(H if take else H[0], lam * mdof)
@@ -331,10 +357,13 @@ def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float,
         loaded = lam
         counts["factorisations"] += 1
         if timed("factor", F.numeric):
-            return True, lam
+            return "ok", lam
         counts["indefinite"] += 1                  # H + lam M is not positive definite: shift more
+        fails += 1
+        if max_fails is not None and fails >= max_fails:
+            return "stalled", lam
         lam *= LAM_UP
-    return False, lam
+    return "indefinite", lam
 
 
 def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, counts: dict,

@@ -476,7 +476,8 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
                       else force_residual(assembly.gradient(model, nr.x, s), sc["force"]))
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
-            "backtracked_steps": nr.backtracked, "capped_steps": nr.capped, "linear_solver": nr.solver,
+            "backtracked_steps": nr.backtracked, "capped_steps": nr.capped, "convexified_steps": nr.convexified,
+            "linear_solver": nr.solver,
             "cg_steps": nr.reused, "cg_iterations": nr.cg_iterations,
             "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
             "residual": nr.residual, "backend_residual": backend_residual, "terms_residual": terms_residual,

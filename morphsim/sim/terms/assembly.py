@@ -125,19 +125,22 @@ class HessianPattern:
         dd = np.arange(3)
         return (self.indptr[3 * i[:, None] + dd] + 3 * (sel - bptr[i])[:, None] + dd).reshape(-1)
 
-    def data(self, x, s, project=True, compiled=False) -> np.ndarray:
-        """CSR values of the summed element Hessians at ``x`` (projected per element when asked).
-        ``compiled``: the springs and hinge Hessians from the Warp kernels of :mod:`.compiled` (same
-        formulas; exact Hessians only), the other terms from NumPy."""
+    def data(self, x, s, project=True, compiled=False, project_membrane=False) -> np.ndarray:
+        """CSR values of the summed element Hessians at ``x`` (projected per element to positive semi-definite
+        when asked; ``project_membrane``: only the stretch terms', the bending exact).  ``compiled``: the
+        springs and hinge Hessians from the Warp kernels of :mod:`.compiled` (same formulas; the springs'
+        projection too, the hinges' exact only), the other terms from NumPy."""
         from morphsim.sim.terms import compiled as cmp
         out = np.zeros(len(self.indices))
         for t in self.terms:
-            if compiled and not project and cmp.available(_name(t)):
+            proj = project or (project_membrane and t.ROLE == "stretch")
+            name = _name(t)
+            if compiled and not project and cmp.available(name) and (not proj or name == "springs"):
                 if self._kernels is None:
                     self._kernels = cmp.HessianKernels(self.model, self.block, self.row_len, self.offsets)
-                self._kernels.add(_name(t), x, s, out)
+                self._kernels.add(name, x, s, out, project=proj)
             else:
-                vals = t.hessian(self.model, x, s, project=project).reshape(-1)
+                vals = t.hessian(self.model, x, s, project=proj).reshape(-1)
                 out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
         return out
 

@@ -68,7 +68,7 @@ def _build():
     @kernel
     def springs_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), L: wp.array2d(dtype=f64),
                         spring_c: wp.array(dtype=f64), block: wp.array(dtype=wp.int32),
-                        row_len: wp.array(dtype=wp.int32), offset: int, data: wp.array(dtype=f64)):
+                        row_len: wp.array(dtype=wp.int32), offset: int, project: int, data: wp.array(dtype=f64)):
         t, k = wp.tid()
         a = k
         b = (k + 1) % 3
@@ -79,6 +79,8 @@ def _build():
         c = spring_c[t]
         axial = c / (Lk * Lk)
         trans = c * (l / Lk - f64(1.0)) / (Lk * l)
+        if project != 0:                           # the element Hessian's projection to PSD (springs.hessian)
+            trans = wp.max(trans, f64(0.0))
         uu = wp.outer(u, u)
         K = axial * uu + trans * (wp.identity(n=3, dtype=f64) - uu)
         # element blocks (t, corner a, corner b): 3 x 3
@@ -203,16 +205,18 @@ class HessianKernels:
         self.grad = wp.zeros((chunk, 4), dtype=K["vec3"], device=self.dev)
         self.theta = wp.zeros(chunk, dtype=wp.float64, device=self.dev)
 
-    def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray) -> None:
+    def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray, project: bool = False) -> None:
         wp, K, m = self.wp, self.K, self.model
         xa = wp.array(np.ascontiguousarray(x, dtype=np.float64), dtype=K["vec3"], device=self.dev)
         out = wp.array(data, dtype=wp.float64, device=self.dev, copy=False)     # aliases data on the CPU
         if name == "springs":
             L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             c = wp.array(np.ascontiguousarray(m.spring_c, dtype=np.float64), dtype=wp.float64, device=self.dev)
-            wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.block, self.row_len, self.offsets[name], out],
+            wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.block, self.row_len, self.offsets[name], int(project), out],
                       device=self.dev)
         elif name == "hinge":
+            if project:
+                raise ValueError("the compiled hinge Hessian is the exact one (project it in NumPy)")
             nh = len(m.hinges)
             w = wp.array(np.ascontiguousarray(m.hinge_weights(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             rest = wp.array(np.ascontiguousarray(m.hinge_rest_angles(s), dtype=np.float64), dtype=wp.float64,
