@@ -269,9 +269,10 @@ def test_compiled_hessians_equal_the_numpy_ones(stretch):
         ref = P.data(x, s, project=False)
         got = P.data(x, s, project=False, compiled=True)
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
-        # the membrane projected (the springs' compressive transverse stiffness dropped), the bending exact
-        ref = P.data(x, s, project=False, project_membrane=True)
-        got = P.data(x, s, project=False, compiled=True, project_membrane=True)
+        # the convex modification: the membrane projected (the springs' compressive transverse stiffness
+        # dropped), the bending's Gauss-Newton part
+        ref = P.data(x, s, project=False, convex=True)
+        got = P.data(x, s, project=False, compiled=True, convex=True)
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
@@ -306,34 +307,36 @@ def test_newton_finish_on_other_backends_reaches_the_same_minimum(both, tmp_path
     assert s["stretch_energy"] + s["bend_energy"] == pytest.approx(e_ref, rel=1e-6)
 
 
-def test_a_membrane_projected_hessian_is_the_exact_bending_plus_psd_membrane_and_rescues_a_compressed_start(
+def test_the_convex_hessian_is_psd_projected_membrane_plus_gauss_newton_bending_and_rescues_a_compressed_start(
         monkeypatch):
     """The modified Hessian of large meshes (CONVEXIFY_FAILS): the membrane terms' element Hessians projected
-    to positive semi-definite, the bending exact, i.e. the projected springs' values plus the exact hinges'
-    (entry by entry), and every membrane element block PSD.  From a sheet compressed by 20 % in its plane
-    (springs in compression: the exact Hessian indefinite, the first factorisation at the starting shift
-    fails), Newton on the large-mesh path (REUSE_DOFS lowered to this mesh) modifies its Hessian and
-    converges to residual 1e-8."""
+    to positive semi-definite plus the bending's Gauss-Newton part 2 w grad theta grad theta^T (entry by
+    entry against those NumPy definitions), positive semi-definite as a whole.  From a sheet compressed by
+    20 % in its plane (springs in compression: the exact Hessian indefinite), Newton on the large-mesh path
+    (REUSE_DOFS lowered to this mesh) modifies its Hessian and converges to residual 1e-8."""
     import morphsim.solvers.newton as nt
+    from morphsim.sim.scales import bending_omega
     from morphsim.sim.terms import REGISTRY
+    from morphsim.sim.terms.hinge import angle_gradient
 
     model = random_model("springs")
     P = assembly.HessianPattern(model)
     x = random_config(model)
     x[:, :2] *= 0.8
     springs, hinge = REGISTRY["springs"], REGISTRY["hinge"]
-    mixed = P.data(x, 1.0, project=False, project_membrane=True)
+    _, g = angle_gradient(x, model.hinges)
+    gv = g.reshape(len(model.hinges), 12)
+    gn = (2.0 * model.hinge_weights(1.0))[:, None, None] * gv[:, :, None] * gv[:, None, :]
     ref = (np.bincount(P.slots(springs), weights=springs.hessian(model, x, 1.0, project=True).reshape(-1),
                        minlength=len(P.indices))
-           + np.bincount(P.slots(hinge), weights=hinge.hessian(model, x, 1.0, project=False).reshape(-1),
-                         minlength=len(P.indices)))
-    np.testing.assert_allclose(mixed, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
-    blocks = springs.hessian(model, x, 1.0, project=True)
-    assert np.linalg.eigvalsh(blocks).min() >= -1e-12 * np.abs(blocks).max()
+           + np.bincount(P.slots(hinge), weights=gn.reshape(-1), minlength=len(P.indices)))
+    for compiled in (False, True):
+        got = P.data(x, 1.0, project=False, compiled=compiled, convex=True)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    lo = np.linalg.eigvalsh(P.matrix(ref).toarray())
+    assert lo.min() >= -1e-12 * np.abs(lo).max()
     exact = P.matrix(P.data(x, 1.0, project=False)).toarray()
     assert np.linalg.eigvalsh(exact).min() < 0.0                   # the compressed start is non-convex
     monkeypatch.setattr(nt, "REUSE_DOFS", 0)
-    from morphsim.sim.scales import bending_omega
-
     nr = newton(model, x, 1.0, lam0=nt.LAM_MIN * bending_omega(model) ** 2)
     assert nr.convexified >= 1 and nr.converged, (nr.convexified, nr.message)

@@ -115,12 +115,14 @@ ETA_MAX = 1e-2
 #: ``REUSE_MAX_CG`` wasted iterations)
 REUSE_RATE_WINDOW = 4
 #: on large meshes (``REUSE_DOFS``), after this many factorisations at one point that were not positive definite, the
-#: iteration's Hessian is modified: its membrane terms' element Hessians projected to positive semi-definite (the
-#: springs' compressive transverse stiffness dropped; the bending exact), from the iteration's first shift (a
-#: modified Newton step, Nocedal & Wright 3.4; the energy's line search judges it).  Measured (AMD EPYC, 2
-#: cores): the h 0.01 cone at edge 0.0028 (1,007,932 triangles), Newton on the scene's mesh from the shape
-#: carried from the edge-0.0084 level, whose apex holds springs compressed by up to 15 %: the exact Hessian
-#: needed a shift of 2.7e8 omega_b^2, 14 failed factorisations of about 20 s (the cell ran out of its 900 s)
+#: iteration's Hessian is modified to a positive semi-definite one: the membrane terms' element Hessians projected
+#: (the springs' compressive transverse stiffness dropped) and the bending's Gauss-Newton part only (``2 w grad
+#: theta grad theta^T``), factorised from the iteration's first shift (a modified Newton step, Nocedal & Wright
+#: 3.4; the energy's line search judges it).  Measured (AMD EPYC, 2 cores): the h 0.01 cone at edge 0.0028
+#: (1,007,932 triangles), Newton on the scene's mesh from the shape carried from the edge-0.0084 level (its apex
+#: holds springs compressed by up to 15 %): the exact Hessian needed a shift of 2.7e8 omega_b^2, 14 failed
+#: factorisations of about 20 s (the cell ran out of its 900 s); with the membrane alone projected the
+#: factorisation still failed
 CONVEXIFY_FAILS = 2
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
@@ -263,9 +265,9 @@ def _constrained(model, pattern) -> tuple:
 
 def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries, convex: bool = False) -> np.ndarray:
     """The CSR values of the full Hessian at ``x``: the terms', the contact planes' and the pressure's, with
-    identity rows and columns on constrained coordinates (``convex``: the membrane terms' element Hessians
-    projected to positive semi-definite, :data:`CONVEXIFY_FAILS`)."""
-    H = pattern.data(x, s, False, compiled, project_membrane=convex)
+    identity rows and columns on constrained coordinates (``convex``: the terms' positive semi-definite
+    modification, :data:`CONVEXIFY_FAILS`)."""
+    H = pattern.data(x, s, False, compiled, convex=convex)
     if model.has_contact:                    # the planes' penalty: 2 k d on the z diagonal
         H[pattern.diag[2::3]] += model.contact_stiffness_z(x, s)
     if model.pressure:                       # -p V: blocks between a triangle's corners

@@ -125,23 +125,26 @@ class HessianPattern:
         dd = np.arange(3)
         return (self.indptr[3 * i[:, None] + dd] + 3 * (sel - bptr[i])[:, None] + dd).reshape(-1)
 
-    def data(self, x, s, project=True, compiled=False, project_membrane=False) -> np.ndarray:
+    def data(self, x, s, project=True, compiled=False, convex=False) -> np.ndarray:
         """CSR values of the summed element Hessians at ``x`` (projected per element to positive semi-definite
-        when asked; ``project_membrane``: only the stretch terms', the bending exact).  ``compiled``: the
-        springs and hinge Hessians from the Warp kernels of :mod:`.compiled` (same formulas; the springs'
-        projection too, the hinges' exact only), the other terms from NumPy."""
+        when asked).  ``convex``: a positive semi-definite modification of the exact Hessian, the membrane
+        terms' element Hessians projected and the bending terms' Gauss-Newton part only (the modified Newton
+        steps of large meshes).  ``compiled``: the springs and hinge Hessians from the Warp kernels of
+        :mod:`.compiled` (same formulas, ``convex`` too), the other terms from NumPy."""
         from morphsim.sim.terms import compiled as cmp
         out = np.zeros(len(self.indices))
         for t in self.terms:
-            proj = project or (project_membrane and t.ROLE == "stretch")
             name = _name(t)
-            if compiled and not project and cmp.available(name) and (not proj or name == "springs"):
+            if compiled and not project and cmp.available(name):
                 if self._kernels is None:
                     self._kernels = cmp.HessianKernels(self.model, self.block, self.row_len, self.offsets)
-                self._kernels.add(name, x, s, out, project=proj)
+                self._kernels.add(name, x, s, out, project=convex)
             else:
-                vals = t.hessian(self.model, x, s, project=proj).reshape(-1)
-                out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
+                if convex and t.ROLE == "bend":
+                    vals = t.hessian(self.model, x, s, gauss_newton=True)
+                else:
+                    vals = t.hessian(self.model, x, s, project=project or convex)
+                out += np.bincount(self.slots(t), weights=vals.reshape(-1), minlength=len(self.indices))
         return out
 
     def release_kernels(self) -> None:

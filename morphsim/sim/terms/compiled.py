@@ -167,10 +167,12 @@ def _build():
     def hinge_scatter(jac: wp.array3d(dtype=mat33), grad: wp.array2d(dtype=vec3), theta: wp.array(dtype=f64),
                       w: wp.array(dtype=f64), rest: wp.array(dtype=f64), hinges: wp.array(dtype=wp.vec4i),
                       block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32), offset: int,
-                      h0: int, data: wp.array(dtype=f64)):
+                      h0: int, gauss_newton: int, data: wp.array(dtype=f64)):
         j, i, c = wp.tid()
         h = h0 + j
         th = theta[j] - rest[h]                    # theta minus the rest angle
+        if gauss_newton != 0:                      # the first part only (hinge.hessian's gauss_newton)
+            th = f64(0.0)
         B = f64(2.0) * w[h] * (wp.outer(grad[j, i], grad[j, c])
                                + (f64(0.5) * th) * (jac[j, i, c] + wp.transpose(jac[j, c, i])))
         # element blocks (h, corner i, corner c): 4 x 4
@@ -206,6 +208,9 @@ class HessianKernels:
         self.theta = wp.zeros(chunk, dtype=wp.float64, device=self.dev)
 
     def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray, project: bool = False) -> None:
+        """Add term ``name``'s element Hessians at ``x`` into ``data``; ``project``: the springs' projected to
+        positive semi-definite (their compressive transverse stiffness dropped), the hinges' Gauss-Newton part
+        (the modified Hessian of :meth:`~morphsim.sim.terms.assembly.HessianPattern.data`'s ``convex``)."""
         wp, K, m = self.wp, self.K, self.model
         xa = wp.array(np.ascontiguousarray(x, dtype=np.float64), dtype=K["vec3"], device=self.dev)
         out = wp.array(data, dtype=wp.float64, device=self.dev, copy=False)     # aliases data on the CPU
@@ -214,9 +219,7 @@ class HessianKernels:
             c = wp.array(np.ascontiguousarray(m.spring_c, dtype=np.float64), dtype=wp.float64, device=self.dev)
             wp.launch(K["springs"], dim=(len(m.T), 3), inputs=[xa, self.T, L, c, self.block, self.row_len, self.offsets[name], int(project), out],
                       device=self.dev)
-        elif name == "hinge":
-            if project:
-                raise ValueError("the compiled hinge Hessian is the exact one (project it in NumPy)")
+        elif name == "hinge":                    # ``project``: the Gauss-Newton part (hinge.hessian's gauss_newton)
             nh = len(m.hinges)
             w = wp.array(np.ascontiguousarray(m.hinge_weights(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             rest = wp.array(np.ascontiguousarray(m.hinge_rest_angles(s), dtype=np.float64), dtype=wp.float64,
@@ -227,7 +230,7 @@ class HessianKernels:
                           device=self.dev)
                 wp.launch(K["scatter"], dim=(k, 4, 4),
                           inputs=[self.jac, self.grad, self.theta, w, rest, self.hinges, self.block, self.row_len,
-                                  self.offsets[name], h0, out],
+                                  self.offsets[name], h0, int(project), out],
                           device=self.dev)
         else:
             raise ValueError(f"no compiled Hessian for term {name!r}")

@@ -135,12 +135,15 @@ def gradient(model, x, s):
     return (2.0 * model.hinge_weights(s) * (theta - model.hinge_rest_angles(s)))[:, None, None] * g
 
 
-def hessian(model, x, s, project=False):
+def hessian(model, x, s, project=False, gauss_newton=False):
+    """(k, 12, 12) element Hessians ``2 w (grad theta grad theta^T + (theta - thetabar) Hess theta)``; ``project``:
+    each projected to positive semi-definite (its eigenvalues clamped); ``gauss_newton``: the first part only
+    (positive semi-definite, rank one: the modified Newton steps of large meshes)."""
     theta, g, Hth = angle_hessian(x, model.hinges)
     w = model.hinge_weights(s)
     gv = g.reshape(len(theta), 12)
-    dth = theta - model.hinge_rest_angles(s)
-    H = (2.0 * w)[:, None, None] * (gv[:, :, None] * gv[:, None, :] + dth[:, None, None] * Hth)
+    dth = 0.0 if gauss_newton else (theta - model.hinge_rest_angles(s))[:, None, None]
+    H = (2.0 * w)[:, None, None] * (gv[:, :, None] * gv[:, None, :] + dth * Hth)
     return project_psd(H) if project else H
 
 
