@@ -184,13 +184,11 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
 
     E = timed("energy", ev.energy, x, s)
     g = timed("energy", ev.gradient, x, s)
-    history: List[dict] = []
-    reason, message = "max_iter", ""
+    history, reason, message = [], "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
               "reused": 0, "capped": 0, "convexified": 0}
     cap_len = None if step_cap is None else step_cap * local_edge(model)
-    H: list = []                 # the iteration's Hessian values, where not taken over by a factorisation
-    it = 0
+    H, it, sticky = [], 0, False     # H: the iteration's Hessian values (see _step)
 
     r = force_residual(g, sc["force"])
     try:
@@ -199,9 +197,10 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                 reason = "converged"
                 break
             it += 1
-            cg0, fac0 = counts["cg_iterations"], counts["factorisations"]
+            cg0, fac0, cv0 = counts["cg_iterations"], counts["factorisations"], counts["convexified"]
             status, d, lam, curv = _step(F, H, pattern, lambda c: _hessian(model, pattern, x, s, compiled, fixed,
-                                         fixed_entries, c), mdof, lam, w2, g, reuse and forcing(r), counts, timed, ev)
+                                         fixed_entries, c), mdof, lam, w2, g, reuse and forcing(r), counts, timed, ev,
+                                         sticky)
             if status != "ok":
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
@@ -226,7 +225,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             x, E = xt, Et
             g = timed("energy", ev.gradient, x, s) if gt is None else gt
             r = force_residual(g, sc["force"])
-            H = []
+            H, sticky = [], capped and counts["convexified"] > cv0
             counts["capped"] += capped
             if alpha < 1.0 or capped:
                 counts["backtracked"] += alpha < 1.0
@@ -279,13 +278,20 @@ def _hessian(model, pattern, x, s, compiled, fixed, fixed_entries, convex: bool 
 
 
 def _step(F: Factor, H: list, pattern, hessian, mdof, lam: float, w2: float, g, rtol, counts: dict, timed,
-          ev) -> tuple:
+          ev, sticky: bool = False) -> tuple:
     """:func:`_direction` on the iteration's Hessian (``H``: the list holding its values, filled here by
-    ``hessian(convex)`` where empty).  On large meshes (``rtol`` given), after ``CONVEXIFY_FAILS`` failed
-    factorisations, once more from the shift ``lam`` on the Hessian whose membrane part is projected."""
+    ``hessian(convex)`` where empty; a factorisation may take them over).  On large meshes (``rtol`` given),
+    after ``CONVEXIFY_FAILS`` failed factorisations, once more from the shift ``lam`` on the modified
+    (convex) Hessian; ``sticky`` (the last iteration's step was modified and capped: the shape is still far
+    from its minimum): on the modified Hessian at once."""
+    release = getattr(ev, "release", None)
+    if sticky and rtol:
+        if not H:
+            H.append(timed("hessian", hessian, True))
+        counts["convexified"] += 1
+        return _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release)
     if not H:
         H.append(timed("hessian", hessian, False))
-    release = getattr(ev, "release", None)
     out = _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release,
                      max_fails=CONVEXIFY_FAILS if rtol else None)
     if out[0] != "stalled":
