@@ -40,6 +40,9 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   search, and a capped step that is taken updates the shift as a backtracked one (the quadratic model is
   trusted only that far: the shift must not fall).  A trust region in the vertices' displacement, with the
   shift as its multiplier.
+* **Large meshes** (``REUSE_DOFS``): CG on the last factorisation to the inexact-Newton target
+  (:func:`forcing`), and after ``CONVEXIFY_FAILS`` failed factorisations at one point a modified Newton step
+  on a positive semi-definite Hessian (membrane projected, bending Gauss-Newton).
 * **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
   stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
 """
