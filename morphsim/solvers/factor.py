@@ -32,19 +32,17 @@ class Factor:
 
         self._matrix = matrix
         n3 = pattern.n3
-        rows = np.repeat(np.arange(n3, dtype=pattern.indices.dtype), np.diff(pattern.indptr))
+        rows = pattern.entry_rows()
         # the lower triangle in CHOLMOD's storage order (compressed columns, rows ascending): a symmetric CSR row r
         # is column r, and its entries of column index c >= r, in order, are that column's rows (checked against
         # cvxopt's own ordering in tests/test_finish.py)
-        low = np.nonzero(pattern.indices >= rows)[0]
+        self._lower = pattern.indices >= rows               # which CSR values are the lower triangle's (a byte each)
+        low = np.flatnonzero(self._lower)
         self._nlow = len(low)
         self._A = spmatrix(matrix(1.0, (len(low), 1)), matrix(pattern.indices[low].astype(np.intp)),
                            matrix(rows[low].astype(np.intp)), (n3, n3))
         self._diag = np.searchsorted(low, pattern.diag)     # the diagonal entries' places among the values
-        del low
-        self._lower = pattern.indices >= rows               # which CSR values are the lower triangle's (a byte each)
-        del rows
-        self.pattern = pattern
+        del low, rows
         self._F = None
         self._perm = vertex_nested_dissection(pattern) if n3 >= ND_DOFS else None
         self.ready = False                          # holds a numeric factorisation of a positive definite matrix
@@ -116,7 +114,7 @@ def vertex_nested_dissection(pattern) -> np.ndarray:
     import pymetis
 
     n = pattern.n3 // 3
-    rows = np.repeat(np.arange(pattern.n3, dtype=np.int32), np.diff(pattern.indptr))
+    rows = pattern.entry_rows()
     sel = (rows % 3 == 0) & (pattern.indices % 3 == 0)      # one entry per block (i, j): row 3 i, column 3 j
     i, j = rows[sel] // 3, pattern.indices[sel] // 3       # sorted by i (CSR rows)
     del rows, sel

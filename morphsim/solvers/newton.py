@@ -261,7 +261,7 @@ def _constrained(model, pattern) -> tuple:
     if model.free is None:
         return None, None, mdof
     fixed = np.asarray(model.free).reshape(-1) == 0.0
-    rows = np.repeat(np.arange(pattern.n3), np.diff(pattern.indptr))
+    rows = pattern.entry_rows()
     return fixed, fixed[rows] | fixed[pattern.indices], np.where(fixed, 0.0, mdof)
 
 

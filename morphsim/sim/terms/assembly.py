@@ -147,6 +147,10 @@ class HessianPattern:
                 out += np.bincount(self.slots(t), weights=vals.reshape(-1), minlength=len(self.indices))
         return out
 
+    def entry_rows(self) -> np.ndarray:
+        """The CSR row (dof) of each stored entry (int32, like ``indices``)."""
+        return np.repeat(np.arange(self.n3, dtype=np.int32), np.diff(self.indptr))
+
     def release_kernels(self) -> None:
         """Drop the compiled-Hessian arrays (made again at the next compiled :meth:`data`)."""
         self._kernels = None
