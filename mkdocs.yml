@@ -103,6 +103,7 @@ nav:
       - Shipped scenes before and after the multilevel start: multilevel_fingerprint.md
       - Extreme contraction (edge 0.04): extreme.md
       - Extreme contraction, stretch auto: extreme_auto.md
+      - "Extreme contraction: strain against r / h": extreme_profile.md
       - Extreme contraction (edge 0.02): extreme_fine.md
       - Extreme contraction, springs and neo-Hookean: extreme_stretch_auto.md
       - Time against triangles: scaling.md

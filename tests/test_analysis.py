@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from morphsim.sim.measures import blunted_mask, closest_on_polyline, crease_curvature_profile, interior_vertices, length_angle_deficits, principal_strains, profile_along_curve, strain, strain_summary, triangle_metric, vertex_angle_deficits
+from morphsim.sim.measures import bar_zone_factor, blunted_mask, closest_on_polyline, feature_distance, crease_curvature_profile, interior_vertices, length_angle_deficits, principal_strains, profile_along_curve, strain, strain_summary, triangle_metric, vertex_angle_deficits
 from morphsim.geometry.align import rigid_align
 from morphsim.geometry.domain import Disc, Rectangle
 from morphsim.geometry.mesh import conforming_mesh
@@ -95,6 +95,33 @@ def test_blunted_mask():
     assert np.array_equal(m3, exact > 0.1)
     with pytest.raises(ValueError, match=r"thickness = 0: must be a finite number > 0"):
         blunted_mask(C, centres, [line], 0)
+
+
+def test_bar_zone_factor_against_the_annulus_formula():
+    """A strain ``c (h / r)^2`` about one centre on a uniformly sampled disc of radius R (the far field of a blunted
+    tip).  Outside ``k h`` the largest 5 % of the strain lie in the annulus from ``k h`` to ``r95`` holding 5 % of
+    the outside area, ``r95^2 = 0.95 k^2 h^2 + 0.05 R^2``, and the p95 is ``c h^2 / r95^2``: the bar ``b`` is met
+    from ``k* = sqrt((c h^2 / b - 0.05 R^2) / (0.95 h^2))`` on.  The factor returned is the first of the
+    search's steps (10 x 1.25^j) at or beyond ``k*``."""
+    rng = np.random.default_rng(3)
+    R, h, bar, kstar = 1.0, 0.01, 3e-3, 17.0
+    c = bar * (0.95 * kstar ** 2 * h ** 2 + 0.05 * R ** 2) / h ** 2
+    n = 400_000
+    r, t = R * np.sqrt(rng.random(n)), 2 * np.pi * rng.random(n)
+    C = np.c_[r * np.cos(t), r * np.sin(t)]
+    d = feature_distance(C, [np.zeros(2)], [], 100 * h)
+    assert np.allclose(d[np.isfinite(d)], r[np.isfinite(d)]) and np.all(np.isinf(d[r > 100 * h]))
+    eps = c * (h / r) ** 2
+    grid = 10.0 * 1.25 ** np.arange(12)
+    assert bar_zone_factor(eps, d, h, bar) == pytest.approx(grid[grid >= kstar][0])     # 19.53
+    # the sampled p95 at the step below k* (15.6) is above the bar by (r95(k*) / r95(15.6))^2 - 1 = 5.8 %, far beyond
+    # the sampling error of a 95th percentile of 4e5 points (~0.1 %)
+    assert bar_zone_factor(eps, d, h, bar, start=20.0) == 20.0
+    assert bar_zone_factor(eps * 0.1, d, h, bar) == 10.0          # within the bar at the assumed zones already
+    # a strain that needs more than is left outside: None
+    assert bar_zone_factor(np.full(n, 1e-2), d, h, bar) is None
+    with pytest.raises(ValueError, match="distance: expected one value per strain value"):
+        bar_zone_factor(eps, d[:-1], h, bar)
 
 
 def test_strain_summary():

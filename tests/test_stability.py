@@ -164,6 +164,11 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     assert summ["strain_ok"] is False and "0.003" in summ["message"] and "mesh.edge" in summ["message"]
     # the edge the message suggests: 0.9 x 0.04 x (0.003 / 0.0059)^(1/1.4) = 0.022
     assert "about 0.022 should meet the bar" in summ["message"]
+    # with the blunted zones the strain needs (Assembly.bar_zone) the message names them
+    summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 5.9e-3, "count": 10}},
+            "strain_bar_zone": {"thicknesses": 19.53125, "assumed": 10.0}}
+    judge_strain(summ, scene)
+    assert "Outside 19.5 thicknesses of the pattern centres and interfaces (the blunted zones assumed: 10)" in summ["message"]
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}
     judge_strain(summ, scene)
     assert summ["strain_ok"] is True and summ["message"] == ""

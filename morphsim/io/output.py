@@ -146,6 +146,9 @@ def run_summary(scene, asm, backend, result, ev: dict, stretch_energy: float, be
         "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
         "timings": asm.timings, "warnings": list(asm.warnings),
     }
+    p95 = ev["summary"]["outside"].get("p95", float("nan"))
+    if np.isfinite(p95) and p95 > STRAIN_BAR and ev.get("strain") is not None:
+        summary["strain_bar_zone"] = asm.bar_zone(ev["strain"], STRAIN_BAR)
     judge_strain(summary, scene)
     return summary
 
@@ -172,4 +175,13 @@ def judge_strain(summary: dict, scene) -> None:
                 f"the sheet did not take its programmed metric (crumpled or frustrated); refine mesh.edge (now "
                 f"{scene.edge:g}; thickness {h:g}; about {guess:.2g} should meet the bar where the strain is the "
                 f"mesh's), {membrane}or lengthen solver.ramp_steps")
+        zone = summary.get("strain_bar_zone") or {}
+        k = zone.get("thicknesses")
+        if k is not None:
+            # measured (docs/extreme_profile.md): under strong contraction the strain is a function of the distance
+            # in thicknesses from a centre, mesh-converged; its zone then grows with the thickness, not the edge
+            note += (f".  Outside {k:.3g} thicknesses of the pattern centres and interfaces (the blunted zones "
+                     f"assumed: {zone['assumed']:g}) it is within the bar: where refining does not lower it, the "
+                     f"sheet's own blunted zones reach that far (thick for this contraction), and a thinner sheet "
+                     f"takes the metric closer to the centres")
         summary["message"] = f"{summary['message']} {note}".strip()

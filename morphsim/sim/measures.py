@@ -26,7 +26,8 @@ from morphsim.base.checks import check_positive
 from morphsim.base.checks import check_array as _array
 from morphsim.geometry.polyline import as_polyline as as_polyline, closest_on_polyline
 
-__all__ = ["triangle_metric", "principal_strains", "strain", "blunted_mask", "strain_summary",
+__all__ = ["triangle_metric", "principal_strains", "strain", "blunted_mask", "feature_distance", "bar_zone_factor",
+           "BLUNTED_FACTOR", "BAR_ZONE_MAX", "strain_summary",
            "interior_vertices", "vertex_angle_deficits", "triangle_curvatures", "triangle_stress", "length_angle_deficits",
            "profile_along_curve",
            "crease_curvature_profile"]
@@ -110,20 +111,20 @@ def strain(g, abar) -> np.ndarray:
 # ----------------------------------------------------------------------------------------------
 # blunted zones and strain statistics
 # ----------------------------------------------------------------------------------------------
-def blunted_mask(centroids, centers, curves, thickness, factor=10.0, domain=None, closed=None) -> np.ndarray:
-    """True where a triangle is *outside* the expected blunted zones, ``(m,)`` bool.
+#: the blunted zones of the strain bar: this many thicknesses around the pattern centres and interfaces
+BLUNTED_FACTOR = 10.0
+#: :func:`bar_zone_factor` looks this far out (thicknesses) before it says "none"
+BAR_ZONE_MAX = 100.0
 
-    A triangle is outside when its reference ``centroids`` (m, 2) point is farther than
-    ``factor * thickness`` (a length) from every pattern centre in ``centers`` (a sequence of (2,)
-    points; with ``domain`` given only centres inside it, ``domain.level > 0``, count) and from every
-    interface polyline in ``curves`` (a sequence of (N, 2) arrays; exact point-to-segment distances;
-    ``closed`` an optional sequence of bools, one per curve).
-    """
+
+def feature_distance(centroids, centers, curves, radius, domain=None, closed=None) -> np.ndarray:
+    """``(m,)`` the distance (a length) of each reference ``centroids`` (m, 2) point to the nearest pattern centre
+    of ``centers`` (a sequence of (2,) points; with ``domain`` given only centres inside it, ``domain.level > 0``,
+    count) or interface polyline of ``curves`` (a sequence of (N, 2) arrays; exact point-to-segment distances;
+    ``closed`` an optional sequence of bools, one per curve); ``inf`` where farther than ``radius``."""
     Cm = _array(centroids, "centroids", (2,))
-    h = check_positive("thickness", thickness)
-    f = check_positive("factor", factor)
-    R = f * h
-    ok = np.ones(len(Cm), dtype=bool)
+    R = check_positive("radius", radius)
+    out = np.full(len(Cm), np.inf)
     cen = [np.asarray(c, dtype=np.float64).reshape(-1) for c in (centers if centers is not None else [])]
     for i, c in enumerate(cen):
         if c.shape != (2,) or not np.all(np.isfinite(c)):
@@ -132,7 +133,7 @@ def blunted_mask(centroids, centers, curves, thickness, factor=10.0, domain=None
         inside = np.asarray(domain.level(np.array(cen))) > 0
         cen = [c for c, k in zip(cen, inside) if k]
     for c in cen:
-        ok &= np.hypot(Cm[:, 0] - c[0], Cm[:, 1] - c[1]) > R
+        out = np.minimum(out, np.hypot(Cm[:, 0] - c[0], Cm[:, 1] - c[1]))
     curves = list(curves) if curves is not None else []
     if closed is None:
         closed = [False] * len(curves)
@@ -140,8 +141,43 @@ def blunted_mask(centroids, centers, curves, thickness, factor=10.0, domain=None
         raise ValueError(f"closed: expected one flag per curve ({len(curves)}), got {len(closed)}")
     for i, (c, cl) in enumerate(zip(curves, closed)):
         d, _, _ = closest_on_polyline(Cm, _array(c, f"curves[{i}]", (2,)), radius=R, closed=bool(cl))
-        ok &= ~(d <= R)
-    return ok
+        out = np.minimum(out, d)
+    out[out > R] = np.inf
+    return out
+
+
+def blunted_mask(centroids, centers, curves, thickness, factor=BLUNTED_FACTOR, domain=None, closed=None) -> np.ndarray:
+    """True where a triangle is *outside* the expected blunted zones, ``(m,)`` bool: its reference ``centroids``
+    (m, 2) point is farther than ``factor * thickness`` (a length) from every pattern centre and interface
+    (:func:`feature_distance`, whose arguments these are)."""
+    h = check_positive("thickness", thickness)
+    R = check_positive("factor", factor) * h
+    return feature_distance(centroids, centers, curves, R, domain=domain, closed=closed) > R
+
+
+def bar_zone_factor(strain, distance, thickness, bar: float, start: float = BLUNTED_FACTOR, ratio: float = 1.25,
+                    keep: float = 0.25):
+    """The blunted zones a strain bar needs: the smallest factor ``k`` (thicknesses; ``start``, ``start * ratio``,
+    ... up to :data:`BAR_ZONE_MAX`) at which the 95th percentile of ``strain`` (m,) over the triangles farther
+    than ``k * thickness`` from the centres and interfaces (``distance`` (m,), :func:`feature_distance`) is at
+    most ``bar``; None where no such ``k`` leaves at least ``keep`` of the triangles outside.  Unweighted, as
+    :func:`strain_summary` without weights."""
+    s = np.asarray(strain, dtype=np.float64).reshape(-1)
+    d = np.asarray(distance, dtype=np.float64).reshape(-1)
+    if d.shape != s.shape:
+        raise ValueError(f"distance: expected one value per strain value ({s.shape[0]}), got {d.shape[0]}")
+    h = check_positive("thickness", thickness)
+    k = check_positive("start", start)
+    if not ratio > 1.0:
+        raise ValueError(f"ratio = {ratio!r}: must be > 1")
+    while k <= BAR_ZONE_MAX * (1.0 + 1e-12):
+        sel = d > k * h
+        if sel.sum() < keep * len(s) or not sel.any():
+            return None
+        if float(np.percentile(s[sel], 95)) <= bar:
+            return float(k)
+        k *= ratio
+    return None
 
 
 def _weighted_quantile(x, w, q):
