@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from morphsim.base.errors import SceneError
-from morphsim.pipeline.assemble import (SPRINGS_MIN_RATIO, assemble, assembly_warnings, choose_stretch, programmed_ratio,
+from morphsim.pipeline.assemble import (NEO_HOOKEAN_EDGE_OVER_H, SPRINGS_MIN_RATIO, assemble, median_edge, assembly_warnings, choose_stretch, programmed_ratio,
                                         straight_into_centres)
 from morphsim.scene.parse import load_scene, parse_scene
 from morphsim.solvers.relax import auto_ramp_steps, max_steps_message, stalled
@@ -58,10 +58,12 @@ def test_concentric_spirals_mesh_has_no_tiny_edges_and_the_centre_is_a_vertex():
     assert np.allclose(m.V[m.point_vertex[0]], asm.centers[0])
 
 
-def _coarse_cone(lambda_par, stretch):
+def _coarse_cone(lambda_par, stretch, thickness=None):
     raw = yaml.safe_load(open(os.path.join("scenes", "cone.yaml")))
     raw["mesh"]["edge"] = 0.1
     raw["material"]["lambda_par"] = lambda_par
+    if thickness is not None:
+        raw["material"]["thickness"] = thickness
     raw["model"] = {"stretch": stretch}
     return parse_scene(raw)
 
@@ -90,6 +92,14 @@ def test_stretch_auto_takes_neo_hookean_under_strong_contraction_and_says_so():
     assert assemble(_coarse_cone(0.4, "springs")).stretch_note is None
     assert choose_stretch("auto", SPRINGS_MIN_RATIO)[0] == "springs"
     assert choose_stretch("auto", np.nextafter(SPRINGS_MIN_RATIO, 0))[0] == "neo_hookean"
+    # a mesh that resolves the blunted tips (edge below a third of the thickness): neo-Hookean, the scene's choice kept
+    assert choose_stretch("auto", 0.85, NEO_HOOKEAN_EDGE_OVER_H)[0] == "springs"
+    st, note = choose_stretch("auto", 0.85, np.nextafter(NEO_HOOKEAN_EDGE_OVER_H, 0))
+    assert st == "neo_hookean" and "0.33 of the thickness" in note
+    assert choose_stretch("springs", 0.85, 0.1) == ("springs", None)
+    thick = assemble(_coarse_cone(0.9, "auto", thickness=0.35))          # edge 0.1: about 0.29 h
+    assert thick.model.stretch == "neo_hookean" and "of the thickness" in thick.stretch_note
+    assert median_edge(thick.mesh) / thick.model.thickness < NEO_HOOKEAN_EDGE_OVER_H
     with pytest.raises(SceneError, match="model.stretch = 'neo-hookean'.*auto"):
         parse_scene(dict(raw, model={"stretch": "neo-hookean"}))
 

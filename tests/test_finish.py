@@ -232,6 +232,32 @@ def test_cg_on_a_reused_factor_solves_the_shifted_system():
     r = Hm @ d + lam_f * mdof * d - b
     assert np.linalg.norm(r) <= nt.REUSE_RTOL * np.linalg.norm(b)
     assert nt._reused_solve(F, P.matrix(-H), lam_f, mdof, b, counts) is None     # negative definite
+    # the direction of negative curvature it met (Steihaug's): p . A p <= 0 for A = -H + lam M, and p . r >= 0
+    # for CG's residual (r = b at the first iteration, where CG's iterate x is 0 and p = F^-1 b: b . F^-1 b > 0)
+    neg = []
+    A = P.matrix(-H)
+    assert nt._reused_solve(F, A, lam_f, mdof, b, counts, negative=neg) is None and len(neg) == 1
+    xk, p = neg[0]
+    assert not np.any(xk) and float(p @ (A @ p) + lam_f * p @ (mdof * p)) <= 0.0 and float(p @ b) > 0.0
+    # Steihaug's step x + tau p to the trust region's edge: the largest vertex move is the cap, and the curvature
+    # handed to the line search is d . H d (here with H -> -H, any symmetric matrix, and a non-zero iterate x)
+    cap = nt.STEP_CAP * nt.local_edge(model)
+    rng = np.random.default_rng(5)
+    x0 = 1e-3 * cap.min() * rng.standard_normal(P.n3)
+    Hx, Hp = A @ x0, A @ p
+    c = {"negative_curvature": 0}
+    packed = (x0, p, float(x0 @ Hx), float(x0 @ Hp), float(p @ Hp))
+    d, capped, curv = nt._scaled(packed, "negative", cap, model, c, None)
+    move = np.sqrt(np.sum(d.reshape(-1, 3) ** 2, axis=1))
+    assert capped and c["negative_curvature"] == 1 and np.max(move / cap) == pytest.approx(1.0, rel=1e-12)
+    tau = (d - x0) @ p / (p @ p)
+    np.testing.assert_allclose(d, x0 + tau * p, rtol=0, atol=1e-14 * np.abs(d).max())
+    assert tau > 0 and curv(d) == pytest.approx(float(d @ (A @ d)), rel=1e-10)
+    d2, _, _ = nt._scaled(packed, "negative", None, model, c, None)   # no cap given: STEP_CAP local edges
+    np.testing.assert_allclose(d2, d, rtol=1e-12)
+    # an iterate already beyond the cap is scaled to it (tau 0)
+    d3, _, _ = nt._scaled((1e3 * x0,) + packed[1:], "negative", cap, model, c, None)
+    np.testing.assert_allclose(d3 / np.linalg.norm(d3), x0 / np.linalg.norm(x0), rtol=1e-12)
 
 
 def test_cg_forcing_and_the_rate_that_gives_up_early():
@@ -313,7 +339,8 @@ def test_the_convex_hessian_is_psd_projected_membrane_plus_gauss_newton_bending_
     to positive semi-definite plus the bending's Gauss-Newton part 2 w grad theta grad theta^T (entry by
     entry against those NumPy definitions), positive semi-definite as a whole.  From a sheet compressed by
     20 % in its plane (springs in compression: the exact Hessian indefinite), Newton on the large-mesh path
-    (REUSE_DOFS lowered to this mesh) modifies its Hessian and converges to residual 1e-8."""
+    (REUSE_DOFS lowered to this mesh) modifies its Hessian, steps along negative curvature and converges to
+    residual 1e-8."""
     import morphsim.solvers.newton as nt
     from morphsim.sim.scales import bending_omega
     from morphsim.sim.terms import REGISTRY
@@ -340,3 +367,7 @@ def test_the_convex_hessian_is_psd_projected_membrane_plus_gauss_newton_bending_
     monkeypatch.setattr(nt, "REUSE_DOFS", 0)
     nr = newton(model, x, 1.0, lam0=nt.LAM_MIN * bending_omega(model) ** 2)
     assert nr.convexified >= 1 and nr.converged, (nr.convexified, nr.message)
+    # CG on the exact Hessian, preconditioned by the modified one's factor, meets its negative curvature and
+    # steps along it (measured: 13 of 28 steps, 32 factorisations; before, 86 iterations and 176 factorisations, 110
+    # of them failed)
+    assert nr.negative_curvature >= 1

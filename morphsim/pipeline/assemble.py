@@ -5,6 +5,8 @@ tracing (SciPy's ODE integrator) is only imported when the scene has interfaces.
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional
 
@@ -16,7 +18,8 @@ from morphsim.scene.build import make_domain, make_material, make_pattern
 from morphsim.theory.bilayer import bilayer_forms
 
 __all__ = ["Assembly", "assemble", "trace_scene_interfaces", "straight_into_centres", "centres_inside",
-           "initial_shape", "choose_stretch", "programmed_ratio", "programmed_curvature", "SPRINGS_MIN_RATIO"]
+           "initial_shape", "choose_stretch", "median_edge", "programmed_ratio", "programmed_curvature", "SPRINGS_MIN_RATIO",
+           "NEO_HOOKEAN_EDGE_OVER_H"]
 
 
 @dataclass
@@ -54,6 +57,17 @@ class Assembly:
             self._outside = blunted_mask(cents, self.centers, [itf.points for itf in self.interfaces],
                                          self.model.thickness)
         return self._outside
+
+    def bar_zone(self, strain: np.ndarray, bar: float) -> dict:
+        """The blunted zones that ``strain`` (m,) needs to meet ``bar`` (its p95 outside them): ``{"thicknesses":
+        k, "assumed": BLUNTED_FACTOR}``, ``k`` the zones' radius in thicknesses around the pattern centres and
+        interfaces (:func:`morphsim.sim.measures.bar_zone_factor`; None: not within ``BAR_ZONE_MAX``)."""
+        from morphsim.sim.measures import BAR_ZONE_MAX, BLUNTED_FACTOR, bar_zone_factor, feature_distance
+
+        cents = self.model.X[self.model.T].mean(axis=1)
+        h = self.model.thickness
+        d = feature_distance(cents, self.centers, [itf.points for itf in self.interfaces], BAR_ZONE_MAX * h)
+        return {"thicknesses": bar_zone_factor(strain, d, h, bar), "assumed": BLUNTED_FACTOR}
 
     def evaluate(self, x: np.ndarray, s: float = 1.0) -> dict:
         """The state ``x`` (n, 3) at actuation ``s``: ``strain`` per triangle (RMS principal strain against
@@ -255,7 +269,8 @@ def assemble(scene: Scene) -> Assembly:
     programmed = programmed_lengths(mesh, region_metric,
                                     mode=_metric_mode(scene),
                                     n_gauss=scene.model["gauss_points"])
-    stretch, stretch_note = choose_stretch(scene.model["stretch"], programmed_ratio(mesh, programmed.rest1))
+    stretch, stretch_note = choose_stretch(scene.model["stretch"], programmed_ratio(mesh, programmed.rest1),
+                                           median_edge(mesh) / scene.material.thickness)
     if stretch != scene.model["stretch"]:      # the scene as run: a coarse level and the outputs see the choice
         scene = replace(scene, model=dict(scene.model, stretch=stretch))
     model = build_model(mesh.V, mesh.T, programmed.rest1, scene.material.thickness, mu=scene.material.mu,
@@ -501,10 +516,28 @@ def programmed_ratio(mesh, rest1: np.ndarray) -> float:
     return float(np.min(np.asarray(rest1) / rest0))
 
 
-def choose_stretch(asked: str, ratio: float) -> tuple:
+#: ``model.stretch: auto`` also takes neo-Hookean where the mesh's median edge is below this fraction of the
+#: sheet's thickness: the mesh then resolves the blunted tips, whose in-plane compression (up to the cone's
+#: angle deficit) lands on single springs.  Measured (AMD EPYC, 2 cores; docs/thin_sheets.md): the cone at
+#: lambda_par 0.85, h 0.01 converges with springs at edges 0.005 and 0.0035 (0.5 h, 0.35 h: 6 fine Newton
+#: iterations at 0.0035, 121.5 s); at 0.0028 (0.28 h, 1,007,932 triangles) the apex vertex's springs reach 0.68
+#: of their length, the exact Hessian holds one negative eigenvalue (-5.9e6 omega_b^2) there, and Newton did
+#: not converge in 1500 s; neo-Hookean converges there in 9 fine iterations (480 s)
+NEO_HOOKEAN_EDGE_OVER_H = 1.0 / 3.0
+
+
+def median_edge(mesh) -> float:
+    """The median reference length of the mesh's triangle edges (each interior edge counted twice)."""
+    V = np.asarray(mesh.V, dtype=float)[:, :2]
+    T = np.asarray(mesh.T)
+    return float(np.median(np.linalg.norm(V[np.roll(T, -1, axis=1)] - V[T], axis=-1)))
+
+
+def choose_stretch(asked: str, ratio: float, edge_over_h: float = math.inf) -> tuple:
     """``(stretch term name, note or None)``: ``model.stretch`` as asked, or for ``auto`` the spring membrane
-    where the programmed edges keep ``SPRINGS_MIN_RATIO`` or more of their reference length (the default
-    scenes, unchanged) and neo-Hookean below it; the note says what ``auto`` chose and why."""
+    where the programmed edges keep ``SPRINGS_MIN_RATIO`` or more of their reference length and the mesh's
+    median edge is ``NEO_HOOKEAN_EDGE_OVER_H`` of the thickness or more (``edge_over_h``; the default scenes,
+    unchanged), neo-Hookean otherwise; the note says what ``auto`` chose and why."""
     from morphsim.scene.parse import STRETCH_AUTO
 
     if asked != STRETCH_AUTO:
@@ -512,8 +545,13 @@ def choose_stretch(asked: str, ratio: float) -> tuple:
     if ratio < SPRINGS_MIN_RATIO:
         return "neo_hookean", (f"model.stretch: auto chose neo_hookean: programmed edges shrink to {ratio:.2f} of "
                                f"their reference length (< {SPRINGS_MIN_RATIO}), where springs crumple")
+    if edge_over_h < NEO_HOOKEAN_EDGE_OVER_H:
+        return "neo_hookean", (f"model.stretch: auto chose neo_hookean: the mesh edge is {edge_over_h:.2f} of the "
+                               f"thickness (< 1/3), fine enough to resolve the blunted tips, whose compression "
+                               f"springs do not carry")
     return "springs", (f"model.stretch: auto chose springs: programmed edges keep {ratio:.2f} or more of their "
-                       f"reference length (>= {SPRINGS_MIN_RATIO})")
+                       f"reference length (>= {SPRINGS_MIN_RATIO}) and the mesh edge is {edge_over_h:.2g} of the "
+                       f"thickness (>= 1/3)")
 
 
 def assembly_warnings(scene: Scene, model) -> List[str]:

@@ -41,8 +41,11 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   trusted only that far: the shift must not fall).  A trust region in the vertices' displacement, with the
   shift as its multiplier.
 * **Large meshes** (``REUSE_DOFS``): CG on the last factorisation to the inexact-Newton target
-  (:func:`forcing`), and after ``CONVEXIFY_FAILS`` failed factorisations at one point a modified Newton step
-  on a positive semi-definite Hessian (membrane projected, bending Gauss-Newton).
+  (:func:`forcing`); where CG meets negative curvature of the shifted Hessian, a step along that direction to
+  the trust region's edge (Steihaug's truncated CG; the step cap); after ``CONVEXIFY_FAILS`` failed
+  factorisations at one point the factor of a positive semi-definite modification (membrane projected,
+  bending Gauss-Newton) preconditions CG on the exact Hessian (its step, or its negative curvature), the
+  modified Newton step only where that CG stalls.
 * **Stop.**  ``residual = max_i |g_i| / (mu h edge)`` (the dynamic phase's residual) below ``tol``; or a
   stated reason: ``max_iter``, ``no_descent`` (no accepted step below ``LAM_MAX``), ``interrupted``.
 """
@@ -125,7 +128,10 @@ REUSE_RATE_WINDOW = 4
 #: (1,007,932 triangles), Newton on the scene's mesh from the shape carried from the edge-0.0084 level (its apex
 #: holds springs compressed by up to 15 %): the exact Hessian needed a shift of 2.7e8 omega_b^2, 14 failed
 #: factorisations of about 20 s (the cell ran out of its 900 s); with the membrane alone projected the
-#: factorisation still failed
+#: factorisation still failed.  The modified step alone then crept (residual 0.1 to 0.3 after 8 iterations,
+#: 300 s): the exact Hessian holds one negative eigenvalue, -5.9e6 omega_b^2, at the apex vertex and its first
+#: ring (the apex's springs compressed to 0.68 of their length; every principal block of the vertices beyond
+#: r 0.02 positive definite at a shift of 256), which the modified Hessian drops and CG on the exact one meets
 CONVEXIFY_FAILS = 2
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
@@ -150,6 +156,7 @@ class NewtonResult:
     backtracked: int = 0           # steps taken shorter than the full Newton step
     capped: int = 0                # steps scaled down to STEP_CAP of the local edge
     convexified: int = 0           # iterations whose Hessian's membrane part was projected (CONVEXIFY_FAILS)
+    negative_curvature: int = 0    # steps along a direction of negative curvature met by CG (large meshes)
     cg_iterations: int = 0         # conjugate-gradient iterations on a reused factorisation (REUSE_DOFS)
     reused: int = 0                # Newton steps solved by CG on an earlier iteration's factorisation
     timings: dict = field(default_factory=dict)          # seconds: hessian, factor, solve, energy
@@ -189,7 +196,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     g = timed("energy", ev.gradient, x, s)
     history, reason, message = [], "max_iter", ""
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
-              "reused": 0, "capped": 0, "convexified": 0}
+              "reused": 0, "capped": 0, "convexified": 0, "negative_curvature": 0}
     cap_len = None if step_cap is None else step_cap * local_edge(model)
     H, it, sticky = [], 0, False     # H: the iteration's Hessian values (see _step)
 
@@ -204,14 +211,14 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             status, d, lam, curv = _step(F, H, pattern, lambda c: _hessian(model, pattern, x, s, compiled, fixed,
                                          fixed_entries, c), mdof, lam, w2, g, reuse and forcing(r), counts, timed, ev,
                                          sticky)
-            if status != "ok":
+            if status not in ("ok", "negative"):
                 reason = "no_descent"
                 what = ("the Hessian holds non-finite entries: a triangle or hinge has collapsed"
                         if status == "nonfinite" else
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            d, capped = (d, False) if cap_len is None else _capped(d, cap_len)
+            d, capped, curv = _scaled(d, status, cap_len, model, counts, curv)
             step = _line_search(ev, x, s, E, g, d, curv, timed)
             if step is None:
                 counts["rejected"] += 1
@@ -284,25 +291,31 @@ def _step(F: Factor, H: list, pattern, hessian, mdof, lam: float, w2: float, g, 
           ev, sticky: bool = False) -> tuple:
     """:func:`_direction` on the iteration's Hessian (``H``: the list holding its values, filled here by
     ``hessian(convex)`` where empty; a factorisation may take them over).  On large meshes (``rtol`` given),
-    after ``CONVEXIFY_FAILS`` failed factorisations, once more from the shift ``lam`` on the modified
-    (convex) Hessian; ``sticky`` (the last iteration's step was modified and capped: the shape is still far
-    from its minimum): on the modified Hessian at once."""
+    after ``CONVEXIFY_FAILS`` failed factorisations of the exact Hessian (at once where ``sticky``: the last
+    iteration's step was modified and capped, the shape still far from its minimum), the modified (convex)
+    Hessian is factorised from the shift ``lam`` and preconditions CG on the exact one: its step where CG
+    converges, a direction of negative curvature where CG meets one (``"negative"``), else the modified step."""
     release = getattr(ev, "release", None)
-    if sticky and rtol:
-        if not H:
-            H.append(timed("hessian", hessian, True))
-        counts["convexified"] += 1
-        return _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release)
     if not H:
         H.append(timed("hessian", hessian, False))
     out = _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release,
-                     max_fails=CONVEXIFY_FAILS if rtol else None)
+                     max_fails=(0 if sticky else CONVEXIFY_FAILS) if rtol else None)
     if out[0] != "stalled":
         return out
     counts["convexified"] += 1
     H.clear()
     H.append(timed("hessian", hessian, True))
-    return _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release)
+    status, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=True)
+    if status != "ok":
+        return status, None, lam, None
+    H.append(timed("hessian", hessian, False))
+    out = _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release, max_fails=0)
+    if out[0] != "stalled":
+        return out
+    d = timed("solve", F.solve, -g.reshape(-1))      # the modified Newton step, judged by the exact model
+    k, dd = float(d @ (pattern.matrix(H[0]) @ d)), float(d @ d)
+    H.clear()
+    return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
 
 
 def forcing(residual: float) -> float:
@@ -319,24 +332,36 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
     need: ``release()`` (the energy's kernels: ``BackendEnergy.release``), the pattern's compiled-Hessian
     arrays, and the Hessian's values once CG is done or a factorisation has taken them over (``H`` emptied).
     Measured at a million triangles (the h 0.004 cone, AMD EPYC): the run's peak 8.77 -> 7.90 GB.
-    ``status``: "ok", "nonfinite" (the Hessian holds NaN or inf), "indefinite" (no positive definite
-    shifted Hessian up to ``LAM_MAX``; ``d`` None) or "stalled" (``max_fails`` factorisations failed).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
+    ``status``: "ok", "negative" (CG met a direction ``p`` of negative curvature of ``H + lam M`` at its iterate
+    ``x``: ``d`` is ``(x, p, x.H.x, x.H.p, p.H.p)``, the step ``x + tau p`` the caller's, :func:`_scaled`; large
+    meshes), "nonfinite" (the Hessian holds NaN or inf), "indefinite"
+    (no positive definite shifted Hessian up to ``LAM_MAX``; ``d`` None) or "stalled" (``max_fails``
+    factorisations failed; ``max_fails`` 0: none tried).  ``curv(v)``: ``v . H v`` for ``v`` along ``d``."""
     b = -g.reshape(-1)
     if rtol:                       # large meshes: what the solve does not need is freed while it runs
         if release is not None:
             release()
         pattern.release_kernels()
     if rtol and F.ready:
-        Hm = pattern.matrix(H[0])
-        d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts, rtol)
-        if d is not None:
-            k, dd = float(d @ (Hm @ d)), float(d @ d)
+        Hm, negative = pattern.matrix(H[0]), []
+        d = timed("cg", _reused_solve, F, Hm, lam, mdof, b, counts, rtol, negative)
+        if d is not None or negative:
+            if d is None:          # Steihaug: CG's iterate and the direction of negative curvature, their H-products
+                xk, p = negative[0]
+                Hp = Hm @ p
+                d = (xk, p, float(xk @ (Hm @ xk)), float(xk @ Hp), float(p @ Hp))
+                curv = None
+            else:
+                k, dd = float(d @ (Hm @ d)), float(d @ d)
+                curv = lambda v: k * (float(v @ d) / dd) ** 2
             del Hm
             H.clear()              # (a rejected step makes the Hessian again)
-            return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
+            return ("ok" if curv else "negative"), d, lam, curv
         del Hm
     if not np.all(np.isfinite(H[0])):
         return "nonfinite", None, lam, None
+    if max_fails == 0:
+        return "stalled", None, lam, None
     status, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=bool(rtol), max_fails=max_fails)
     if status != "ok":
         return status, None, lam, None
@@ -378,12 +403,13 @@ def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float,
 
 
 def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, counts: dict,
-                  rtol: float = REUSE_RTOL):
+                  rtol: float = REUSE_RTOL, negative: Optional[list] = None):
     """The shifted Newton system ``(H + lam M) d = b`` by conjugate gradients preconditioned with the factor ``F``
     of an earlier iteration's shifted Hessian (``REUSE_DOFS``) to a residual ``rtol |b|``; constrained
     coordinates keep identity rows (as in the factorised matrix).  Returns ``d``, or None where CG met
     negative curvature (the shifted Hessian is not positive definite: the caller factorises, growing the
-    shift), or did not reach ``rtol`` in ``REUSE_MAX_CG`` iterations, or its rate over the last
+    shift; CG's iterate ``x`` and the direction ``p``, with ``p . (H + lam M) p <= 0`` and ``p . r >= 0`` for CG's
+    residual ``r``, are appended to ``negative`` where given: Steihaug's), or did not reach ``rtol`` in ``REUSE_MAX_CG`` iterations, or its rate over the last
     ``REUSE_RATE_WINDOW`` iterations says it will not."""
     shift = lam * mdof
 
@@ -402,6 +428,8 @@ def _reused_solve(F: Factor, Hm, lam: float, mdof: np.ndarray, b: np.ndarray, co
         pq = float(p @ q)
         counts["cg_iterations"] += 1
         if not pq > 0.0:
+            if negative is not None and np.isfinite(pq):
+                negative.append((x.copy(), p.copy()))
             return None
         a = rz / pq
         x += a * p
@@ -438,6 +466,30 @@ def local_edge(model) -> np.ndarray:
     out = np.full(len(model.X), np.inf)
     np.minimum.at(out, model.T.reshape(-1), np.repeat(per_tri, 3))
     return out
+
+
+def _scaled(d, status: str, cap_len, model, counts: dict, curv) -> tuple:
+    """``(d, capped, curv)``: a Newton step ``d`` capped (:func:`_capped`; ``cap_len`` None: as it is), or, where
+    CG met negative curvature (``status`` "negative", ``d = (x, p, x.H.x, x.H.p, p.H.p)``), Steihaug's step
+    ``x + tau p`` to the edge of the trust region: ``tau >= 0`` the largest at which no vertex moves more than
+    its cap (``STEP_CAP`` local edges where ``cap_len`` is None; ``x`` alone scaled to it where it goes
+    farther), with the curvature ``d.H.d`` of that step for the line search."""
+    if status != "negative":
+        return ((d, False) if cap_len is None else _capped(d, cap_len)) + (curv,)
+    counts["negative_curvature"] += 1
+    x, p, xHx, xHp, pHp = d
+    cap = cap_len if cap_len is not None else STEP_CAP * local_edge(model)
+    X, P = x.reshape(-1, 3), p.reshape(-1, 3)
+    xx, pp, xp = np.sum(X * X, axis=1), np.sum(P * P, axis=1), np.sum(X * P, axis=1)
+    over = float(np.max(np.sqrt(xx) / cap))
+    if over >= 1.0:
+        d, k = x / over, xHx / over ** 2
+    else:
+        m = pp > 0.0
+        tau = float(np.min((-xp[m] + np.sqrt(xp[m] ** 2 + pp[m] * (cap[m] ** 2 - xx[m]))) / pp[m]))
+        d, k = x + tau * p, xHx + 2.0 * tau * xHp + tau * tau * pHp
+    dd = float(d @ d)
+    return d, True, (lambda v: k * (float(v @ d) / dd) ** 2)
 
 
 def _capped(d: np.ndarray, cap_len: np.ndarray) -> tuple:

@@ -477,6 +477,7 @@ def _finish_newton(backend, model, settings, x, step, t_sim, dt, observers, prog
     info = {"iterations": nr.iterations, "wall_s": nr.wall_s, "factorisations": nr.factorisations,
             "indefinite_factorisations": nr.indefinite, "rejected_steps": nr.rejected,
             "backtracked_steps": nr.backtracked, "capped_steps": nr.capped, "convexified_steps": nr.convexified,
+            "negative_curvature_steps": nr.negative_curvature,
             "linear_solver": nr.solver,
             "cg_steps": nr.reused, "cg_iterations": nr.cg_iterations,
             "timings_s": {k: round(v, 3) for k, v in nr.timings.items()},
