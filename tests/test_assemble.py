@@ -92,10 +92,10 @@ def test_stretch_auto_takes_neo_hookean_under_strong_contraction_and_says_so():
     assert assemble(_coarse_cone(0.4, "springs")).stretch_note is None
     assert choose_stretch("auto", SPRINGS_MIN_RATIO)[0] == "springs"
     assert choose_stretch("auto", np.nextafter(SPRINGS_MIN_RATIO, 0))[0] == "neo_hookean"
-    # a mesh that resolves the blunted tips (edge below a third of the thickness): neo-Hookean, the scene's choice kept
+    # a mesh that resolves the blunted tips (median edge below 0.3 of the thickness): neo-Hookean; an explicit choice kept
     assert choose_stretch("auto", 0.85, NEO_HOOKEAN_EDGE_OVER_H)[0] == "springs"
     st, note = choose_stretch("auto", 0.85, np.nextafter(NEO_HOOKEAN_EDGE_OVER_H, 0))
-    assert st == "neo_hookean" and "0.33 of the thickness" in note
+    assert st == "neo_hookean" and "0.30 of the thickness" in note
     assert choose_stretch("springs", 0.85, 0.1) == ("springs", None)
     thick = assemble(_coarse_cone(0.9, "auto", thickness=0.35))          # edge 0.1: about 0.29 h
     assert thick.model.stretch == "neo_hookean" and "of the thickness" in thick.stretch_note

@@ -132,6 +132,21 @@ def test_stiffness_rows_bound_the_hessian_at_rest(stretch):
     assert np.all(rows <= bound * (1 + 1e-12))
 
 
+def test_neo_hookean_closed_form_hessian_is_the_directional_one():
+    """neo_hookean.hessian's closed form (the module docstring's derivation) against hessian_F, which
+    differentiates dE/dF one direction at a time, mapped to the corners: equal to round-off (measured 5.7e-13
+    relative on a 79k-triangle cone), and symmetric exactly."""
+    from morphsim.sim.terms import _membrane, neo_hookean
+
+    model = random_model("neo_hookean")
+    for s in (0.3, 1.0):
+        x = random_config(model)
+        ref = _membrane.corner_hessian(neo_hookean.hessian_F, model, x, s)
+        got = neo_hookean.hessian(model, x, s)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+        assert np.array_equal(got, np.swapaxes(got, 1, 2))
+
+
 def test_neo_hookean_state_bound_grows_under_compression():
     """phi = det(abar) / det(g) makes the membrane stiffer as a triangle is compressed: at half the rest
     lengths the state bound must exceed the rest bound (by about (1/0.5^2)^2 = 16 in the det term)."""

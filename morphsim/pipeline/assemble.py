@@ -519,11 +519,12 @@ def programmed_ratio(mesh, rest1: np.ndarray) -> float:
 #: ``model.stretch: auto`` also takes neo-Hookean where the mesh's median edge is below this fraction of the
 #: sheet's thickness: the mesh then resolves the blunted tips, whose in-plane compression (up to the cone's
 #: angle deficit) lands on single springs.  Measured (AMD EPYC, 2 cores; docs/thin_sheets.md): the cone at
-#: lambda_par 0.85, h 0.01 converges with springs at edges 0.005 and 0.0035 (0.5 h, 0.35 h: 6 fine Newton
-#: iterations at 0.0035, 121.5 s); at 0.0028 (0.28 h, 1,007,932 triangles) the apex vertex's springs reach 0.68
-#: of their length, the exact Hessian holds one negative eigenvalue (-5.9e6 omega_b^2) there, and Newton did
-#: not converge in 1500 s; neo-Hookean converges there in 9 fine iterations (480 s)
-NEO_HOOKEAN_EDGE_OVER_H = 1.0 / 3.0
+#: lambda_par 0.85, h 0.01 converges with springs at mesh.edge 0.005 and 0.0035 (median edges 0.47 h and
+#: 0.33 h; 6 fine Newton iterations at 0.0035, 121.5 s, where neo-Hookean took 187.7 s); at mesh.edge 0.0028
+#: (0.26 h, 1,007,932 triangles) the apex vertex's springs reach 0.68 of their length, the exact Hessian holds one
+#: negative eigenvalue (-5.9e6 omega_b^2) there, and Newton did not converge in 1500 s; neo-Hookean converges
+#: there in 9 fine iterations
+NEO_HOOKEAN_EDGE_OVER_H = 0.3
 
 
 def median_edge(mesh) -> float:
@@ -547,11 +548,11 @@ def choose_stretch(asked: str, ratio: float, edge_over_h: float = math.inf) -> t
                                f"their reference length (< {SPRINGS_MIN_RATIO}), where springs crumple")
     if edge_over_h < NEO_HOOKEAN_EDGE_OVER_H:
         return "neo_hookean", (f"model.stretch: auto chose neo_hookean: the mesh edge is {edge_over_h:.2f} of the "
-                               f"thickness (< 1/3), fine enough to resolve the blunted tips, whose compression "
+                               f"thickness (< {NEO_HOOKEAN_EDGE_OVER_H:g}), fine enough to resolve the blunted tips, whose compression "
                                f"springs do not carry")
     return "springs", (f"model.stretch: auto chose springs: programmed edges keep {ratio:.2f} or more of their "
                        f"reference length (>= {SPRINGS_MIN_RATIO}) and the mesh edge is {edge_over_h:.2g} of the "
-                       f"thickness (>= 1/3)")
+                       f"thickness (>= {NEO_HOOKEAN_EDGE_OVER_H:g})")
 
 
 def assembly_warnings(scene: Scene, model) -> List[str]:

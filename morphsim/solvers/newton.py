@@ -313,9 +313,9 @@ def _step(F: Factor, H: list, pattern, hessian, mdof, lam: float, w2: float, g, 
     if out[0] != "stalled":
         return out
     d = timed("solve", F.solve, -g.reshape(-1))      # the modified Newton step, judged by the exact model
-    k, dd = float(d @ (pattern.matrix(H[0]) @ d)), float(d @ d)
+    k = float(d @ (pattern.matrix(H[0]) @ d))
     H.clear()
-    return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
+    return "ok", d, lam, _along(d, k)
 
 
 def forcing(residual: float) -> float:
@@ -352,8 +352,7 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
                 d = (xk, p, float(xk @ (Hm @ xk)), float(xk @ Hp), float(p @ Hp))
                 curv = None
             else:
-                k, dd = float(d @ (Hm @ d)), float(d @ d)
-                curv = lambda v: k * (float(v @ d) / dd) ** 2
+                curv = _along(d, float(d @ (Hm @ d)))
             del Hm
             H.clear()              # (a rejected step makes the Hessian again)
             return ("ok" if curv else "negative"), d, lam, curv
@@ -371,8 +370,13 @@ def _direction(F: Factor, H: list, pattern, mdof, lam: float, w2: float, g, rtol
         return "ok", d, lam, lambda v: float(v @ (Hm @ v))
     # H taken over: d . H d = b . d - lam d . M d, as (H + lam M) d = b; the shift's part is not lost to
     # cancellation in the predicted decrease, which holds it again (0.5 d.H.d + lam d.M.d)
-    k, dd = float(b @ d) - lam * float(d @ (mdof * d)), float(d @ d)
-    return "ok", d, lam, lambda v: k * (float(v @ d) / dd) ** 2
+    return "ok", d, lam, _along(d, float(b @ d) - lam * float(d @ (mdof * d)))
+
+
+def _along(d: np.ndarray, k: float):
+    """The curvature ``v . H v`` for ``v`` along ``d``, from ``k = d . H d`` (nothing of ``H`` kept)."""
+    dd = float(d @ d)
+    return lambda v: k * (float(v @ d) / dd) ** 2
 
 
 def _factor_shifted(F: Factor, H: list, mdof: np.ndarray, lam: float, w2: float, counts: dict, timed,
@@ -488,8 +492,7 @@ def _scaled(d, status: str, cap_len, model, counts: dict, curv) -> tuple:
         m = pp > 0.0
         tau = float(np.min((-xp[m] + np.sqrt(xp[m] ** 2 + pp[m] * (cap[m] ** 2 - xx[m]))) / pp[m]))
         d, k = x + tau * p, xHx + 2.0 * tau * xHp + tau * tau * pHp
-    dd = float(d @ d)
-    return d, True, (lambda v: k * (float(v @ d) / dd) ** 2)
+    return d, True, _along(d, k)
 
 
 def _capped(d: np.ndarray, cap_len: np.ndarray) -> tuple:

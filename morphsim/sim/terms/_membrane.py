@@ -11,7 +11,7 @@ import numpy as np
 
 from morphsim.sim.terms._util import gershgorin_rows, project_psd
 
-__all__ = ["abar", "deformation_gradient", "inv2", "to_corners", "corner_hessian", "rest_stiffness_rows",
+__all__ = ["abar", "deformation_gradient", "inv2", "corner_map", "to_corners", "corner_hessian", "rest_stiffness_rows",
            "state_stiffness_rows"]
 
 
@@ -36,7 +36,7 @@ def inv2(M):
     return inv / d[:, None, None], d
 
 
-def _corner_map(model):
+def corner_map(model):
     """``C`` (m, 2, 3): ``dF[:, p] / dx_corner = C[p, corner] I``."""
     D = model.Dinv
     return np.stack([np.stack([-(D[:, 0, p] + D[:, 1, p]), D[:, 0, p], D[:, 1, p]], -1) for p in range(2)], 1)
@@ -44,7 +44,7 @@ def _corner_map(model):
 
 def to_corners(model, HF):
     """(m, 9, 9) corner Hessians from the (m, 6, 6) ones in ``vec(F)`` (``dF/dx`` is constant)."""
-    C = _corner_map(model)
+    C = corner_map(model)
     m = len(HF)
     H5 = HF.reshape(m, 2, 3, 2, 3)
     return np.einsum("mpa,mqb,mpiqj->maibj", C, C, H5).reshape(m, 9, 9)

@@ -14,6 +14,19 @@ The Hessian in ``F`` (6 x 6, ``vec(F)`` column by column) is mapped to the corne
 ``dF/dx`` (``C`` below); ``project=True`` clamps the eigenvalues of the 6 x 6 matrix, which keeps the
 9 x 9 corner matrix positive semi-definite.
 
+In closed form, with ``G = g^-1``, ``W = F G`` and ``Q = F G F^T`` (from ``tr(g^-1 dg) = 2 <W, dF>``,
+``g^-1 dg g^-1 = (dF G)^T W + W^T dF G``, ``F (dF G)^T W = W dF^T W``):
+
+    dP = dF S + 2 phi <W, dF> W + phi W dF^T W + phi Q dF G,
+    d2E / dF_ip dF_jq = k (delta_ij S_pq + 2 phi W_ip W_jq + phi W_iq W_jp + phi Q_ij G_pq),
+
+and at the corners (``dF_ip / dx_aj = C_pa delta_ij``, ``V_ai = sum_p C_pa W_ip``):
+
+    d2E / dx_ai dx_bj = k (delta_ij (C^T S C)_ab + 2 phi V_ai V_bj + phi V_bi V_aj + phi Q_ij (C^T G C)_ab).
+
+:func:`hessian` (unprojected) uses it; :func:`hessian_F`, which differentiates ``dE/dF`` direction by
+direction, is its independent check (``tests/test_terms.py``) and the projected path.
+
 Stiffness: ``phi`` grows as the triangle is compressed below its rest area (``phi ~ 1 / J^2`` for an
 area ratio ``J``), so a bound at the rest state does not hold under strong contraction;
 ``state_stiffness_rows`` is the Gershgorin bound of the Hessian at the current positions.
@@ -94,7 +107,33 @@ def hessian_F(model, F, s):
 
 
 def hessian(model, x, s, project=False):
-    return _membrane.corner_hessian(hessian_F, model, x, s, project)
+    """(m, 9, 9) corner Hessians at ``x``: the closed form of the module docstring; ``project``: from
+    :func:`hessian_F`, its 6 x 6 eigenvalues clamped."""
+    if project:
+        return _membrane.corner_hessian(hessian_F, model, x, s, project)
+    F = _F(model, x)
+    B, deta, g, ginv, detg = _parts(model, F, s)
+    phi = (deta / detg)[:, None, None]
+    S = B - phi * ginv
+    W = F @ ginv                                                           # (m, 3, 2)
+    Q = W @ np.swapaxes(F, 1, 2)
+    Q = 0.5 * (Q + np.swapaxes(Q, 1, 2))                                   # (m, 3, 3), symmetric
+    C = _membrane.corner_map(model)                                        # (m, 2, 3)
+    Ct = np.swapaxes(C, 1, 2)
+    CSC, CGC = Ct @ S @ C, Ct @ ginv @ C                                   # (m, 3, 3): corners a, b
+    V = Ct @ np.swapaxes(W, 1, 2)                                          # V[a, i] (m, 3, 3)
+    k = _k(model)[:, None, None]
+    kphi, eye = k * phi, np.eye(3)
+    H = np.empty((len(F), 9, 9))
+    for a in range(3):                     # the corner blocks (a, b), each (m, 3, 3); (b, a) its transpose
+        for b in range(a, 3):
+            Va, Vb = V[:, a, :, None], V[:, b, None, :]
+            blk = (k * CSC[:, a, b, None, None]) * eye + kphi * (2.0 * Va * Vb + np.swapaxes(Va * Vb, 1, 2)
+                                                                 + CGC[:, a, b, None, None] * Q)
+            H[:, 3 * a:3 * a + 3, 3 * b:3 * b + 3] = blk
+            if b != a:
+                H[:, 3 * b:3 * b + 3, 3 * a:3 * a + 3] = np.swapaxes(blk, 1, 2)
+    return H
 
 
 def stiffness_rows(model, L, w):
