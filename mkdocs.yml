@@ -98,6 +98,7 @@ nav:
       - Error against run time: error_vs_runtime.md
       - Thin sheets: thin_sheets.md
       - Thin sheets, a million triangles: thin_sheets_0.0028.md
+      - Thin sheets, session 10 (edges 0.007 to 0.0028): thin_sheets_session10.md
       - Thin sheets (before): thin_sheets_before.md
       - Thin sheets (two levels): thin_sheets_two_level.md
       - Shipped scenes before and after the multilevel start: multilevel_fingerprint.md

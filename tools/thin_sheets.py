@@ -69,15 +69,17 @@ def table(rows, cpu: str) -> str:
              "`morphsim scene` process (wall seconds of the whole process, no recording).  *Ramped twice*: the "
              "coarse level's result did not carry over and the scene's mesh ramped again.  Coarse edges (h): the "
              "coarse levels' mesh edges, coarsest first, and their sheets' thickness.  Newton: iterations on the "
-             "coarsest level / on the scene's mesh.  Peak GB: the process's peak resident memory (its summary).", "",
-             "| scene | lambda_par | h | edge | triangles | exit | converged | ramped twice | coarse edges (h) | "
+             "coarsest level / on the scene's mesh.  Peak GB: the process's peak resident memory (its summary).  "
+             "Membrane: what `model.stretch: auto` chose.", "",
+             "| scene | lambda_par | h | edge | triangles | membrane | exit | converged | ramped twice | coarse edges (h) | "
              "Newton coarse / fine | wall s | peak GB | strain p95 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lv = r["levels"] or ([r["coarse_edge"]] if r["coarse_edge"] else [])
         hs = r.get("level_thickness") or [r["thickness"]] * len(lv)
         lv = ", ".join(f"{e:.3g} ({t:.2g})" for e, t in zip(lv, hs)) or "–"
         lines.append(f"| {r['scene']} | {r['lambda_par']:g} | {r['thickness']:g} | {r['edge']:g} | {r['triangles']} | "
+                     f"{r.get('stretch') or '–'} | "
                      f"{'timeout' if r['timed_out'] else r['rc']} | {r['converged']} | "
                      f"{'YES' if r['ramped_twice'] else 'no'} | {lv} | {r['coarse_newton'] or '–'} / {r['newton']} | "
                      f"{r['wall_s']:.1f} | {_gb(r.get('peak_memory_gb'))} | {(r['p95'] or math.nan):.2e} |")
