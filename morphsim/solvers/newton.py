@@ -131,7 +131,9 @@ REUSE_RATE_WINDOW = 4
 #: factorisation still failed.  The modified step alone then crept (residual 0.1 to 0.3 after 8 iterations,
 #: 300 s): the exact Hessian holds one negative eigenvalue, -5.9e6 omega_b^2, at the apex vertex and its first
 #: ring (the apex's springs compressed to 0.68 of their length; every principal block of the vertices beyond
-#: r 0.02 positive definite at a shift of 256), which the modified Hessian drops and CG on the exact one meets
+#: r 0.02 positive definite at a shift of 256), which the modified Hessian drops and CG on the exact one meets;
+#: the steps along it found ever lower energies without converging (the springs there are unstable in the plane):
+#: the neo-Hookean membrane converges (``assemble.NEO_HOOKEAN_EDGE_OVER_H``)
 CONVEXIFY_FAILS = 2
 #: what to try when the finish cannot go on (a crumpled or collapsed sheet, met under strong contraction)
 HINT = ("try solver.finish: dynamic, a longer solver.ramp_steps, or model.stretch: neo_hookean under strong "
