@@ -47,14 +47,17 @@ class Assembly:
     def region_pattern(self, region: int):
         return self.patterns[self.names[region]]
 
+    def reference_centroids(self) -> np.ndarray:
+        """(m, 2) the triangles' centroids in the reference plane."""
+        return self.model.X[self.model.T].mean(axis=1)
+
     def outside_blunted(self) -> np.ndarray:
         """(m,) bool: triangles outside the blunted zones (ten thicknesses around the pattern centres and
         the traced interfaces), computed once per assembly (it depends on the reference sheet only)."""
         if getattr(self, "_outside", None) is None:
             from morphsim.sim.measures import blunted_mask
 
-            cents = self.model.X[self.model.T].mean(axis=1)
-            self._outside = blunted_mask(cents, self.centers, [itf.points for itf in self.interfaces],
+            self._outside = blunted_mask(self.reference_centroids(), self.centers, [itf.points for itf in self.interfaces],
                                          self.model.thickness)
         return self._outside
 
@@ -64,9 +67,8 @@ class Assembly:
         interfaces (:func:`morphsim.sim.measures.bar_zone_factor`; None: not within ``BAR_ZONE_MAX``)."""
         from morphsim.sim.measures import BAR_ZONE_MAX, BLUNTED_FACTOR, bar_zone_factor, feature_distance
 
-        cents = self.model.X[self.model.T].mean(axis=1)
         h = self.model.thickness
-        d = feature_distance(cents, self.centers, [itf.points for itf in self.interfaces], BAR_ZONE_MAX * h)
+        d = feature_distance(self.reference_centroids(), self.centers, [itf.points for itf in self.interfaces], BAR_ZONE_MAX * h)
         return {"thicknesses": bar_zone_factor(strain, d, h, bar), "assumed": BLUNTED_FACTOR}
 
     def evaluate(self, x: np.ndarray, s: float = 1.0) -> dict:
@@ -507,13 +509,18 @@ def _mesh_with_region_seeds(scene: Scene, domain, curves, centers, names, warnin
 SPRINGS_MIN_RATIO = 0.6
 
 
-def programmed_ratio(mesh, rest1: np.ndarray) -> float:
-    """The smallest programmed over reference edge length over the mesh's triangle edges (local edge ``k``:
-    ``T[t, k] -> T[t, (k + 1) % 3]``, as ``rest1``): how strongly the programmed metric contracts."""
+def _reference_edges(mesh) -> np.ndarray:
+    """(m, 3) the reference lengths of the mesh's triangle edges (local edge ``k``: ``T[t, k] -> T[t, (k + 1) % 3]``,
+    as ``rest1``)."""
     V = np.asarray(mesh.V, dtype=float)[:, :2]
     T = np.asarray(mesh.T)
-    rest0 = np.linalg.norm(V[np.roll(T, -1, axis=1)] - V[T], axis=-1)
-    return float(np.min(np.asarray(rest1) / rest0))
+    return np.linalg.norm(V[np.roll(T, -1, axis=1)] - V[T], axis=-1)
+
+
+def programmed_ratio(mesh, rest1: np.ndarray) -> float:
+    """The smallest programmed over reference edge length over the mesh's triangle edges (``rest1`` (m, 3), as
+    :func:`_reference_edges`): how strongly the programmed metric contracts."""
+    return float(np.min(np.asarray(rest1) / _reference_edges(mesh)))
 
 
 #: ``model.stretch: auto`` also takes neo-Hookean where the mesh's median edge is below this fraction of the
@@ -529,9 +536,7 @@ NEO_HOOKEAN_EDGE_OVER_H = 0.3
 
 def median_edge(mesh) -> float:
     """The median reference length of the mesh's triangle edges (each interior edge counted twice)."""
-    V = np.asarray(mesh.V, dtype=float)[:, :2]
-    T = np.asarray(mesh.T)
-    return float(np.median(np.linalg.norm(V[np.roll(T, -1, axis=1)] - V[T], axis=-1)))
+    return float(np.median(_reference_edges(mesh)))
 
 
 def choose_stretch(asked: str, ratio: float, edge_over_h: float = math.inf) -> tuple:

@@ -248,7 +248,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             nu = 2.0
             history.append({"iteration": it, "residual": r, "energy": E, "energy_change": dE, "rho": rho,
                             "lam": lam / w2, "alpha": alpha, "capped": capped,
-                            "step": alpha * float(np.sqrt(np.max(np.sum(d.reshape(-1, 3) ** 2, axis=1)))),
+                            "step": alpha * float(np.max(_moves(d))),
                             "factorisations": counts["factorisations"] - fac0,
                             "cg_iterations": counts["cg_iterations"] - cg0})
             if callback is not None:
@@ -310,7 +310,7 @@ def _step(F: Factor, H: list, pattern, hessian, mdof, lam: float, w2: float, g, 
     status, lam = _factor_shifted(F, H, mdof, lam, w2, counts, timed, take=True)
     if status != "ok":
         return status, None, lam, None
-    H.append(timed("hessian", hessian, False))
+    H.append(timed("hessian", hessian, False))      # the exact values again (the failed factorisations took them)
     out = _direction(F, H, pattern, mdof, lam, w2, g, rtol, counts, timed, release, max_fails=0)
     if out[0] != "stalled":
         return out
@@ -497,10 +497,15 @@ def _scaled(d, status: str, cap_len, model, counts: dict, curv) -> tuple:
     return d, True, _along(d, k)
 
 
+def _moves(d: np.ndarray) -> np.ndarray:
+    """``(n,)`` each vertex's displacement length in the step ``d`` (3n,)."""
+    return np.sqrt(np.sum(d.reshape(-1, 3) ** 2, axis=1))
+
+
 def _capped(d: np.ndarray, cap_len: np.ndarray) -> tuple:
     """``(d, capped)``: the step ``d`` (3n,) scaled so that no vertex moves more than ``cap_len`` (n,)
     (``STEP_CAP`` of its local edge), and whether it was."""
-    ratio = float(np.max(np.sqrt(np.sum(d.reshape(-1, 3) ** 2, axis=1)) / cap_len))
+    ratio = float(np.max(_moves(d) / cap_len))
     if not ratio > 1.0:                       # (a NaN step is left to the line search, which rejects it)
         return d, False
     return d / ratio, True
