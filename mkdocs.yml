@@ -116,6 +116,7 @@ nav:
       - The same mesh on every machine: determinism.md
       - Behaviour through the restructuring: restructure_fingerprint.md
       - Shipped scenes before and after session 9: fingerprint_session9.md
+      - Shipped scenes before and after session 11: fingerprint_session11.md
   - API reference: api.md
   - Development:
       - How it is built: architecture.md

@@ -205,7 +205,10 @@ def _print_summary(s, out_dir, scene, no_record):
         c, cn, nw = ph["coarse"], ph.get("coarse_newton") or {}, ph["newton"]
         print(f"  phases: on a coarse mesh (edge {c['edge']:g}, {c['triangles']} triangles) dynamic "
               f"{ph['dynamic']['steps']} steps ({ph['dynamic']['wall_s']:.1f} s) and Newton {cn.get('iterations', 0)} "
-              f"iterations ({cn.get('wall_s', 0.0):.1f} s); on the scene's mesh Newton {nw['iterations']} iterations "
+              f"iterations ({cn.get('wall_s', 0.0):.1f} s); "
+              + "".join(f"on edge {lv['edge']:g} ({lv['triangles']} triangles) Newton {lv['newton_iterations']} "
+                        f"iterations ({lv['wall_s']:.1f} s); " for lv in c.get("finer_levels") or [])
+              + f"on the scene's mesh Newton {nw['iterations']} iterations "
               f"({nw['wall_s']:.1f} s, {nw['factorisations']} factorisations)")
     elif "newton" in ph:
         nw = ph["newton"]

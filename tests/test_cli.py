@@ -212,3 +212,25 @@ def test_bad_options_are_one_error_line(tmp_path):
     one_error(morphsim(tmp_path, "sweep", "sweeps/crease_vs_angle", "--workers", "0"), "--workers = 0: must be >= 1")
     one_error(morphsim(tmp_path, "sweep", "report", tmp_path / "nothing"),
               f"report DIR = {str(tmp_path / 'nothing')!r}: no sweep.json there; allowed: the --out folder of a sweep")
+
+
+def test_the_summary_line_names_every_coarse_level(capsys):
+    """The printed phases name the coarsest level, each finer coarse level and the scene's mesh, with their
+    Newton iterations (a level's iterations are not folded into another's)."""
+    from types import SimpleNamespace
+
+    from morphsim.cli import _print_summary
+
+    strain = {"outside": {"rms": 1e-3, "p95": 2e-3, "max": 3e-3}, "all": {"rms": 1e-3, "max": 4e-3}}
+    s = {"scene": "s", "converged": True, "reason": "converged", "steps": 3125, "wall_s": 70.0, "backend": "warp",
+         "device": "cpu", "precision": "f64", "vertices": 10, "triangles": 20, "residual": 1e-10,
+         "stretch_energy": 1.0, "bend_energy": 2.0, "strain": strain, "message": "",
+         "phases": {"dynamic": {"steps": 3125, "wall_s": 2.0}, "coarse_newton": {"iterations": 101, "wall_s": 2.3},
+                    "newton": {"iterations": 34, "wall_s": 37.5, "factorisations": 49},
+                    "coarse": {"edge": 0.0526, "triangles": 1953,
+                               "finer_levels": [{"edge": 0.02, "triangles": 13782, "newton_iterations": 77,
+                                                 "wall_s": 17.3}]}}}
+    _print_summary(s, "out", SimpleNamespace(output={"record": False, "vtu": True}), True)
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if "phases:" in ln)
+    assert "Newton 101 iterations" in line and "on edge 0.02 (13782 triangles) Newton 77 iterations (17.3 s)" in line
+    assert line.index("edge 0.02") < line.index("on the scene's mesh Newton 34 iterations")

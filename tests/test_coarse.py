@@ -186,6 +186,31 @@ def test_a_thin_sheet_keeps_its_coarse_levels_thickened_to_a_tenth_of_their_edge
     assert coarse_levels(small_spirals(coarse=0.3), _M(10, 0.01)) == [Level(0.3, pytest.approx(3.0))]
 
 
+def test_the_finest_coarse_level_has_the_sheets_own_thickness_where_ten_thicknesses_lie_in_its_range():
+    """Where LEVEL_EDGE_H thicknesses are COARSE_MIN_FACTOR to COARSE_FACTOR times the scene's edge, the finest
+    level sits there, unthickened, and the coarser ones at 3, 9 ... times it (up to F); elsewhere the powers of 3."""
+    sc = small_spirals()
+    e = sc.edge
+    for own, n in ((2.0, 27.7), (2.0, 40.0), (2.9, 81.0), (1.5, 300.0)):
+        h = own * e / LEVEL_EDGE_H
+        F = n ** 0.5
+        lv = coarse_levels(sc, _M(int(n * COARSE_TRIANGLES), h))
+        factors = [x.edge / e for x in lv][::-1]                         # finest first
+        assert factors[0] == pytest.approx(own) and lv[-1].thickening == pytest.approx(1.0)
+        assert all(b / a <= COARSE_FACTOR * (1 + 1e-9) for a, b in zip(factors, factors[1:]))
+        assert factors[-1] <= F * (1 + 1e-6) and F / factors[-1] < COARSE_MIN_FACTOR   # the ramp on ~2000 or more
+        assert [x.thickening for x in lv] == pytest.approx([max(1.0, f / own) for f in factors[::-1]])
+    for own in (1.4, 3.0, 10.0):                                           # outside: the powers of 3
+        h = own * e / LEVEL_EDGE_H
+        assert [x.edge / e for x in coarse_levels(sc, _M(81 * COARSE_TRIANGLES, h))] == pytest.approx([9, 3])
+    assert [x.edge / e for x in coarse_levels(sc, _M(4 * COARSE_TRIANGLES, 2.0 * e / LEVEL_EDGE_H))] == \
+        pytest.approx([2.0])                                               # F <= 3: one level of F, as before
+    # F below 1.5 times the own-thickness factor (the shipped h 0.005 scenes at edge 0.02: 2.5 and F 3.1): the
+    # one level of 3 edges, thickened
+    assert [x.edge / e for x in coarse_levels(sc, _M(int(3.1 ** 2 * COARSE_TRIANGLES), 2.5 * e / LEVEL_EDGE_H))] \
+        == pytest.approx([3.0])
+
+
 def test_with_loads_the_coarse_edge_stays_within_ten_thicknesses():
     """Loads and contact balance bending as the thickness says (a weight deflects a sheet as 1/h^2): there the
     coarse levels keep the sheet's thickness and their edge its cap of LEVEL_EDGE_H thicknesses."""

@@ -209,6 +209,30 @@ def test_step_cap_scales_down_far_moves():
     assert not capped
 
 
+def test_the_step_cap_grows_where_the_quadratic_model_holds():
+    """The step cap is a trust region (CAP_GROW): from a flat sheet stretched to three times its size, unactuated
+    (s = 0, the minimum a congruent copy of the flat reference), Newton with the cap reaches the minimum in
+    fewer iterations than any path under the fixed cap could.  Bound: a step moves each vertex by at most the
+    largest cap c and the mass centroid by at most c, so a vertex's distance from the centroid changes by at
+    most 2 c a step; the minimum has each vertex at its reference distance, a third of the start's."""
+    import morphsim.solvers.newton as nt
+    from morphsim.pipeline.assemble import assemble
+
+    model = assemble(small_spirals()).model
+    X = np.c_[np.asarray(model.X, dtype=float)[:, :2], np.zeros(model.n_vertices)]
+    C = (model.mass[:, None] * X).sum(axis=0) / model.mass.sum()
+    x0 = C + 3.0 * (X - C)
+    c = float(np.max(nt.STEP_CAP * nt.local_edge(model)))
+    fixed_cap_bound = 2.0 * np.max(np.linalg.norm(X - C, axis=1)) / (2.0 * c)
+    nr = newton(model, x0, 0.0, step_cap=nt.STEP_CAP, lam_dec=nt.LAM_DEC_LOCAL)
+    assert nr.converged and nr.capped >= 1
+    assert nr.iterations < fixed_cap_bound / 2, (nr.iterations, fixed_cap_bound)
+    assert max(h["step"] for h in nr.history) > 4.0 * c                  # the radius grew past the base cap
+    assert nt.cap_radius(1.0, True, 1.0, 1.0) == nt.CAP_GROW and nt.cap_radius(nt.CAP_MAX, True, 1.0, 1.0) == nt.CAP_MAX
+    assert nt.cap_radius(4.0, False, 0.5, 1.0) == 4.0 / nt.CAP_GROW and nt.cap_radius(1.0, True, 0.5, 1.0) == 1.0
+    assert nt.cap_radius(4.0, True, 1.0, 2.0) == 4.0                     # capped but poorly predicted: held
+
+
 def test_cg_on_a_reused_factor_solves_the_shifted_system():
     """The large-mesh step (REUSE_DOFS): CG preconditioned with the factor of another shift solves
     (H + lam M) d = b to REUSE_RTOL, and meets negative curvature where the shifted matrix is indefinite."""

@@ -31,7 +31,15 @@ ramped at 63 h, did not converge from the carried shape in 300 iterations; h 0.0
 no coarse level and spirals.yaml ramped on its own mesh, then Newton crept for 300 iterations without
 converging).  With loads or contact, whose balance with bending depends on the thickness (a weight
 deflects a sheet as 1/h^2), the coarse levels keep the sheet's thickness and the coarse edge stays within
-``LEVEL_EDGE_H`` thicknesses.
+``LEVEL_EDGE_H`` thicknesses.  Where a level of ``LEVEL_EDGE_H`` thicknesses is from ``COARSE_MIN_FACTOR`` to
+``COARSE_FACTOR`` times the scene's edge and below the coarsest (F at least ``COARSE_MIN_FACTOR`` times it), it
+is the finest coarse level (the others 3, 9 ... times it, the coarsest at F), so the
+shape carried onto the scene's mesh is the scene's sheet's own equilibrium: a strongly actuated sheet's shape
+depends on its thickness.  Measured (AMD EPYC, 2 cores): the off-centre spiral at lambda_par 0.45, h 0.002,
+edge 0.01 (55,335 triangles, neo-Hookean), levels 0.053 (2.63 times as thick) and 0.03 (1.5 times): the scene
+mesh's Newton from the 0.03 shape crept (the fixed step cap, then uncapped steps of ~0.005, the energy falling
+1e-10 a step, not converged in 150 iterations); levels 0.053 and 0.02 (its own thickness): 77 Newton
+iterations there and 34 on the scene's mesh, 73 s.
 
 Measured (Intel Xeon, 2 cores, Warp, recording on, in one process, the two-level start): cone.yaml (19,655
 triangles) 4.4-4.7 s at f = 2, 3.8 s at f = 3 (2,179 coarse triangles; 6 fine Newton iterations), 4.7 s at
@@ -108,24 +116,34 @@ def coarse_levels(scene, model) -> List[Level]:
     if sv["coarse"] != "auto":
         edges = [float(sv["coarse"])]
     else:
-        factors = auto_factors(model.n_triangles, scene.edge, None if thick else h)
+        factors = auto_factors(model.n_triangles, scene.edge, None if thick else h, h if thick else None)
         edges = [f * scene.edge for f in reversed(factors)]
     return [Level(e, max(1.0, e / (LEVEL_EDGE_H * h)) if thick else 1.0) for e in edges]
 
 
-def auto_factors(n_triangles: int, edge: float, thickness: Optional[float] = None) -> List[float]:
+def auto_factors(n_triangles: int, edge: float, thickness: Optional[float] = None,
+                 thin: Optional[float] = None) -> List[float]:
     """``solver.coarse: auto``'s edge factors (finest first) for a scene mesh of ``n_triangles`` and ``edge``:
-    with ``F = sqrt(n_triangles / COARSE_TRIANGLES)``, ``[F]`` up to ``F = COARSE_FACTOR``, else the powers
-    3, 9, 27 ... of ``COARSE_FACTOR`` up to F and F itself where it is ``COARSE_MIN_FACTOR`` times the largest
-    power or more (the ramp always on about ``COARSE_TRIANGLES`` triangles).  ``thickness``: the sheet's, where
-    the coarse edge is capped at ``LEVEL_EDGE_H`` thicknesses (loads or contact), else None."""
+    with ``F = sqrt(n_triangles / COARSE_TRIANGLES)``, ``[F]`` up to ``F = COARSE_FACTOR``, else the factors
+    f1, 3 f1, 9 f1 ... up to F and F itself where it is ``COARSE_MIN_FACTOR`` times the largest of them or
+    more (the ramp always on about ``COARSE_TRIANGLES`` triangles).  ``f1`` is ``COARSE_FACTOR``, or, for a
+    sheet whose levels thicken (``thin``: its thickness), the factor of ``LEVEL_EDGE_H`` thicknesses where that
+    lies from ``COARSE_MIN_FACTOR`` to ``COARSE_FACTOR`` and F is ``COARSE_MIN_FACTOR`` times it or more (a
+    level of its own below the coarsest): the finest coarse level then has the sheet's own
+    thickness, and the shape carried onto the scene's mesh is an equilibrium of the scene's sheet (the module
+    docstring's "Thickness").  ``thickness``: the sheet's, where the coarse edge is capped at
+    ``LEVEL_EDGE_H`` thicknesses (loads or contact), else None."""
     F = math.sqrt(n_triangles / COARSE_TRIANGLES)
     cap = math.inf if thickness is None else LEVEL_EDGE_H * thickness / edge
     if F <= COARSE_FACTOR:
         f = min(F, cap)
         return [f] if f >= COARSE_MIN_FACTOR else []
-    k = int(math.floor(math.log(F) / math.log(COARSE_FACTOR) + 1e-9))
-    factors = [COARSE_FACTOR ** j for j in range(1, k + 1)]
+    f1 = COARSE_FACTOR
+    own = math.inf if thin is None else LEVEL_EDGE_H * thin / edge
+    if COARSE_MIN_FACTOR <= own < COARSE_FACTOR and F >= COARSE_MIN_FACTOR * own:
+        f1 = own
+    k = int(math.floor(math.log(F / f1) / math.log(COARSE_FACTOR) + 1e-9))
+    factors = [f1 * COARSE_FACTOR ** j for j in range(k + 1)]
     if F >= COARSE_MIN_FACTOR * factors[-1]:
         factors.append(F)
     factors = [f for f in factors if f <= cap]

@@ -39,7 +39,7 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   by more than ``STEP_CAP`` of its local edge (:func:`local_edge`) is scaled down to that before the line
   search, and a capped step that is taken updates the shift as a backtracked one (the quadratic model is
   trusted only that far: the shift must not fall).  A trust region in the vertices' displacement, with the
-  shift as its multiplier.
+  shift as its multiplier, and a radius that grows where capped steps are predicted well (``CAP_GROW``).
 * **Large meshes** (``REUSE_DOFS``): CG on the last factorisation to the inexact-Newton target
   (:func:`forcing`); where CG meets negative curvature of the shifted Hessian, a step along that direction to
   the trust region's edge (Steihaug's truncated CG; the step cap); after ``CONVEXIFY_FAILS`` failed
@@ -64,7 +64,7 @@ from morphsim.solvers.energies import NumpyEnergy, force_residual
 from morphsim.solvers.factor import Factor
 
 __all__ = ["NewtonResult", "newton", "forcing", "local_edge", "TOL", "MAX_ITER", "LAM_DEC", "LAM_DEC_LOCAL",
-           "STEP_CAP"]
+           "STEP_CAP", "cap_radius"]
 
 TOL = 1e-8              # residual target (max vertex force / (mu h edge))
 MAX_ITER = 200
@@ -90,6 +90,18 @@ RHO_BACKTRACKED = 0.2           # shift update of a backtracked step (as for a p
 #: uncapped).  Only from carried shapes (``relax.finish_only``): after the dynamic ramp on the shipped scenes
 #: the cap changed 19 of 37 paths, some to more iterations (spiral_circle_bisector's coarse Newton 26 -> 74)
 STEP_CAP = 0.5
+#: the step cap is a trust region's radius: it grows by ``CAP_GROW`` (up to ``CAP_MAX`` times ``STEP_CAP``) after a
+#: capped full step whose energy decrease the quadratic model predicted to within ``CAP_GOOD_RHO`` (``|rho - 1|``),
+#: and falls back by ``CAP_GROW`` (not below ``STEP_CAP``) after a backtracked step or one with ``rho`` below
+#: ``CAP_POOR_RHO`` (Nocedal & Wright, algorithm 4.1, with the base cap as the smallest radius).  Measured (AMD
+#: EPYC, 2 cores): the off-centre spiral at lambda_par 0.45, h 0.002, edge 0.01 (55,335 triangles, neo-Hookean),
+#: Newton on the scene's mesh from the shape carried from the edge-0.03 level (its sheet 1.5 times as thick; the
+#: scene's minimum lies up to 0.39 from it after the rigid motion is removed): with the fixed cap, 130 of 150
+#: steps capped at about 0.003 with rho 1.0-1.2, the energy falling 6e-11 a step, not converged (140 s)
+CAP_GROW = 2.0
+CAP_MAX = 64.0
+CAP_GOOD_RHO = 0.25
+CAP_POOR_RHO = 0.25
 ROUNDOFF = 64 * np.finfo(float).eps
 #: from this many unknowns on, a factorisation is kept as the preconditioner of conjugate gradients on the next
 #: iterations' shifted Hessians, and a new one is made only when CG does not reach ``REUSE_RTOL`` in
@@ -200,6 +212,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
     counts = {"factorisations": 0, "indefinite": 0, "rejected": 0, "backtracked": 0, "cg_iterations": 0,
               "reused": 0, "capped": 0, "convexified": 0, "negative_curvature": 0}
     cap_len = None if step_cap is None else step_cap * local_edge(model)
+    radius = 1.0                     # the trust region's radius over cap_len (CAP_GROW)
     H, it, sticky = [], 0, False     # H: the iteration's Hessian values (see _step)
 
     r = force_residual(g, sc["force"])
@@ -220,7 +233,8 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
                         f"no positive definite shifted Hessian up to a shift of {LAM_MAX:g} omega_b^2")
                 message = f"Newton stopped at iteration {it}: {what} (residual {r:.3g}); {HINT}"
                 break
-            d, capped, curv = _scaled(d, status, cap_len, model, counts, curv)
+            d, capped, curv = _scaled(d, status, None if cap_len is None else radius * cap_len, model, counts,
+                                      curv)
             step = _line_search(ev, x, s, E, g, d, curv, timed)
             if step is None:
                 counts["rejected"] += 1
@@ -239,6 +253,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             r = force_residual(g, sc["force"])
             H, sticky = [], capped and counts["convexified"] > cv0
             counts["capped"] += capped
+            radius = cap_radius(radius, capped, alpha, rho)
             if alpha < 1.0 or capped:
                 counts["backtracked"] += alpha < 1.0
                 q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
@@ -495,6 +510,17 @@ def _scaled(d, status: str, cap_len, model, counts: dict, curv) -> tuple:
         tau = float(np.min((-xp[m] + np.sqrt(xp[m] ** 2 + pp[m] * (cap[m] ** 2 - xx[m]))) / pp[m]))
         d, k = x + tau * p, xHx + 2.0 * tau * xHp + tau * tau * pHp
     return d, True, _along(d, k)
+
+
+def cap_radius(radius: float, capped: bool, alpha: float, rho: float) -> float:
+    """The step cap's next radius (in units of ``STEP_CAP`` local edges) after a step taken at length ``alpha``
+    with the ratio ``rho`` of its actual to its predicted decrease: grown where a capped full step was
+    predicted well, reduced where the step was backtracked or poorly predicted (:data:`CAP_GROW`)."""
+    if alpha < 1.0 or not rho >= CAP_POOR_RHO:
+        return max(1.0, radius / CAP_GROW)
+    if capped and abs(rho - 1.0) <= CAP_GOOD_RHO:
+        return min(CAP_MAX, radius * CAP_GROW)
+    return radius
 
 
 def _moves(d: np.ndarray) -> np.ndarray:
