@@ -109,6 +109,7 @@ nav:
       - Extreme contraction, springs and neo-Hookean: extreme_stretch_auto.md
       - Time against triangles: scaling.md
       - Time against triangles, h 0.004: scaling_h0.004.md
+      - Time against triangles, spirals h 0.004: scaling_spirals_h0.004.md
       - Fine from coarse: coarse_start.md
       - Time to solution: time_to_solution.md
       - Time to solution, every scene: time_to_solution_all.md

@@ -93,11 +93,17 @@ STEP_CAP = 0.5
 #: the step cap is a trust region's radius: it grows by ``CAP_GROW`` (up to ``CAP_MAX`` times ``STEP_CAP``) after a
 #: capped full step whose energy decrease the quadratic model predicted to within ``CAP_GOOD_RHO`` (``|rho - 1|``),
 #: and falls back by ``CAP_GROW`` (not below ``STEP_CAP``) after a backtracked step or one with ``rho`` below
-#: ``CAP_POOR_RHO`` (Nocedal & Wright, algorithm 4.1, with the base cap as the smallest radius).  Measured (AMD
+#: ``CAP_POOR_RHO`` (Nocedal & Wright, algorithm 4.1, with the base cap as the smallest radius); on systems below
+#: ``REUSE_DOFS`` (see the end of this note).  Measured (AMD
 #: EPYC, 2 cores): the off-centre spiral at lambda_par 0.45, h 0.002, edge 0.01 (55,335 triangles, neo-Hookean),
 #: Newton on the scene's mesh from the shape carried from the edge-0.03 level (its sheet 1.5 times as thick; the
 #: scene's minimum lies up to 0.39 from it after the rigid motion is removed): with the fixed cap, 130 of 150
-#: steps capped at about 0.003 with rho 1.0-1.2, the energy falling 6e-11 a step, not converged (140 s)
+#: steps capped at about 0.003 with rho 1.0-1.2, the energy falling 6e-11 a step, not converged (140 s); with the
+#: radius grown, 150 iterations got the energy to 1.97817e-7 against 1.98983e-7.  From the shape of the level at the
+#: sheet's own thickness (:func:`morphsim.pipeline.coarse.auto_factors`) 38 iterations with the fixed cap, 34 with
+#: the growing one.  Only below ``REUSE_DOFS``: at a million triangles (the spirals at lambda_par 0.85, h 0.004,
+#: edge 0.0028) the growing radius let the shift fall faster, the reused factor then preconditioned CG worse and
+#: one more factorisation followed (4 against 3, 349.7 against 294.8 s, the same 8 iterations and energy)
 CAP_GROW = 2.0
 CAP_MAX = 64.0
 CAP_GOOD_RHO = 0.25
@@ -253,7 +259,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
             r = force_residual(g, sc["force"])
             H, sticky = [], capped and counts["convexified"] > cv0
             counts["capped"] += capped
-            radius = cap_radius(radius, capped, alpha, rho)
+            radius = radius if reuse else cap_radius(radius, capped, alpha, rho)
             if alpha < 1.0 or capped:
                 counts["backtracked"] += alpha < 1.0
                 q = 1.0 - (2.0 * RHO_BACKTRACKED - 1.0) ** 3
