@@ -171,7 +171,7 @@ def test_neo_hookean_strong_contraction_stays_stable_and_crumpled_is_not_success
     assert "Outside 19.5 thicknesses of the pattern centres and interfaces (the blunted zones assumed: 10)" in summ["message"]
     # no zone within BAR_ZONE_MAX (bar_zone_factor None): the message says the sheet is too thick almost everywhere
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 2.2e-2, "count": 10}},
-            "strain_bar_zone": {"thicknesses": None, "assumed": 10.0}}
+            "strain_bar_zone": {"thicknesses": None, "assumed": 10.0, "searched": 100.0}}
     judge_strain(summ, scene)
     assert "Even outside 100 thicknesses" in summ["message"] and "Outside " not in summ["message"]
     summ = {"converged": True, "message": "", "strain": {"outside": {"p95": 1e-3, "count": 10}}}

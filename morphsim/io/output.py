@@ -184,10 +184,8 @@ def judge_strain(summary: dict, scene) -> None:
                      f"assumed: {zone['assumed']:g}) it is within the bar: where refining does not lower it, the "
                      f"sheet's own blunted zones reach that far (thick for this contraction), and a thinner sheet "
                      f"takes the metric closer to the centres")
-        elif zone:
-            from morphsim.sim.measures import BAR_ZONE_MAX
-
-            note += (f".  Even outside {BAR_ZONE_MAX:g} thicknesses of the pattern centres and interfaces (or with a "
+        elif zone.get("searched"):
+            note += (f".  Even outside {zone['searched']:g} thicknesses of the pattern centres and interfaces (or with a "
                      f"quarter of the triangles left outside) it is above the bar: where refining does not lower it, "
                      f"the sheet is too thick for this contraction over most of its area, and a thinner sheet or a "
                      f"weaker contraction takes the metric")

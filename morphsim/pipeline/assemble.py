@@ -63,13 +63,14 @@ class Assembly:
 
     def bar_zone(self, strain: np.ndarray, bar: float) -> dict:
         """The blunted zones that ``strain`` (m,) needs to meet ``bar`` (its p95 outside them): ``{"thicknesses":
-        k, "assumed": BLUNTED_FACTOR}``, ``k`` the zones' radius in thicknesses around the pattern centres and
-        interfaces (:func:`morphsim.sim.measures.bar_zone_factor`; None: not within ``BAR_ZONE_MAX``)."""
+        k, "assumed": BLUNTED_FACTOR, "searched": BAR_ZONE_MAX}``, ``k`` the zones' radius in thicknesses around the
+        pattern centres and interfaces (:func:`morphsim.sim.measures.bar_zone_factor`; None: not within
+        ``BAR_ZONE_MAX``, the largest radius searched)."""
         from morphsim.sim.measures import BAR_ZONE_MAX, BLUNTED_FACTOR, bar_zone_factor, feature_distance
 
         h = self.model.thickness
         d = feature_distance(self.reference_centroids(), self.centers, [itf.points for itf in self.interfaces], BAR_ZONE_MAX * h)
-        return {"thicknesses": bar_zone_factor(strain, d, h, bar), "assumed": BLUNTED_FACTOR}
+        return {"thicknesses": bar_zone_factor(strain, d, h, bar), "assumed": BLUNTED_FACTOR, "searched": BAR_ZONE_MAX}
 
     def evaluate(self, x: np.ndarray, s: float = 1.0) -> dict:
         """The state ``x`` (n, 3) at actuation ``s``: ``strain`` per triangle (RMS principal strain against
