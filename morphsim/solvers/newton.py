@@ -39,7 +39,8 @@ same energy (the terms of :mod:`morphsim.sim.terms`):
   by more than ``STEP_CAP`` of its local edge (:func:`local_edge`) is scaled down to that before the line
   search, and a capped step that is taken updates the shift as a backtracked one (the quadratic model is
   trusted only that far: the shift must not fall).  A trust region in the vertices' displacement, with the
-  shift as its multiplier, and a radius that grows where capped steps are predicted well (``CAP_GROW``).
+  shift as its multiplier, and a radius that grows where capped steps are predicted well (``CAP_GROW``; below
+  ``REUSE_DOFS``).
 * **Large meshes** (``REUSE_DOFS``): CG on the last factorisation to the inexact-Newton target
   (:func:`forcing`); where CG meets negative curvature of the shifted Hessian, a step along that direction to
   the trust region's edge (Steihaug's truncated CG; the step cap); after ``CONVEXIFY_FAILS`` failed
