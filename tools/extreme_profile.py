@@ -49,6 +49,8 @@ def profile(case_dir: str, h: float) -> dict:
 
 
 def main(argv=None):
+    from morphsim.sim.measures import BAR_ZONE_MAX
+
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--table", default=os.path.join(ROOT, "docs", "extreme_auto.json"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "extreme_profile"))
@@ -72,7 +74,7 @@ def main(argv=None):
              "|---|---|---|---|" + "---|" * len(heads)]
     for r in rows:
         cells = " | ".join("–" if v is None else f"{v:.1e}" for v in r["median_by_r_over_h"])
-        z = "> 100" if r["bar_zone"] is None else f"{r['bar_zone']:.3g}"
+        z = f"> {BAR_ZONE_MAX:g}" if r["bar_zone"] is None else f"{r['bar_zone']:.3g}"
         lines.append(f"| {r['case']} | {r['triangles']} | {(r['p95'] or math.nan):.2e} | {z} | {cells} |")
     lines += ["", "![strain against r / h](extreme_profile.png)"]
     open(args.out + ".md", "w").write("\n".join(lines) + "\n")

@@ -146,23 +146,26 @@ def run_summary(scene, asm, backend, result, ev: dict, stretch_energy: float, be
         "centroid_fallback_triangles": int(len(asm.programmed.fallback)),
         "timings": asm.timings, "warnings": list(asm.warnings),
     }
-    p95 = ev["summary"]["outside"].get("p95", float("nan"))
-    if np.isfinite(p95) and p95 > STRAIN_BAR and ev.get("strain") is not None:
-        summary["strain_bar_zone"] = asm.bar_zone(ev["strain"], STRAIN_BAR)
-    judge_strain(summary, scene)
+    strain = ev.get("strain")
+    judge_strain(summary, scene, None if strain is None else (lambda: asm.bar_zone(strain, STRAIN_BAR)))
     return summary
 
 
-def judge_strain(summary: dict, scene) -> None:
-    """Add ``strain_ok`` and, for an equilibrium above :data:`STRAIN_BAR`, say so in the message."""
+def judge_strain(summary: dict, scene, zone=None) -> None:
+    """Add ``strain_ok`` and, for an equilibrium above :data:`STRAIN_BAR`, say so in the message.  ``zone()``:
+    the blunted zones the bar would need (:meth:`Assembly.bar_zone`), made only where the p95 is above the bar
+    (``strain_bar_zone``)."""
     out = summary["strain"]["outside"]
     p95 = out.get("p95", float("nan"))
+    above = bool(np.isfinite(p95) and p95 > STRAIN_BAR)
+    if above and zone is not None:
+        summary["strain_bar_zone"] = zone()
     if getattr(getattr(scene, "contact", None), "gap", None) is not None:
         # slides squash the sheet off its programmed metric on purpose: the bar does not judge that
         summary["strain_bar"] = None
         summary["strain_ok"] = True
         return
-    ok = not (out.get("count", 0) > 0 and np.isfinite(p95) and p95 > STRAIN_BAR)
+    ok = not (out.get("count", 0) > 0 and above)
     summary["strain_bar"] = STRAIN_BAR
     summary["strain_ok"] = bool(ok)
     if summary["converged"] and not ok:
