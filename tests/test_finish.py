@@ -8,7 +8,7 @@
   NumPy terms to round-off).
 * The factor (CHOLMOD via cvxopt) against a dense solve on an SPD system, with its symbolic analysis reused
   for a second matrix on the same pattern; its "not positive definite" answer for an indefinite one.
-* The compiled (Warp) springs and hinge Hessians against the NumPy ones, entry by entry.
+* The compiled (Warp) springs, hinge and neo-Hookean Hessians against the NumPy ones, entry by entry.
 """
 import numpy as np
 import pytest
@@ -309,15 +309,23 @@ def test_cg_forcing_and_the_rate_that_gives_up_early():
 
 
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
-def test_compiled_hessians_equal_the_numpy_ones(stretch):
+def test_compiled_hessians_equal_the_numpy_ones(stretch, monkeypatch):
     """Warp kernels (morphsim/sim/terms/compiled.py) against the NumPy definitions: the same formulas in another
-    order of operations, so they agree to round-off (relative 1e-12 of the largest entry; measured ~1e-16)."""
+    order of operations, so they agree to round-off (relative 1e-12 of the largest entry; measured ~1e-16 for the
+    springs, 2.8e-15 for the neo-Hookean membrane, whose kernel sums its products in another order).  The neo-Hookean
+    ``convex`` modification (its projected element Hessians) is NumPy in both."""
+    from morphsim.sim.terms import compiled as cmp
+    ran = []                                     # the terms the kernels assembled (not a NumPy fallback)
+    add = cmp.HessianKernels.add
+    monkeypatch.setattr(cmp.HessianKernels, "add", lambda self, name, *a, **k: (ran.append(name), add(self, name, *a, **k)))
     model = random_model(stretch)
     x = random_config(model)
     P = assembly.HessianPattern(model)
     for s in (0.3, 1.0):
         ref = P.data(x, s, project=False)
+        ran.clear()
         got = P.data(x, s, project=False, compiled=True)
+        assert ran == [stretch, "hinge"]
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
         # the convex modification: the membrane projected (the springs' compressive transverse stiffness
         # dropped), the bending's Gauss-Newton part

@@ -129,13 +129,13 @@ class HessianPattern:
         """CSR values of the summed element Hessians at ``x`` (projected per element to positive semi-definite
         when asked).  ``convex``: a positive semi-definite modification of the exact Hessian, the membrane
         terms' element Hessians projected and the bending terms' Gauss-Newton part only (the modified Newton
-        steps of large meshes).  ``compiled``: the springs and hinge Hessians from the Warp kernels of
-        :mod:`.compiled` (same formulas, ``convex`` too), the other terms from NumPy."""
+        steps of large meshes).  ``compiled``: the springs, hinge and neo-Hookean Hessians from the Warp kernels of
+        :mod:`.compiled` (same formulas; ``convex`` too, except the neo-Hookean's), the other terms from NumPy."""
         from morphsim.sim.terms import compiled as cmp
         out = np.zeros(len(self.indices))
         for t in self.terms:
             name = _name(t)
-            if compiled and not project and cmp.available(name):
+            if compiled and not project and cmp.available(name, convex):
                 if self._kernels is None:
                     self._kernels = cmp.HessianKernels(self.model, self.block, self.row_len, self.offsets)
                 self._kernels.add(name, x, s, out, project=convex)

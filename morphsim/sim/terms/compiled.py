@@ -1,7 +1,7 @@
-"""Compiled (NVIDIA Warp, float64, CPU) element Hessians of the springs and the hinges, scattered straight
-into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
+"""Compiled (NVIDIA Warp, float64, CPU) element Hessians of the springs, the hinges and the neo-Hookean
+membrane, scattered straight into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
 
-The NumPy functions in ``springs.py`` and ``hinge.py`` are the definition and the test oracle (checked
+The NumPy functions in ``springs.py``, ``hinge.py`` and ``neo_hookean.py`` are the definition and the test oracle (checked
 against finite differences in ``tests/test_terms.py``); these kernels are the same formulas, block by
 block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
 Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
@@ -14,8 +14,14 @@ Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: s
   (``hinge.angle_hessian``'s term-by-term derivation); pass 2 (one thread per block ``(i, c)``)
   symmetrises them, adds the Gauss-Newton part and scatters.
 
+* Neo-Hookean (one thread per triangle): ``neo_hookean.hessian``'s closed form, corner block ``(a, b)`` =
+  ``k (C^T S C)_ab I + k phi (2 V_a V_b^T + V_b V_a^T + (C^T G C)_ab Q)``, unprojected only (the projected
+  membrane of the ``convex`` modification needs the 6 x 6 eigenvalues: NumPy).  Where it replaced the NumPy
+  Hessian, a million-triangle assembly no longer holds the (m, 9, 9) element matrices and their int64 slots
+  (0.65 GB each, plus the temporaries; the README's scaling section gives the measured peak).
+
 Warp's CPU backend runs a kernel on one thread, so the scatter's ``atomic_add`` is a plain, ordered add
-(deterministic).  The neo-Hookean membrane has no kernel here (its NumPy Hessian is used).
+(deterministic).
 """
 # no ``from __future__ import annotations``: Warp evaluates the annotations
 from typing import Any
@@ -33,12 +39,16 @@ _K = {}
 HINGE_CHUNK = 32_768
 
 #: the terms with a compiled Hessian here (the others assemble their NumPy Hessian)
-COMPILED = ("springs", "hinge")
+COMPILED = ("springs", "hinge", "neo_hookean")
+
+#: the terms whose compiled Hessian has no ``convex`` (positive semi-definite) form here
+EXACT_ONLY = ("neo_hookean",)
 
 
-def available(term_name: str) -> bool:
-    """Whether term ``term_name`` has a compiled Hessian in this module."""
-    return term_name in COMPILED
+def available(term_name: str, convex: bool = False) -> bool:
+    """Whether term ``term_name`` has a compiled Hessian in this module (``convex``: its positive semi-definite
+    modification, :meth:`HessianKernels.add`'s ``project``)."""
+    return term_name in COMPILED and not (convex and term_name in EXACT_ONLY)
 
 
 def _build():
@@ -51,6 +61,7 @@ def _build():
     wp.set_module_options({"enable_backward": False}, module)
     f64 = wp.float64
     vec3 = wp.types.vector(3, f64)
+    mat22 = wp.types.matrix((2, 2), f64)
     mat33 = wp.types.matrix((3, 3), f64)
     func = wp.func(module=module)
     kernel = wp.kernel(module=module)
@@ -178,12 +189,60 @@ def _build():
         # element blocks (h, corner i, corner c): 4 x 4
         add_block(data, block, row_len, offset + h * 16 + 4 * i + c, hinges[h][i], B, f64(1.0))
 
-    _K.update(wp=wp, vec3=vec3, mat33=mat33, springs=springs_hessian, jac=hinge_jacobian, scatter=hinge_scatter)
+    @kernel
+    def neo_hookean_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), Dinv: wp.array(dtype=mat22),
+                            l2m: wp.array(dtype=mat33), L: wp.array2d(dtype=f64), k_t: wp.array(dtype=f64),
+                            block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32), offset: int,
+                            data: wp.array(dtype=f64)):
+        # neo_hookean.hessian's closed form (its docstring), one triangle a thread
+        t = wp.tid()
+        tri = T[t]
+        e1 = x[tri[1]] - x[tri[0]]
+        e2 = x[tri[2]] - x[tri[0]]
+        D = Dinv[t]
+        f0 = e1 * D[0, 0] + e2 * D[1, 0]          # the columns of F = [e1, e2] Dinv
+        f1 = e1 * D[0, 1] + e2 * D[1, 1]
+        g00 = wp.dot(f0, f0)
+        g01 = wp.dot(f0, f1)
+        g11 = wp.dot(f1, f1)
+        detg = g00 * g11 - g01 * g01
+        G = mat22(g11 / detg, -g01 / detg, -g01 / detg, g00 / detg)                   # g^-1
+        Lt = vec3(L[t, 0] * L[t, 0], L[t, 1] * L[t, 1], L[t, 2] * L[t, 2])
+        a = l2m[t] * Lt                                                               # (abar11, abar12, abar22)
+        deta = a[0] * a[2] - a[1] * a[1]
+        phi = deta / detg
+        S = mat22(a[2] / deta, -a[1] / deta, -a[1] / deta, a[0] / deta) - phi * G    # abar^-1 - phi g^-1
+        w0 = f0 * G[0, 0] + f1 * G[1, 0]           # the columns of W = F G
+        w1 = f0 * G[0, 1] + f1 * G[1, 1]
+        Q = wp.outer(w0, f0) + wp.outer(w1, f1)    # F G F^T
+        Q = f64(0.5) * (Q + wp.transpose(Q))
+        # C[p, corner] = (-(D0p + D1p), D0p, D1p)
+        C0 = vec3(-(D[0, 0] + D[1, 0]), D[0, 0], D[1, 0])
+        C1 = vec3(-(D[0, 1] + D[1, 1]), D[0, 1], D[1, 1])
+        k = k_t[t]
+        kphi = k * phi
+        I = wp.identity(n=3, dtype=f64)
+        base = offset + t * 9
+        for ca in range(3):
+            Va = w0 * C0[ca] + w1 * C1[ca]         # V[a, :] = sum_p C[p, a] W[:, p]
+            for cb in range(ca, 3):
+                Vb = w0 * C0[cb] + w1 * C1[cb]
+                csc = (C0[ca] * (S[0, 0] * C0[cb] + S[0, 1] * C1[cb])
+                       + C1[ca] * (S[1, 0] * C0[cb] + S[1, 1] * C1[cb]))
+                cgc = (C0[ca] * (G[0, 0] * C0[cb] + G[0, 1] * C1[cb])
+                       + C1[ca] * (G[1, 0] * C0[cb] + G[1, 1] * C1[cb]))
+                B = (k * csc) * I + kphi * (f64(2.0) * wp.outer(Va, Vb) + wp.outer(Vb, Va) + cgc * Q)
+                add_block(data, block, row_len, base + 3 * ca + cb, tri[ca], B, f64(1.0))
+                if cb != ca:
+                    add_block(data, block, row_len, base + 3 * cb + ca, tri[cb], wp.transpose(B), f64(1.0))
+
+    _K.update(wp=wp, vec3=vec3, mat22=mat22, mat33=mat33, springs=springs_hessian, jac=hinge_jacobian,
+              scatter=hinge_scatter, neo_hookean=neo_hookean_hessian)
     return _K
 
 
 class HessianKernels:
-    """Per-model Warp arrays and the compiled assembly of the springs and hinge Hessians (CPU, float64).
+    """Per-model Warp arrays and the compiled assembly of the springs, hinge and neo-Hookean Hessians (CPU, float64).
 
     ``add(name, x, s, data)`` adds term ``name``'s summed element Hessians at ``x`` into the CSR values
     ``data`` (NumPy, float64, modified in place); ``block``, ``row_len`` and ``offsets`` are the pattern's
@@ -206,6 +265,7 @@ class HessianKernels:
         self.jac = wp.zeros((chunk, 4, 4), dtype=K["mat33"], device=self.dev)
         self.grad = wp.zeros((chunk, 4), dtype=K["vec3"], device=self.dev)
         self.theta = wp.zeros(chunk, dtype=wp.float64, device=self.dev)
+        self._nh = None
 
     def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray, project: bool = False) -> None:
         """Add term ``name``'s element Hessians at ``x`` into ``data``; ``project``: the springs' projected to
@@ -232,6 +292,18 @@ class HessianKernels:
                           inputs=[self.jac, self.grad, self.theta, w, rest, self.hinges, self.block, self.row_len,
                                   self.offsets[name], h0, int(project), out],
                           device=self.dev)
+        elif name == "neo_hookean" and not project:
+            L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
+            if self._nh is None:           # the per-triangle constants, made once
+                self._nh = (wp.array(np.ascontiguousarray(m.Dinv, dtype=np.float64), dtype=K["mat22"], device=self.dev),
+                            wp.array(np.ascontiguousarray(m.len2metric, dtype=np.float64), dtype=K["mat33"],
+                                     device=self.dev),
+                            wp.array(np.ascontiguousarray(m.membrane_modulus() * m.area_ref, dtype=np.float64),
+                                     dtype=wp.float64, device=self.dev))
+            Dinv, l2m, k_t = self._nh
+            wp.launch(K["neo_hookean"], dim=len(m.T),
+                      inputs=[xa, self.T, Dinv, l2m, L, k_t, self.block, self.row_len, self.offsets[name], out],
+                      device=self.dev)
         else:
-            raise ValueError(f"no compiled Hessian for term {name!r}")
+            raise ValueError(f"no compiled Hessian for term {name!r}" + (" (convex)" if project else ""))
         wp.synchronize_device(self.dev)
