@@ -308,12 +308,12 @@ def test_cg_forcing_and_the_rate_that_gives_up_early():
     assert nt._out_of_reach(plateau, 1e-5)
 
 
-@pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])
+@pytest.mark.parametrize("stretch", ["springs", "neo_hookean", "stvk"])
 def test_compiled_hessians_equal_the_numpy_ones(stretch, monkeypatch):
     """Warp kernels (morphsim/sim/terms/compiled.py) against the NumPy definitions: the same formulas in another
     order of operations, so they agree to round-off (relative 1e-12 of the largest entry; measured ~1e-16 for the
-    springs, 2.8e-15 for the neo-Hookean membrane, whose kernel sums its products in another order).  The neo-Hookean
-    ``convex`` modification (its projected element Hessians) is NumPy in both."""
+    springs, 2.8e-15 for the neo-Hookean and 4.8e-16 for the StVK membrane, whose kernel sums its products in another
+    order).  The membranes' ``convex`` modification (their projected element Hessians) is NumPy in both."""
     from morphsim.sim.terms import compiled as cmp
     ran = []                                     # the terms the kernels assembled (not a NumPy fallback)
     add = cmp.HessianKernels.add

@@ -132,17 +132,20 @@ def test_stiffness_rows_bound_the_hessian_at_rest(stretch):
     assert np.all(rows <= bound * (1 + 1e-12))
 
 
-def test_neo_hookean_closed_form_hessian_is_the_directional_one():
-    """neo_hookean.hessian's closed form (the module docstring's derivation) against hessian_F, which
-    differentiates dE/dF one direction at a time, mapped to the corners: equal to round-off (measured 5.7e-13
-    relative on a 79k-triangle cone), and symmetric exactly."""
-    from morphsim.sim.terms import _membrane, neo_hookean
+@pytest.mark.parametrize("stretch", ["neo_hookean", "stvk"])
+def test_membrane_closed_form_hessian_is_the_directional_one(stretch):
+    """The neo-Hookean and StVK hessian's closed form (each module docstring's derivation, _membrane.corner_blocks)
+    against hessian_F, which differentiates dE/dF one direction at a time, mapped to the corners: equal to
+    round-off (measured 4.4e-16 / 2.1e-16 relative here, 5.7e-13 on a 79k-triangle cone for the neo-Hookean), and
+    symmetric exactly."""
+    from morphsim.sim.terms import _membrane, neo_hookean, stvk
 
-    model = random_model("neo_hookean")
+    law = {"neo_hookean": neo_hookean, "stvk": stvk}[stretch]
+    model = random_model(stretch)
     for s in (0.3, 1.0):
         x = random_config(model)
-        ref = _membrane.corner_hessian(neo_hookean.hessian_F, model, x, s)
-        got = neo_hookean.hessian(model, x, s)
+        ref = _membrane.corner_hessian(law.hessian_F, model, x, s)
+        got = law.hessian(model, x, s)
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
         assert np.array_equal(got, np.swapaxes(got, 1, 2))
 

@@ -11,8 +11,8 @@ import numpy as np
 
 from morphsim.sim.terms._util import gershgorin_rows, project_psd
 
-__all__ = ["abar", "deformation_gradient", "inv2", "corner_map", "to_corners", "corner_hessian", "rest_stiffness_rows",
-           "state_stiffness_rows"]
+__all__ = ["abar", "deformation_gradient", "inv2", "corner_map", "to_corners", "corner_hessian", "corner_blocks",
+           "rest_stiffness_rows", "state_stiffness_rows"]
 
 
 def abar(model, s):
@@ -57,6 +57,33 @@ def corner_hessian(hessian_F, model, x, s, project=False):
     if project:
         HF = project_psd(HF)
     return to_corners(model, HF)
+
+
+def corner_blocks(model, F, S, G, c):
+    """(m, 9, 9) corner Hessians of a membrane law whose Hessian in ``F`` has the form
+    ``d2E / dF_ip dF_jq = delta_ij S_pq + c (2 W_ip W_jq + W_iq W_jp + Q_ij G_pq)`` with ``W = F G`` and
+    ``Q = F G F^T`` (``S``, ``G`` (m, 2, 2) symmetric, ``c`` (m,)): the neo-Hookean (``S = k (B - phi g^-1)``,
+    ``G = g^-1``, ``c = k phi``) and StVK (``S = 2 S_stvk``, ``G = B``, ``c = k``) laws, derived in their modules.
+    At the corners (``dF_ip / dx_aj = C_pa delta_ij``, ``V_ai = sum_p C_pa W_ip``):
+    ``d2E / dx_ai dx_bj = delta_ij (C^T S C)_ab + c (2 V_ai V_bj + V_bi V_aj + Q_ij (C^T G C)_ab)``."""
+    W = F @ G                                                              # (m, 3, 2)
+    Q = W @ np.swapaxes(F, 1, 2)
+    Q = 0.5 * (Q + np.swapaxes(Q, 1, 2))                                   # (m, 3, 3), symmetric
+    C = corner_map(model)                                                  # (m, 2, 3)
+    Ct = np.swapaxes(C, 1, 2)
+    CSC, CGC = Ct @ S @ C, Ct @ G @ C                                      # (m, 3, 3): corners a, b
+    V = Ct @ np.swapaxes(W, 1, 2)                                          # V[a, i] (m, 3, 3)
+    c, eye = np.asarray(c)[:, None, None], np.eye(3)
+    H = np.empty((len(F), 9, 9))
+    for a in range(3):                     # the corner blocks (a, b), each (m, 3, 3); (b, a) its transpose
+        for b in range(a, 3):
+            Va, Vb = V[:, a, :, None], V[:, b, None, :]
+            blk = CSC[:, a, b, None, None] * eye + c * (2.0 * Va * Vb + np.swapaxes(Va * Vb, 1, 2)
+                                                        + CGC[:, a, b, None, None] * Q)
+            H[:, 3 * a:3 * a + 3, 3 * b:3 * b + 3] = blk
+            if b != a:
+                H[:, 3 * b:3 * b + 3, 3 * a:3 * a + 3] = np.swapaxes(blk, 1, 2)
+    return H
 
 
 class _RestState:

@@ -1,7 +1,8 @@
-"""Compiled (NVIDIA Warp, float64, CPU) element Hessians of the springs, the hinges and the neo-Hookean
-membrane, scattered straight into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
+"""Compiled (NVIDIA Warp, float64, CPU) element Hessians of the springs, the hinges and the neo-Hookean and
+StVK membranes, scattered straight into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
 
-The NumPy functions in ``springs.py``, ``hinge.py`` and ``neo_hookean.py`` are the definition and the test oracle (checked
+The NumPy functions in ``springs.py``, ``hinge.py``, ``neo_hookean.py`` and ``stvk.py`` are the definition
+and the test oracle (checked
 against finite differences in ``tests/test_terms.py``); these kernels are the same formulas, block by
 block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
 Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
@@ -14,9 +15,10 @@ Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: s
   (``hinge.angle_hessian``'s term-by-term derivation); pass 2 (one thread per block ``(i, c)``)
   symmetrises them, adds the Gauss-Newton part and scatters.
 
-* Neo-Hookean (one thread per triangle): ``neo_hookean.hessian``'s closed form, corner block ``(a, b)`` =
-  ``k (C^T S C)_ab I + k phi (2 V_a V_b^T + V_b V_a^T + (C^T G C)_ab Q)``, unprojected only (the projected
-  membrane of the ``convex`` modification needs the 6 x 6 eigenvalues: NumPy).  Where it replaced the NumPy
+* Neo-Hookean and StVK membranes (one thread per triangle): ``_membrane.corner_blocks``' closed form, which both
+  laws share (derived in ``neo_hookean.py`` and ``stvk.py``), corner block ``(a, b)`` =
+  ``(C^T S C)_ab I + c (2 V_a V_b^T + V_b V_a^T + (C^T G C)_ab Q)``, unprojected only (the projected membrane of
+  the ``convex`` modification needs the 6 x 6 eigenvalues: NumPy).  Where it replaced the NumPy
   Hessian, a million-triangle assembly no longer holds the (m, 9, 9) element matrices and their int64 slots
   (0.65 GB each, plus the temporaries; the README's scaling section gives the measured peak).
 
@@ -39,10 +41,13 @@ _K = {}
 HINGE_CHUNK = 32_768
 
 #: the terms with a compiled Hessian here (the others assemble their NumPy Hessian)
-COMPILED = ("springs", "hinge", "neo_hookean")
+COMPILED = ("springs", "hinge", "neo_hookean", "stvk")
+
+#: the membrane laws of the one membrane kernel (its ``law`` argument)
+MEMBRANE_LAW = {"neo_hookean": 0, "stvk": 1}
 
 #: the terms whose compiled Hessian has no ``convex`` (positive semi-definite) form here
-EXACT_ONLY = ("neo_hookean",)
+EXACT_ONLY = tuple(MEMBRANE_LAW)
 
 
 def available(term_name: str, convex: bool = False) -> bool:
@@ -190,11 +195,12 @@ def _build():
         add_block(data, block, row_len, offset + h * 16 + 4 * i + c, hinges[h][i], B, f64(1.0))
 
     @kernel
-    def neo_hookean_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), Dinv: wp.array(dtype=mat22),
-                            l2m: wp.array(dtype=mat33), L: wp.array2d(dtype=f64), k_t: wp.array(dtype=f64),
-                            block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32), offset: int,
-                            data: wp.array(dtype=f64)):
-        # neo_hookean.hessian's closed form (its docstring), one triangle a thread
+    def membrane_hessian(x: wp.array(dtype=vec3), T: wp.array(dtype=wp.vec3i), Dinv: wp.array(dtype=mat22),
+                         l2m: wp.array(dtype=mat33), L: wp.array2d(dtype=f64), k_t: wp.array(dtype=f64), law: int,
+                         block: wp.array(dtype=wp.int32), row_len: wp.array(dtype=wp.int32), offset: int,
+                         data: wp.array(dtype=f64)):
+        # _membrane.corner_blocks' form, one triangle a thread; law 0: neo-Hookean (S = k (B - phi g^-1),
+        # G = g^-1, c = k phi), 1: StVK (S = 2 k (tr(M) B + B Eg B), G = B, c = k)
         t = wp.tid()
         tri = T[t]
         e1 = x[tri[1]] - x[tri[0]]
@@ -205,13 +211,24 @@ def _build():
         g00 = wp.dot(f0, f0)
         g01 = wp.dot(f0, f1)
         g11 = wp.dot(f1, f1)
-        detg = g00 * g11 - g01 * g01
-        G = mat22(g11 / detg, -g01 / detg, -g01 / detg, g00 / detg)                   # g^-1
         Lt = vec3(L[t, 0] * L[t, 0], L[t, 1] * L[t, 1], L[t, 2] * L[t, 2])
         a = l2m[t] * Lt                                                               # (abar11, abar12, abar22)
         deta = a[0] * a[2] - a[1] * a[1]
-        phi = deta / detg
-        S = mat22(a[2] / deta, -a[1] / deta, -a[1] / deta, a[0] / deta) - phi * G    # abar^-1 - phi g^-1
+        B = mat22(a[2] / deta, -a[1] / deta, -a[1] / deta, a[0] / deta)              # abar^-1
+        k = k_t[t]
+        S = mat22()
+        G = B
+        c = k
+        if law == 0:
+            detg = g00 * g11 - g01 * g01
+            G = mat22(g11 / detg, -g01 / detg, -g01 / detg, g00 / detg)               # g^-1
+            phi = deta / detg
+            S = k * (B - phi * G)
+            c = k * phi
+        else:
+            Eg = f64(0.5) * mat22(g00 - a[0], g01 - a[1], g01 - a[1], g11 - a[2])    # Green strain
+            M = B * Eg
+            S = (f64(2.0) * k) * ((M[0, 0] + M[1, 1]) * B + B * Eg * B)
         w0 = f0 * G[0, 0] + f1 * G[1, 0]           # the columns of W = F G
         w1 = f0 * G[0, 1] + f1 * G[1, 1]
         Q = wp.outer(w0, f0) + wp.outer(w1, f1)    # F G F^T
@@ -219,8 +236,6 @@ def _build():
         # C[p, corner] = (-(D0p + D1p), D0p, D1p)
         C0 = vec3(-(D[0, 0] + D[1, 0]), D[0, 0], D[1, 0])
         C1 = vec3(-(D[0, 1] + D[1, 1]), D[0, 1], D[1, 1])
-        k = k_t[t]
-        kphi = k * phi
         I = wp.identity(n=3, dtype=f64)
         base = offset + t * 9
         for ca in range(3):
@@ -231,18 +246,18 @@ def _build():
                        + C1[ca] * (S[1, 0] * C0[cb] + S[1, 1] * C1[cb]))
                 cgc = (C0[ca] * (G[0, 0] * C0[cb] + G[0, 1] * C1[cb])
                        + C1[ca] * (G[1, 0] * C0[cb] + G[1, 1] * C1[cb]))
-                B = (k * csc) * I + kphi * (f64(2.0) * wp.outer(Va, Vb) + wp.outer(Vb, Va) + cgc * Q)
-                add_block(data, block, row_len, base + 3 * ca + cb, tri[ca], B, f64(1.0))
+                Bk = csc * I + c * (f64(2.0) * wp.outer(Va, Vb) + wp.outer(Vb, Va) + cgc * Q)
+                add_block(data, block, row_len, base + 3 * ca + cb, tri[ca], Bk, f64(1.0))
                 if cb != ca:
-                    add_block(data, block, row_len, base + 3 * cb + ca, tri[cb], wp.transpose(B), f64(1.0))
+                    add_block(data, block, row_len, base + 3 * cb + ca, tri[cb], wp.transpose(Bk), f64(1.0))
 
     _K.update(wp=wp, vec3=vec3, mat22=mat22, mat33=mat33, springs=springs_hessian, jac=hinge_jacobian,
-              scatter=hinge_scatter, neo_hookean=neo_hookean_hessian)
+              scatter=hinge_scatter, membrane=membrane_hessian)
     return _K
 
 
 class HessianKernels:
-    """Per-model Warp arrays and the compiled assembly of the springs, hinge and neo-Hookean Hessians (CPU, float64).
+    """Per-model Warp arrays and the compiled assembly of the springs, hinge and membrane Hessians (CPU, float64).
 
     ``add(name, x, s, data)`` adds term ``name``'s summed element Hessians at ``x`` into the CSR values
     ``data`` (NumPy, float64, modified in place); ``block``, ``row_len`` and ``offsets`` are the pattern's
@@ -292,7 +307,7 @@ class HessianKernels:
                           inputs=[self.jac, self.grad, self.theta, w, rest, self.hinges, self.block, self.row_len,
                                   self.offsets[name], h0, int(project), out],
                           device=self.dev)
-        elif name == "neo_hookean" and not project:
+        elif name in MEMBRANE_LAW and not project:
             L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
             if self._nh is None:           # the per-triangle constants, made once
                 self._nh = (wp.array(np.ascontiguousarray(m.Dinv, dtype=np.float64), dtype=K["mat22"], device=self.dev),
@@ -301,8 +316,9 @@ class HessianKernels:
                             wp.array(np.ascontiguousarray(m.membrane_modulus() * m.area_ref, dtype=np.float64),
                                      dtype=wp.float64, device=self.dev))
             Dinv, l2m, k_t = self._nh
-            wp.launch(K["neo_hookean"], dim=len(m.T),
-                      inputs=[xa, self.T, Dinv, l2m, L, k_t, self.block, self.row_len, self.offsets[name], out],
+            wp.launch(K["membrane"], dim=len(m.T),
+                      inputs=[xa, self.T, Dinv, l2m, L, k_t, MEMBRANE_LAW[name], self.block, self.row_len,
+                              self.offsets[name], out],
                       device=self.dev)
         else:
             raise ValueError(f"no compiled Hessian for term {name!r}" + (" (convex)" if project else ""))

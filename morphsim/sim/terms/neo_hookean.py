@@ -24,7 +24,7 @@ and at the corners (``dF_ip / dx_aj = C_pa delta_ij``, ``V_ai = sum_p C_pa W_ip`
 
     d2E / dx_ai dx_bj = k (delta_ij (C^T S C)_ab + 2 phi V_ai V_bj + phi V_bi V_aj + phi Q_ij (C^T G C)_ab).
 
-:func:`hessian` (unprojected) uses it; :func:`hessian_F`, which differentiates ``dE/dF`` direction by
+:func:`hessian` (unprojected) uses it, through :func:`._membrane.corner_blocks` (the form StVK shares); :func:`hessian_F`, which differentiates ``dE/dF`` direction by
 direction, is its independent check (``tests/test_terms.py``) and the projected path.
 
 Stiffness: ``phi`` grows as the triangle is compressed below its rest area (``phi ~ 1 / J^2`` for an
@@ -113,27 +113,10 @@ def hessian(model, x, s, project=False):
         return _membrane.corner_hessian(hessian_F, model, x, s, project)
     F = _F(model, x)
     B, deta, g, ginv, detg = _parts(model, F, s)
-    phi = (deta / detg)[:, None, None]
-    S = B - phi * ginv
-    W = F @ ginv                                                           # (m, 3, 2)
-    Q = W @ np.swapaxes(F, 1, 2)
-    Q = 0.5 * (Q + np.swapaxes(Q, 1, 2))                                   # (m, 3, 3), symmetric
-    C = _membrane.corner_map(model)                                        # (m, 2, 3)
-    Ct = np.swapaxes(C, 1, 2)
-    CSC, CGC = Ct @ S @ C, Ct @ ginv @ C                                   # (m, 3, 3): corners a, b
-    V = Ct @ np.swapaxes(W, 1, 2)                                          # V[a, i] (m, 3, 3)
-    k = _k(model)[:, None, None]
-    kphi, eye = k * phi, np.eye(3)
-    H = np.empty((len(F), 9, 9))
-    for a in range(3):                     # the corner blocks (a, b), each (m, 3, 3); (b, a) its transpose
-        for b in range(a, 3):
-            Va, Vb = V[:, a, :, None], V[:, b, None, :]
-            blk = (k * CSC[:, a, b, None, None]) * eye + kphi * (2.0 * Va * Vb + np.swapaxes(Va * Vb, 1, 2)
-                                                                 + CGC[:, a, b, None, None] * Q)
-            H[:, 3 * a:3 * a + 3, 3 * b:3 * b + 3] = blk
-            if b != a:
-                H[:, 3 * b:3 * b + 3, 3 * a:3 * a + 3] = np.swapaxes(blk, 1, 2)
-    return H
+    phi = deta / detg
+    k = _k(model)
+    S = k[:, None, None] * (B - phi[:, None, None] * ginv)
+    return _membrane.corner_blocks(model, F, S, ginv, k * phi)
 
 
 def stiffness_rows(model, L, w):

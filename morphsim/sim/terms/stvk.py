@@ -28,6 +28,16 @@ Derivatives (``S = dE/dg``, symmetric 2 x 2):
 The Hessian in ``F`` (6 x 6, ``vec(F)`` column by column) maps to the corners by the constant ``dF/dx``
 (as in :mod:`.neo_hookean`); ``project=True`` clamps the eigenvalues of the 6 x 6 matrix.
 
+In closed form, with ``k = mu V``, ``W = F B`` and ``Q = F B F^T``: ``tr(B dEg) = <W, dF>`` (``B``, ``Eg``
+symmetric) and ``(F B dEg B)_ip = (Q dF B)_ip / 2 + W_ir W_kp dF_kr / 2``, so
+
+    d2E / dF_ip dF_jq = 2 delta_ij S_pq + k (2 W_ip W_jq + W_iq W_jp + Q_ij B_pq),
+
+the neo-Hookean's form with ``2 S`` for ``k S``, ``B`` for ``g^-1`` and ``k`` for ``k phi``
+(:func:`._membrane.corner_blocks`, which maps it to the corners).  :func:`hessian` (unprojected) uses it;
+:func:`hessian_F`, direction by direction, is its independent check (``tests/test_stvk.py``) and the projected
+path.
+
 Stiffness: quadratic in ``g``, the stiffness grows under extension (``~ |F|^2``), so the rest bound
 ``stiffness_rows`` (Hessian at ``g = abar``) does not bound stretched states; ``state_stiffness_rows`` is
 the Gershgorin bound of the Hessian at the current positions (the explicit solver checks its step
@@ -119,7 +129,13 @@ def hessian_F(model, F, s):
 
 
 def hessian(model, x, s, project=False):
-    return _membrane.corner_hessian(hessian_F, model, x, s, project)
+    """(m, 9, 9) corner Hessians at ``x``: the closed form of the module docstring; ``project``: from
+    :func:`hessian_F`, its 6 x 6 eigenvalues clamped."""
+    if project:
+        return _membrane.corner_hessian(hessian_F, model, x, s, project)
+    F = _F(model, x)
+    B, Eg, M, g = _parts(model, F, s)
+    return _membrane.corner_blocks(model, F, 2.0 * _S(model, B, Eg, M), B, _k(model))
 
 
 def stiffness_rows(model, L, w):
