@@ -19,7 +19,7 @@ import pytest
 import yaml
 
 from morphsim.pipeline.coarse import (COARSE_FACTOR, COARSE_MIN_FACTOR, COARSE_TRIANGLES, LEVEL_EDGE_H, Level,
-                                      OWN_LEVEL_RATIO, auto_factors, coarse_levels)
+                                      auto_factors, coarse_levels)
 from morphsim.pipeline.run import run_scene
 from morphsim.base.errors import SceneError
 from morphsim.validation.references import shape_rms
@@ -141,12 +141,10 @@ def test_a_thin_sheet_hands_over_through_thickened_levels(tmp_path, monkeypatch)
 
 
 class _M:
-    """What coarse_levels reads of a model: its size, thickness, programmed / reference edge lengths, and
-    whether loads or contact act."""
+    """What coarse_levels reads of a model: its size, thickness, and whether loads or contact act."""
 
-    def __init__(self, n, h, loaded=False, ratio=1.0):
+    def __init__(self, n, h, loaded=False):
         self.n_triangles, self.thickness = n, h
-        self.rest0, self.rest1 = np.ones((2, 3)), np.array([[1.0, 1.0, 1.0], [1.0, ratio, 1.0]])
         self.f_ext, self.pressure, self.has_contact = (np.zeros((1, 3)) if loaded else None), 0.0, False
 
 
@@ -189,19 +187,14 @@ def test_a_thin_sheet_keeps_its_coarse_levels_thickened_to_a_tenth_of_their_edge
 
 
 def test_the_finest_coarse_level_has_the_sheets_own_thickness_where_ten_thicknesses_lie_in_its_range():
-    """Where LEVEL_EDGE_H thicknesses are COARSE_MIN_FACTOR to COARSE_FACTOR times the scene's edge and the sheet is
-    strongly actuated (an edge below OWN_LEVEL_RATIO of its length), the finest level sits there, unthickened, and
-    the coarser ones at 3, 9 ... times it (up to F); elsewhere the powers of 3."""
+    """Where LEVEL_EDGE_H thicknesses are COARSE_MIN_FACTOR to COARSE_FACTOR times the scene's edge, the finest
+    level sits there, unthickened, and the coarser ones at 3, 9 ... times it (up to F); elsewhere the powers of 3."""
     sc = small_spirals()
     e = sc.edge
-    strong = OWN_LEVEL_RATIO * (1 - 1e-9)
     for own, n in ((2.0, 27.7), (2.0, 40.0), (2.9, 81.0), (1.5, 300.0)):
         h = own * e / LEVEL_EDGE_H
         F = n ** 0.5
-        lv = coarse_levels(sc, _M(int(n * COARSE_TRIANGLES), h, ratio=strong))
-        # the same sheet, actuated less (one edge at OWN_LEVEL_RATIO): the powers of 3, as for any sheet
-        mild = coarse_levels(sc, _M(int(n * COARSE_TRIANGLES), h, ratio=OWN_LEVEL_RATIO))
-        assert [x.edge / e for x in mild][-1] == pytest.approx(COARSE_FACTOR)
+        lv = coarse_levels(sc, _M(int(n * COARSE_TRIANGLES), h))
         factors = [x.edge / e for x in lv][::-1]                         # finest first
         assert factors[0] == pytest.approx(own) and lv[-1].thickening == pytest.approx(1.0)
         assert all(b / a <= COARSE_FACTOR * (1 + 1e-9) for a, b in zip(factors, factors[1:]))
@@ -209,14 +202,13 @@ def test_the_finest_coarse_level_has_the_sheets_own_thickness_where_ten_thicknes
         assert [x.thickening for x in lv] == pytest.approx([max(1.0, f / own) for f in factors[::-1]])
     for own in (1.4, 3.0, 10.0):                                           # outside: the powers of 3
         h = own * e / LEVEL_EDGE_H
-        assert [x.edge / e for x in coarse_levels(sc, _M(81 * COARSE_TRIANGLES, h, ratio=strong))] == \
-            pytest.approx([9, 3])
-    assert [x.edge / e for x in coarse_levels(sc, _M(4 * COARSE_TRIANGLES, 2.0 * e / LEVEL_EDGE_H, ratio=strong))] \
-        == pytest.approx([2.0])                                            # F <= 3: one level of F, as before
+        assert [x.edge / e for x in coarse_levels(sc, _M(81 * COARSE_TRIANGLES, h))] == pytest.approx([9, 3])
+    assert [x.edge / e for x in coarse_levels(sc, _M(4 * COARSE_TRIANGLES, 2.0 * e / LEVEL_EDGE_H))] == \
+        pytest.approx([2.0])                                               # F <= 3: one level of F, as before
     # F below 1.5 times the own-thickness factor (the shipped h 0.005 scenes at edge 0.02: 2.5 and F 3.1): the
     # one level of 3 edges, thickened
-    assert [x.edge / e for x in coarse_levels(sc, _M(int(3.1 ** 2 * COARSE_TRIANGLES), 2.5 * e / LEVEL_EDGE_H,
-                                                  ratio=strong))] == pytest.approx([3.0])
+    assert [x.edge / e for x in coarse_levels(sc, _M(int(3.1 ** 2 * COARSE_TRIANGLES), 2.5 * e / LEVEL_EDGE_H))] \
+        == pytest.approx([3.0])
 
 
 def test_with_loads_the_coarse_edge_stays_within_ten_thicknesses():

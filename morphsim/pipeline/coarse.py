@@ -33,9 +33,9 @@ converging).  With loads or contact, whose balance with bending depends on the t
 deflects a sheet as 1/h^2), the coarse levels keep the sheet's thickness and the coarse edge stays within
 ``LEVEL_EDGE_H`` thicknesses.  Where a level of ``LEVEL_EDGE_H`` thicknesses is from ``COARSE_MIN_FACTOR`` to
 ``COARSE_FACTOR`` times the scene's edge and below the coarsest (F at least ``COARSE_MIN_FACTOR`` times it), it
-is the finest coarse level (the others 3, 9 ... times it, the coarsest at F) where the sheet is strongly
-actuated (programmed edges below ``OWN_LEVEL_RATIO`` of their length), so the shape carried onto the scene's
-mesh is the scene's sheet's own equilibrium: a strongly actuated sheet's shape depends on its thickness.  Measured (AMD EPYC, 2 cores): the off-centre spiral at lambda_par 0.45, h 0.002,
+is the finest coarse level (the others 3, 9 ... times it, the coarsest at F), so the
+shape carried onto the scene's mesh is the scene's sheet's own equilibrium: a strongly actuated sheet's shape
+depends on its thickness.  Measured (AMD EPYC, 2 cores): the off-centre spiral at lambda_par 0.45, h 0.002,
 edge 0.01 (55,335 triangles, neo-Hookean), levels 0.053 (2.63 times as thick) and 0.03 (1.5 times): the scene
 mesh's Newton from the 0.03 shape crept (the fixed step cap, then uncapped steps of ~0.005, the energy falling
 1e-10 a step, not converged in 150 iterations); levels 0.053 and 0.02 (its own thickness): 77 Newton
@@ -53,9 +53,9 @@ from typing import List, Optional
 
 import numpy as np
 
-__all__ = ["Level", "coarse_levels", "strongly_actuated", "auto_factors", "thickens", "coarse_scene", "ramp_fits", "carry_shape",
+__all__ = ["Level", "coarse_levels", "auto_factors", "thickens", "coarse_scene", "ramp_fits", "carry_shape",
            "COARSE_FACTOR", "COARSE_TRIANGLES", "COARSE_MIN_FACTOR", "LEVEL_EDGE_H", "CARRIED_MAX_ITER",
-           "COARSE_RETRY_P95", "COARSE_RETRY_RAMP", "OWN_LEVEL_RATIO"]
+           "COARSE_RETRY_P95", "COARSE_RETRY_RAMP"]
 
 COARSE_FACTOR = 3.0            # a level's edge is at most this many times the next finer level's
 COARSE_TRIANGLES = 2000        # the coarse mesh keeps about this many triangles or more
@@ -91,17 +91,6 @@ COARSE_RETRY_P95 = 4.5e-3
 COARSE_RETRY_RAMP = 2.0
 
 
-#: the own-thickness finest level (module docstring, "Thickness") only where the programmed edges shrink below
-#: this fraction of their reference length (:func:`strongly_actuated`): there the equilibrium depends on the
-#: thickness.  Measured (AMD EPYC, 2 cores): at lambda_par 0.45 (the extreme spiral, h 0.002, edge 0.01) the
-#: scene mesh's Newton crept from a level 1.5 times as thick and converged from the own-thickness one; at
-#: lambda_par 0.85 (docs/thin_sheets.md, "Session 11": 8 cells of the cone and the spirals at h 0.004 and
-#: 0.002) every cell converged either way, to the same energies, and the own-thickness level cost 0.84-1.41
-#: times the wall.  0.6 is ``assemble.SPRINGS_MIN_RATIO``, the contraction from which the membrane laws part
-#: (the equilibrium no longer near an isometry of the metric); between 0.6 and 0.85 not measured
-OWN_LEVEL_RATIO = 0.6
-
-
 @dataclass(frozen=True)
 class Level:
     """One coarse level: its mesh's ``edge`` (the scene's length unit) and ``thickening``, its sheet's elastic
@@ -117,12 +106,6 @@ def thickens(model) -> bool:
     return model.f_ext is None and not model.pressure and not model.has_contact
 
 
-def strongly_actuated(model) -> bool:
-    """Whether ``model``'s programmed edges shrink below ``OWN_LEVEL_RATIO`` of their reference length somewhere
-    (then the finest coarse level may be at the sheet's own thickness, :func:`auto_factors`'s ``thin``)."""
-    return float(np.min(np.asarray(model.rest1) / np.asarray(model.rest0))) < OWN_LEVEL_RATIO
-
-
 def coarse_levels(scene, model) -> List[Level]:
     """The coarse levels for ``scene`` whose mesh gave ``model``, coarsest first; [] to ramp on the scene's
     own mesh (see the module docstring)."""
@@ -133,8 +116,7 @@ def coarse_levels(scene, model) -> List[Level]:
     if sv["coarse"] != "auto":
         edges = [float(sv["coarse"])]
     else:
-        own = thick and strongly_actuated(model)
-        factors = auto_factors(model.n_triangles, scene.edge, None if thick else h, h if own else None)
+        factors = auto_factors(model.n_triangles, scene.edge, None if thick else h, h if thick else None)
         edges = [f * scene.edge for f in reversed(factors)]
     return [Level(e, max(1.0, e / (LEVEL_EDGE_H * h)) if thick else 1.0) for e in edges]
 
@@ -145,7 +127,7 @@ def auto_factors(n_triangles: int, edge: float, thickness: Optional[float] = Non
     with ``F = sqrt(n_triangles / COARSE_TRIANGLES)``, ``[F]`` up to ``F = COARSE_FACTOR``, else the factors
     f1, 3 f1, 9 f1 ... up to F and F itself where it is ``COARSE_MIN_FACTOR`` times the largest of them or
     more (the ramp always on about ``COARSE_TRIANGLES`` triangles).  ``f1`` is ``COARSE_FACTOR``, or, for a
-    strongly actuated sheet whose levels thicken (``thin``: its thickness), the factor of ``LEVEL_EDGE_H`` thicknesses where that
+    sheet whose levels thicken (``thin``: its thickness), the factor of ``LEVEL_EDGE_H`` thicknesses where that
     lies from ``COARSE_MIN_FACTOR`` to ``COARSE_FACTOR`` and F is ``COARSE_MIN_FACTOR`` times it or more (a
     level of its own below the coarsest): the finest coarse level then has the sheet's own
     thickness, and the shape carried onto the scene's mesh is an equilibrium of the scene's sheet (the module
