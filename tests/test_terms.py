@@ -115,6 +115,16 @@ def test_assembled_hessian_matches_dense_assembly_and_gradient(stretch):
     d = np.random.default_rng(2).standard_normal(x.shape)
     fd = (assembly.gradient(model, x + H_FD * d, s) - assembly.gradient(model, x - H_FD * d, s)) / (2 * H_FD)
     np.testing.assert_allclose(A @ d.reshape(-1), fd.reshape(-1), atol=REL * np.abs(fd).max())
+    # scattered a few elements at a time (SCATTER_CHUNK: large meshes), the same sums in another association:
+    # an entry sums at most ~8 element terms, so they differ by at most 8 x 1.1e-16 of the largest entry
+    whole = P.data(x, s, project=False)
+    chunk, assembly.SCATTER_CHUNK = assembly.SCATTER_CHUNK, 7
+    try:
+        parts = P.data(x, s, project=False)
+    finally:
+        assembly.SCATTER_CHUNK = chunk
+    assert len(model.T) > 7
+    np.testing.assert_allclose(parts, whole, rtol=0, atol=1e-15 * np.abs(whole).max())
 
 
 @pytest.mark.parametrize("stretch", ["springs", "neo_hookean"])

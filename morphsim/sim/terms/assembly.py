@@ -1,16 +1,24 @@
 """Sums of the energy terms over a model: total energy, gradient (n, 3) and the sparse Hessian.
 
 The Hessian's sparsity pattern is fixed by the mesh, so :class:`HessianPattern` computes once where each
-element entry lands in the CSR data array; assembling is then one ``bincount`` per call.
+element entry lands in the CSR data array; assembling is then one ``bincount`` per term (per
+``SCATTER_CHUNK`` elements on large meshes), or the compiled kernels of :mod:`.compiled`.
 """
 from __future__ import annotations
+
+from typing import Optional
 
 import numpy as np
 import scipy.sparse as sp
 
 from morphsim.sim.terms import REGISTRY, active
 
-__all__ = ["energy", "element_energies", "per_triangle_energies", "gradient", "HessianPattern"]
+__all__ = ["energy", "element_energies", "per_triangle_energies", "gradient", "HessianPattern", "SCATTER_CHUNK"]
+
+#: elements whose NumPy element Hessians are scattered into the CSR values at once: their int64 slots take 81
+#: entries a triangle (a million triangles at once: 0.65 GB, and as much again while they are made); every mesh
+#: up to this size is one chunk, the single ``bincount`` it always was
+SCATTER_CHUNK = 131_072
 
 
 def _name(term) -> str:
@@ -110,11 +118,12 @@ class HessianPattern:
         self.n3 = n3
         self._kernels = None
 
-    def slots(self, term) -> np.ndarray:
-        """The CSR positions of ``term``'s element entries, ``(k, a, d, b, e)`` order flattened (intp)."""
-        el = term.elements(self.model)
+    def slots(self, term, lo: int = 0, hi: Optional[int] = None) -> np.ndarray:
+        """The CSR positions of ``term``'s element entries, ``(k, a, d, b, e)`` order flattened (intp); of its
+        elements ``lo:hi`` where given."""
+        el = term.elements(self.model)[lo:hi]
         k, c = el.shape
-        a = self.offsets[_name(term)]
+        a = self.offsets[_name(term)] + lo * c * c
         blk = self.block[a:a + k * c * c].reshape(k, c, 1, c, 1).astype(np.intp)
         return (blk + self.row_len[el][:, :, None, None, None] * np.arange(3)[:, None, None]
                 + np.arange(3)).reshape(-1)
@@ -144,8 +153,17 @@ class HessianPattern:
                     vals = t.hessian(self.model, x, s, gauss_newton=True)
                 else:
                     vals = t.hessian(self.model, x, s, project=project or convex)
-                out += np.bincount(self.slots(t), weights=vals.reshape(-1), minlength=len(self.indices))
+                self._scatter(t, vals, out)
         return out
+
+    def _scatter(self, term, vals, out) -> None:
+        """Add ``term``'s element Hessians ``vals`` (one row of entries per element) into the CSR values ``out``,
+        ``SCATTER_CHUNK`` elements at a time (one chunk: the single ``bincount`` of all entries in order)."""
+        k = len(term.elements(self.model))
+        vals = np.asarray(vals).reshape(k, -1)
+        for lo in range(0, k, SCATTER_CHUNK):
+            hi = min(k, lo + SCATTER_CHUNK)
+            out += np.bincount(self.slots(term, lo, hi), weights=vals[lo:hi].reshape(-1), minlength=len(self.indices))
 
     def entry_rows(self) -> np.ndarray:
         """The CSR row (dof) of each stored entry (int32, like ``indices``)."""
@@ -159,8 +177,7 @@ class HessianPattern:
         """Add per-triangle blocks (m, 3, 3, 3, 3) in (corner a, d, corner b, e) order, on the model's
         triangles, into the CSR values ``out`` (the stretch term's slots: its elements are the triangles)."""
         t = next(t for t in self.terms if t.ROLE == "stretch")
-        vals = np.asarray(blocks).reshape(-1)
-        out += np.bincount(self.slots(t), weights=vals, minlength=len(self.indices))
+        self._scatter(t, blocks, out)
 
     def matrix(self, data) -> sp.csr_matrix:
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n3, self.n3))
