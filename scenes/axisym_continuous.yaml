@@ -25,7 +25,11 @@ patterns:
 interfaces:
   - {between: [A, B], family: continuous, through: [0.0, 0.12224771143574091]}
 regions: {A: [0.0, -0.2], B: [0.0, 0.6]}
-# NO COARSE RAMP: from the coarse mesh's equilibrium (edge 0.05) the sheet settles in another minimum, 8 %
-# higher in energy (6.72e-7 against 6.215e-7 from the ramp on this mesh, AMD EPYC), as axisym_twinning does
-solver: {precision: f64, ramp_steps: 2000, coarse: off}
+# COARSE START (the default): the ramp on the coarse level (edge 0.055, 1980 triangles, the sheet 1.1 times as
+# thick) and the Newton finishes there and on this mesh land on the same both-peaks minimum as the ramp on this
+# mesh, energy 6.2151445214e-7 either way (4.5e-15 apart), 13.6 s against 38.2 s (AMD EPYC, 2 cores,
+# 2026-12-21; the same under OPENBLAS_CORETYPE Haswell, SkylakeX and Sandybridge).  When this scene was set to
+# ramp on its own mesh (session 7), the coarse start of then (a level of edge 0.05) landed in another minimum,
+# 6.72e-7, 8 % higher.
+solver: {precision: f64, ramp_steps: 2000}
 output: {every: 200, record: true}
