@@ -118,6 +118,7 @@ nav:
       - Behaviour through the restructuring: restructure_fingerprint.md
       - Shipped scenes before and after session 9: fingerprint_session9.md
       - Shipped scenes before and after session 11: fingerprint_session11.md
+      - Shipped scenes against the issue's main (session 12): fingerprint_session12.md
   - API reference: api.md
   - Development:
       - How it is built: architecture.md
