@@ -2,9 +2,8 @@
 StVK membranes, scattered straight into the CSR data of :class:`morphsim.sim.terms.assembly.HessianPattern`.
 
 The NumPy functions in ``springs.py``, ``hinge.py``, ``neo_hookean.py`` and ``stvk.py`` are the definition
-and the test oracle (checked
-against finite differences in ``tests/test_terms.py``); these kernels are the same formulas, block by
-block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
+and the test oracle (checked against finite differences in ``tests/test_terms.py``); these kernels are the
+same formulas, block by block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
 Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
 ``tools/finish_benchmark.py`` / README).  ``tests/test_finish.py`` compares both assemblies entry by entry.
 
@@ -20,7 +19,10 @@ Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: s
   ``(C^T S C)_ab I + c (2 V_a V_b^T + V_b V_a^T + (C^T G C)_ab Q)``, unprojected only (the projected membrane of
   the ``convex`` modification needs the 6 x 6 eigenvalues: NumPy).  Where it replaced the NumPy
   Hessian, a million-triangle assembly no longer holds the (m, 9, 9) element matrices and their int64 slots
-  (0.65 GB each, plus the temporaries; the README's scaling section gives the measured peak).
+  (0.65 GB each, plus the temporaries).  Measured (AMD EPYC, 2 cores; docs/thin_sheets.md, "Session 12"):
+  the neo-Hookean cone's whole assembly at 20k / 200k triangles 0.155 / 1.93 s with the NumPy membrane Hessian,
+  0.067 / 0.74 s with this kernel; at a million
+  triangles (h 0.01, edge 0.0028) Newton's Hessian time 125 -> 43 s and the run's peak 8.87 -> 8.18 GB.
 
 Warp's CPU backend runs a kernel on one thread, so the scatter's ``atomic_add`` is a plain, ordered add
 (deterministic).
