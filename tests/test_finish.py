@@ -8,7 +8,7 @@
   NumPy terms to round-off).
 * The factor (CHOLMOD via cvxopt) against a dense solve on an SPD system, with its symbolic analysis reused
   for a second matrix on the same pattern; its "not positive definite" answer for an indefinite one.
-* The compiled (Warp) springs, hinge and neo-Hookean Hessians against the NumPy ones, entry by entry.
+* The compiled (Warp) springs, hinge and membrane Hessians against the NumPy ones, entry by entry.
 """
 import numpy as np
 import pytest

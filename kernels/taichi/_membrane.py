@@ -21,7 +21,7 @@ class Membrane:
         self.k = ti.field(fp, shape=m)                      # mu h area_ref
         self.Dinv.from_numpy(model.Dinv.astype(np_fp))
         self.l2m.from_numpy(model.len2metric.astype(np_fp))
-        self.k.from_numpy((model.membrane_modulus() * model.area_ref).astype(np_fp))
+        self.k.from_numpy(model.membrane_stiffness().astype(np_fp))
 
     @ti.func
     def metric(self, t, s):

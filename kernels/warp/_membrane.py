@@ -10,7 +10,7 @@ import warp as wp
 def arrays(model):
     """``rest0``, ``rest1``, ``Dinv``, ``len2metric`` and ``k = mu h area_ref`` per triangle."""
     return [(model.rest0, "vec3"), (model.rest1, "vec3"), (model.Dinv, "mat22"), (model.len2metric, "mat33"),
-            (model.membrane_modulus() * model.area_ref, "scalar")]
+            (model.membrane_stiffness(), "scalar")]
 
 
 def kernels(t, energy, grad_ds):

@@ -172,6 +172,11 @@ class Model:
         mu = self.mu if self.tri_mu is None else self.tri_mu
         return np.broadcast_to(np.asarray(mu * h, dtype=np.float64), (len(self.T),))
 
+    def membrane_stiffness(self) -> np.ndarray:
+        """(m,) ``k_t = mu h area_ref[t]`` (force x length): each triangle's membrane coefficient, the ``k`` of the
+        neo-Hookean and StVK energies (``mu V_t``) and of their kernels."""
+        return self.membrane_modulus() * self.area_ref
+
     def enclosed_volume(self, x: np.ndarray) -> float:
         """``V = sum_t x_0 . (x_1 x x_2) / 6``: the signed volume of the cones from the origin to the
         triangles (positive below a sheet whose normal n points up, away from the origin's side)."""

@@ -188,7 +188,7 @@ def newton(model, x0, s: float = 1.0, tol: float = TOL, max_iter: int = MAX_ITER
            compiled: bool = True, energy=None, lam_dec: float = LAM_DEC,
            step_cap: Optional[float] = None) -> NewtonResult:
     """Minimise the energy from ``x0`` (n, 3) at actuation ``s``; see the module docstring.  ``compiled``:
-    springs, hinge and neo-Hookean Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
+    springs, hinge and membrane Hessians from the Warp kernels of :mod:`morphsim.sim.terms.compiled` (else NumPy).
     ``energy``: what evaluates the energy and its gradient (:mod:`morphsim.solvers.energies`: ``NumpyEnergy``,
     the default, or ``BackendEnergy``).  ``lam_dec``: the largest decrease of the shift after a good step.
     ``step_cap``: a step's largest vertex move, in local edges (``STEP_CAP`` from a carried shape; None: no cap)."""

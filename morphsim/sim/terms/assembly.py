@@ -138,8 +138,9 @@ class HessianPattern:
         """CSR values of the summed element Hessians at ``x`` (projected per element to positive semi-definite
         when asked).  ``convex``: a positive semi-definite modification of the exact Hessian, the membrane
         terms' element Hessians projected and the bending terms' Gauss-Newton part only (the modified Newton
-        steps of large meshes).  ``compiled``: the springs, hinge and neo-Hookean Hessians from the Warp kernels of
-        :mod:`.compiled` (same formulas; ``convex`` too, except the neo-Hookean's), the other terms from NumPy."""
+        steps of large meshes).  ``compiled``: the springs, hinge and membrane (neo-Hookean, StVK) Hessians from the Warp
+        kernels of :mod:`.compiled` (same formulas; ``convex`` too, except the membranes'), the other terms from
+        NumPy."""
         from morphsim.sim.terms import compiled as cmp
         out = np.zeros(len(self.indices))
         for t in self.terms:

@@ -3,8 +3,8 @@ StVK membranes, scattered straight into the CSR data of :class:`morphsim.sim.ter
 
 The NumPy functions in ``springs.py``, ``hinge.py``, ``neo_hookean.py`` and ``stvk.py`` are the definition
 and the test oracle (checked against finite differences in ``tests/test_terms.py``); these kernels are the
-same formulas, block by block, for the finisher, whose iterations they dominated (measured on spirals.yaml, 20k triangles, Intel
-Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
+same formulas, block by block, for the finisher, whose iterations they dominated (measured on spirals.yaml,
+20k triangles, Intel Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: see
 ``tools/finish_benchmark.py`` / README).  ``tests/test_finish.py`` compares both assemblies entry by entry.
 
 * Springs (per triangle edge ``k``: ``T[k] -> T[k+1]``): ``K = c / L^2 u u^T + c (l / L - 1) / (L l)
@@ -21,8 +21,8 @@ Xeon 2 cores: the NumPy exact Hessian 0.22-0.27 s per assembly, these kernels: s
   Hessian, a million-triangle assembly no longer holds the (m, 9, 9) element matrices and their int64 slots
   (0.65 GB each, plus the temporaries).  Measured (AMD EPYC, 2 cores; docs/thin_sheets.md, "Session 12"):
   the neo-Hookean cone's whole assembly at 20k / 200k triangles 0.155 / 1.93 s with the NumPy membrane Hessian,
-  0.067 / 0.74 s with this kernel; at a million
-  triangles (h 0.01, edge 0.0028) Newton's Hessian time 125 -> 43 s and the run's peak 8.87 -> 8.18 GB.
+  0.067 / 0.74 s with this kernel; at a million triangles (h 0.01, edge 0.0028) Newton's Hessian time 125 -> 43 s
+  and the run's peak 8.87 -> 8.18 GB.
 
 Warp's CPU backend runs a kernel on one thread, so the scatter's ``atomic_add`` is a plain, ordered add
 (deterministic).
@@ -282,7 +282,7 @@ class HessianKernels:
         self.jac = wp.zeros((chunk, 4, 4), dtype=K["mat33"], device=self.dev)
         self.grad = wp.zeros((chunk, 4), dtype=K["vec3"], device=self.dev)
         self.theta = wp.zeros(chunk, dtype=wp.float64, device=self.dev)
-        self._nh = None
+        self._membrane = None
 
     def add(self, name: str, x: np.ndarray, s: float, data: np.ndarray, project: bool = False) -> None:
         """Add term ``name``'s element Hessians at ``x`` into ``data``; ``project``: the springs' projected to
@@ -311,13 +311,13 @@ class HessianKernels:
                           device=self.dev)
         elif name in MEMBRANE_LAW and not project:
             L = wp.array(np.ascontiguousarray(m.rest_lengths(s), dtype=np.float64), dtype=wp.float64, device=self.dev)
-            if self._nh is None:           # the per-triangle constants, made once
-                self._nh = (wp.array(np.ascontiguousarray(m.Dinv, dtype=np.float64), dtype=K["mat22"], device=self.dev),
-                            wp.array(np.ascontiguousarray(m.len2metric, dtype=np.float64), dtype=K["mat33"],
-                                     device=self.dev),
-                            wp.array(np.ascontiguousarray(m.membrane_modulus() * m.area_ref, dtype=np.float64),
-                                     dtype=wp.float64, device=self.dev))
-            Dinv, l2m, k_t = self._nh
+            if self._membrane is None:           # the per-triangle constants, made once
+                self._membrane = (
+                    wp.array(np.ascontiguousarray(m.Dinv, dtype=np.float64), dtype=K["mat22"], device=self.dev),
+                    wp.array(np.ascontiguousarray(m.len2metric, dtype=np.float64), dtype=K["mat33"], device=self.dev),
+                    wp.array(np.ascontiguousarray(m.membrane_stiffness(), dtype=np.float64), dtype=wp.float64,
+                             device=self.dev))
+            Dinv, l2m, k_t = self._membrane
             wp.launch(K["membrane"], dim=len(m.T),
                       inputs=[xa, self.T, Dinv, l2m, L, k_t, MEMBRANE_LAW[name], self.block, self.row_len,
                               self.offsets[name], out],

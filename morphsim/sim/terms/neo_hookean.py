@@ -24,8 +24,8 @@ and at the corners (``dF_ip / dx_aj = C_pa delta_ij``, ``V_ai = sum_p C_pa W_ip`
 
     d2E / dx_ai dx_bj = k (delta_ij (C^T S C)_ab + 2 phi V_ai V_bj + phi V_bi V_aj + phi Q_ij (C^T G C)_ab).
 
-:func:`hessian` (unprojected) uses it, through :func:`._membrane.corner_blocks` (the form StVK shares); :func:`hessian_F`, which differentiates ``dE/dF`` direction by
-direction, is its independent check (``tests/test_terms.py``) and the projected path.
+:func:`hessian` (unprojected) uses it, through :func:`._membrane.corner_blocks` (the form StVK shares);
+:func:`hessian_F`, which differentiates ``dE/dF`` direction by direction, is its independent check (``tests/test_terms.py``) and the projected path.
 
 Stiffness: ``phi`` grows as the triangle is compressed below its rest area (``phi ~ 1 / J^2`` for an
 area ratio ``J``), so a bound at the rest state does not hold under strong contraction;
@@ -66,7 +66,7 @@ def _parts(model, F, s):
 
 
 def _k(model):
-    return model.membrane_modulus() * model.area_ref
+    return model.membrane_stiffness()
 
 
 def energy(model, x, s):

@@ -77,7 +77,7 @@ def elements(model):
 
 
 def _k(model):
-    return model.membrane_modulus() * model.area_ref                   # mu V_t
+    return model.membrane_stiffness()                                  # mu V_t
 
 
 def _parts(model, F, s):
